@@ -1,0 +1,24 @@
+#pragma once
+#include <string>
+#include <vector>
+
+namespace triaxlab::cli {
+
+struct RunOptions {
+    std::string config;
+    std::string outDir = "out";
+    std::vector<std::string> overrides;
+    int cores = 0;
+    bool quiet = false;
+};
+int runCommand(const RunOptions& options);
+
+struct BenchOptions {
+    std::vector<long> sizes{2000, 20000, 200000};
+    std::vector<int> threads{1, 2};
+    int steps = 0;          ///< timed steps per run; 0 = sized for ~1e8 particle-steps, 200..2000
+    std::string json;
+};
+int benchCommand(const BenchOptions& options);
+
+}  // namespace triaxlab::cli

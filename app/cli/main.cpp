@@ -1,0 +1,47 @@
+// triaxlab-cli: the headless lab. Parses arguments, runs the command, maps errors to exit
+// codes (0 ok, 1 a run failed, 2 bad input).
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "commands.h"
+#include "triaxlab/io/config_json.h"
+
+int main(int argc, char** argv) {
+    using namespace triaxlab::cli;
+    CLI::App app{"triaxlab: DEM drained triaxial tests on sand"};
+    app.require_subcommand(1);
+
+    RunOptions run;
+    auto* runCmd = app.add_subcommand("run", "Run the series of a config (all confining stresses)");
+    runCmd->add_option("config", run.config, "JSON configuration (see resources/presets)")->required()->check(CLI::ExistingFile);
+    runCmd->add_option("--out", run.outDir, "Output folder")->capture_default_str();
+    runCmd->add_option("--set", run.overrides, "Override a field: path.to.field=value (repeatable)");
+    runCmd->add_option("--cores", run.cores, "Cores to use (0 = all)")->capture_default_str();
+    runCmd->add_flag("--quiet", run.quiet, "No progress bars");
+
+    BenchOptions bench;
+    auto* benchCmd = app.add_subcommand("bench", "Time the step loop on dense packings");
+    benchCmd->add_option("--sizes", bench.sizes, "Particle counts")->capture_default_str();
+    benchCmd->add_option("--threads", bench.threads, "Thread counts")->capture_default_str();
+    benchCmd->add_option("--steps", bench.steps, "Timed steps per run (0 = automatic)");
+    benchCmd->add_option("--json", bench.json, "Write the figures as JSON");
+
+    auto* paramsCmd = app.add_subcommand("params", "List every configuration field with unit, range and default");
+
+    CLI11_PARSE(app, argc, argv);
+    try {
+        if (*runCmd) return runCommand(run);
+        if (*benchCmd) return benchCommand(bench);
+        if (*paramsCmd) {
+            std::cout << triaxlab::io::describeFields();
+            return 0;
+        }
+    } catch (const triaxlab::ConfigError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}

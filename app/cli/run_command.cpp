@@ -1,0 +1,53 @@
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "commands.h"
+#include "progress.h"
+#include "triaxlab/io/config_json.h"
+#include "triaxlab/io/series_runner.h"
+
+namespace triaxlab::cli {
+
+int runCommand(const RunOptions& options) {
+    const SimulationConfig config = io::loadConfig(options.config, options.overrides);
+    std::vector<std::string> labels;
+    for (double s : config.protocol.confining_kPa) labels.push_back("sigma3 " + std::to_string(static_cast<int>(s)) + " kPa");
+    ProgressDisplay progress(labels, !options.quiet);
+    io::SeriesOptions series;
+    series.outDir = options.outDir;
+    series.cores = options.cores;
+    series.progress = [&](int test, Stage stage, double fraction, const Measurement* latest) {
+        progress.update(test, stage, fraction, latest);
+    };
+    const io::SeriesResult result = io::runSeries(config, series);
+    progress.finish();
+
+    std::printf("\n%s: %lld particles, d50 %.2f mm, %.1f s wall time\n", config.name.c_str(),
+                static_cast<long long>(result.particles), result.d50 * 1e3, result.wallSeconds);
+    std::printf("%10s %10s %10s %9s %8s %9s %9s %10s %10s %9s\n", "sigma3kPa", "q_peakkPa", "eps_pk%", "E50MPa", "nu",
+                "psi_deg", "phi_deg", "q_reskPa", "eps_v_end%", "I_max");
+    int failures = 0;
+    for (const auto& t : result.tests) {
+        if (t.stage != Stage::Finished) {
+            ++failures;
+            std::printf("%10.0f  FAILED: %s\n", t.sigma3 / 1e3, t.failure.c_str());
+            continue;
+        }
+        const auto& f = t.features;
+        std::printf("%10.0f %10.1f %10.2f %9.1f %8.3f %9.2f %9.2f %10.1f %10.2f %9.2e%s\n", t.sigma3 / 1e3, f.q_peak_kPa,
+                    f.eps_a_peak_pct, f.E50_MPa, f.poisson, f.psi_max_deg, f.phi_peak_deg, f.q_res_kPa, f.eps_v_end_pct,
+                    t.maxInertialNumber, t.quasiStatic ? "" : "  NOT quasi-static");
+        if (!t.quasiStatic)
+            std::fprintf(stderr, "warning: sigma3 %.0f kPa: inertial number %.2e exceeds protocol.max_inertial_number %.1e; "
+                                 "the result is not quasi-static (lower protocol.strain_rate_per_s)\n",
+                         t.sigma3 / 1e3, t.maxInertialNumber, config.protocol.maxInertialNumber);
+    }
+    if (result.envelope.valid)
+        std::printf("failure envelope: phi = %.2f deg, c = %.2f kPa (R^2 %.4f)\n", result.envelope.phi_deg,
+                    result.envelope.c_kPa, result.envelope.r2);
+    if (!options.outDir.empty()) std::printf("results in %s/ (summary.json, test_*.csv, *_particles.vtp)\n", options.outDir.c_str());
+    return failures == 0 ? 0 : 1;
+}
+
+}  // namespace triaxlab::cli

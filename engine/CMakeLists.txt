@@ -1,0 +1,25 @@
+# The engine: Eigen and OpenMP only (no Qt, no VTK, no JSON).
+add_library(triaxlab_engine
+  src/analysis.cpp
+  src/config.cpp
+  src/contact_laws.cpp
+  src/grain_size.cpp
+  src/generator.cpp
+  src/neighbour_list.cpp
+  src/walls.cpp
+  src/world.cpp
+  src/triaxial_test.cpp
+)
+target_include_directories(triaxlab_engine PUBLIC include PRIVATE src)
+target_link_libraries(triaxlab_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX Threads::Threads PRIVATE triaxlab_warnings)
+target_compile_options(triaxlab_engine PRIVATE $<$<CONFIG:Release>:-O3>)
+
+# Input/output around the engine: JSON configs, CSV/VTK/summary writers, the series runner.
+add_library(triaxlab_io
+  io/src/config_json.cpp
+  io/src/csv_writer.cpp
+  io/src/vtk_writer.cpp
+  io/src/series_runner.cpp
+)
+target_include_directories(triaxlab_io PUBLIC io/include)
+target_link_libraries(triaxlab_io PUBLIC triaxlab_engine nlohmann_json::nlohmann_json PRIVATE triaxlab_warnings)

@@ -1,0 +1,162 @@
+#pragma once
+// The whole description of a triaxial test series: material, grain size curve, specimen,
+// boundary, contact model, protocol and output. Plain data; every field is declared once, with
+// its unit, default, range and help text, in visitFields() below, which the JSON reader, the
+// `--set` overrides, the parameter listing and (later) the GUI forms all walk.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace triaxlab {
+
+struct MaterialConfig {
+    double density = 2650.0;        ///< grain density [kg/m^3]
+    double shearModulus = 1.0e9;    ///< contact shear modulus G [Pa]
+    double poissonRatio = 0.25;     ///< contact Poisson ratio nu [-]
+    double friction = 0.25;         ///< inter-particle friction coefficient mu [-]
+};
+
+struct GrainSizeConfig {
+    std::vector<double> sieveSize_mm;   ///< sieve opening [mm], ascending
+    std::vector<double> passing_pct;    ///< mass passing [%], ascending, last = 100
+    double tailCut_pct = 10.0;          ///< tails with less than this mass fraction are cut [%]
+    double upscaling = 7.5;             ///< diameter multiplier [-]
+    std::string note;                   ///< where the curve comes from
+};
+
+struct SpecimenConfig {
+    double diameter_mm = 38.0;      ///< [mm]
+    double height_mm = 80.0;        ///< [mm]
+    double porosity = 0.41;         ///< target porosity at generation [-]
+    std::int64_t seed = 1;          ///< random seed of the placement
+};
+
+struct BoundaryConfig {
+    std::string lateral = "rigid";      ///< "rigid" (one servo cylinder) or "segmented"
+    int segments = 11;                  ///< number of stacked servo segments (segmented only)
+    std::string wallContact = "linear"; ///< "linear" spring or "hertz" for particle-wall contacts
+    double wallStiffness = 1.0e5;       ///< linear wall normal stiffness [N/m]
+    double platenFriction = 0.0;        ///< particle-platen friction coefficient [-]
+    double servoGain = 0.5;             ///< servo relaxation factor alpha, 0 < alpha < 1 [-]
+    double maxWallSpeed = 0.2;          ///< servo speed clamp [m/s]
+};
+
+struct ContactConfig {
+    std::string normal = "hertz";        ///< normal law registry name
+    std::string tangential = "mindlin";  ///< tangential law registry name
+    std::string rolling = "blocked";     ///< rolling law: "free", "blocked", "rf", "rrlinear"
+    int rollingFactor = 0;               ///< RF: steps blocked between free steps ("rf")
+    double rollingFriction = 0.15;       ///< mu_r of the rolling spring ("rrlinear") [-]
+    double localDamping = 0.7;           ///< Cundall local damping alpha [-]
+    double restitution = 1.0;            ///< viscous damping from restitution e; 1 = none [-]
+};
+
+struct ProtocolConfig {
+    std::vector<double> confining_kPa{100.0, 200.0, 400.0};   ///< sigma_3 of each test [kPa]
+    double strainRate = 1.0;             ///< axial strain rate of shearing [1/s]
+    double finalAxialStrain_pct = 10.0;  ///< end of shearing [%]
+    double timestepSafety = 0.3;         ///< dt as a fraction of the Rayleigh step [-]
+    double initialScale = 0.6;           ///< radius scale of the placed spheres [-]
+    int growthStages = 20;               ///< radius growth stages [-]
+    int relaxSteps = 400;                ///< relaxation steps per growth stage [-]
+    double consolidationFriction = 0.0;  ///< friction during consolidation [-]
+    double stressTolerance = 0.01;       ///< consolidation: relative wall stress error [-]
+    double unbalancedTolerance = 0.01;   ///< consolidation: unbalanced force ratio [-]
+    int consolidationMaxSteps = 400000;  ///< consolidation gives up after this [-]
+    double maxInertialNumber = 1.0e-3;   ///< quasi-static limit of I [-]
+};
+
+struct OutputConfig {
+    double interval_pct = 0.05;     ///< axial strain between output rows [%]
+    bool writeVtk = true;           ///< write the final particle state as .vtp
+    int threads = 0;                ///< threads per test; 0 = share the machine's cores
+};
+
+struct SimulationConfig {
+    std::string name = "unnamed";
+    std::string description;
+    MaterialConfig material;
+    GrainSizeConfig grainSize;
+    SpecimenConfig specimen;
+    BoundaryConfig boundary;
+    ContactConfig contact;
+    ProtocolConfig protocol;
+    OutputConfig output;
+};
+
+/// A configuration error; `field` is the dotted JSON path ("material.shear_modulus_Pa").
+class ConfigError : public std::runtime_error {
+public:
+    ConfigError(std::string field, const std::string& message)
+        : std::runtime_error(field.empty() ? message : field + ": " + message), m_field(std::move(field)) {}
+    const std::string& field() const { return m_field; }
+private:
+    std::string m_field;
+};
+
+/// Declaration of one field: JSON path, unit, range, help. Ranges are inclusive.
+struct FieldSpec {
+    const char* path;
+    const char* unit;
+    double min;
+    double max;
+    const char* help;
+    std::vector<std::string> choices{};  ///< allowed values of a text field (empty = any)
+};
+
+/// Calls `visitor(spec, ref)` for every field, in document order; ref is double&, int&,
+/// std::int64_t&, bool&, std::string& or std::vector<double>&.
+template <class Config, class Visitor>
+void visitFields(Config& c, Visitor&& v) {
+    v(FieldSpec{"name", "", 0, 0, "name of the series"}, c.name);
+    v(FieldSpec{"description", "", 0, 0, "free text"}, c.description);
+    v(FieldSpec{"material.density_kg_m3", "kg/m^3", 100, 30000, "grain density"}, c.material.density);
+    v(FieldSpec{"material.shear_modulus_Pa", "Pa", 1e5, 1e12, "contact shear modulus G"}, c.material.shearModulus);
+    v(FieldSpec{"material.poisson_ratio", "-", 0.0, 0.49, "contact Poisson ratio nu"}, c.material.poissonRatio);
+    v(FieldSpec{"material.friction", "-", 0.0, 10.0, "inter-particle friction coefficient mu"}, c.material.friction);
+    v(FieldSpec{"grain_size.sieve_mm", "mm", 1e-4, 1e3, "sieve openings, ascending"}, c.grainSize.sieveSize_mm);
+    v(FieldSpec{"grain_size.passing_pct", "%", 0, 100, "mass passing each sieve, ascending, ends at 100"}, c.grainSize.passing_pct);
+    v(FieldSpec{"grain_size.tail_cut_pct", "%", 0, 45, "tails holding less than this share are cut (paper: 10)"}, c.grainSize.tailCut_pct);
+    v(FieldSpec{"grain_size.upscaling", "-", 0.01, 1000, "grain diameter multiplier (paper: 7.5)"}, c.grainSize.upscaling);
+    v(FieldSpec{"grain_size.note", "", 0, 0, "where the curve comes from"}, c.grainSize.note);
+    v(FieldSpec{"specimen.diameter_mm", "mm", 1, 2000, "specimen diameter"}, c.specimen.diameter_mm);
+    v(FieldSpec{"specimen.height_mm", "mm", 1, 4000, "specimen height"}, c.specimen.height_mm);
+    v(FieldSpec{"specimen.porosity", "-", 0.30, 0.80, "target porosity of the generated specimen"}, c.specimen.porosity);
+    v(FieldSpec{"specimen.seed", "-", 0, 4e18, "random seed of the placement"}, c.specimen.seed);
+    v(FieldSpec{"boundary.lateral", "", 0, 0, "lateral boundary", {"rigid", "segmented"}}, c.boundary.lateral);
+    v(FieldSpec{"boundary.segments", "-", 1, 200, "stacked servo segments (segmented)"}, c.boundary.segments);
+    v(FieldSpec{"boundary.wall_contact", "", 0, 0, "particle-wall normal law", {"linear", "hertz"}}, c.boundary.wallContact);
+    v(FieldSpec{"boundary.wall_stiffness_N_m", "N/m", 1, 1e12, "linear wall normal stiffness"}, c.boundary.wallStiffness);
+    v(FieldSpec{"boundary.platen_friction", "-", 0, 10, "particle-platen friction coefficient"}, c.boundary.platenFriction);
+    v(FieldSpec{"boundary.servo_gain", "-", 1e-3, 0.99, "servo relaxation factor alpha"}, c.boundary.servoGain);
+    v(FieldSpec{"boundary.max_wall_speed_m_s", "m/s", 1e-6, 100, "servo wall speed clamp"}, c.boundary.maxWallSpeed);
+    v(FieldSpec{"contact.normal", "", 0, 0, "normal contact law", {"hertz", "linear"}}, c.contact.normal);
+    v(FieldSpec{"contact.tangential", "", 0, 0, "tangential contact law", {"mindlin", "none"}}, c.contact.tangential);
+    v(FieldSpec{"contact.rolling", "", 0, 0, "rolling resistance", {"free", "blocked", "rf", "rrlinear"}}, c.contact.rolling);
+    v(FieldSpec{"contact.rolling_factor", "steps", 0, 1e6, "RF: steps with rotation blocked between free steps"}, c.contact.rollingFactor);
+    v(FieldSpec{"contact.rolling_friction", "-", 0, 10, "mu_r of the elastic-plastic rolling spring"}, c.contact.rollingFriction);
+    v(FieldSpec{"contact.local_damping", "-", 0, 0.99, "Cundall local damping alpha"}, c.contact.localDamping);
+    v(FieldSpec{"contact.restitution", "-", 0.01, 1, "restitution of the viscous damping (1 = none)"}, c.contact.restitution);
+    v(FieldSpec{"protocol.confining_kPa", "kPa", 0.1, 1e5, "confining stress of each test"}, c.protocol.confining_kPa);
+    v(FieldSpec{"protocol.strain_rate_per_s", "1/s", 1e-6, 100, "axial strain rate of shearing"}, c.protocol.strainRate);
+    v(FieldSpec{"protocol.final_axial_strain_pct", "%", 0.01, 60, "axial strain at the end of shearing"}, c.protocol.finalAxialStrain_pct);
+    v(FieldSpec{"protocol.timestep_safety", "-", 0.01, 1, "time step as a fraction of the Rayleigh step"}, c.protocol.timestepSafety);
+    v(FieldSpec{"protocol.initial_scale", "-", 0.1, 1, "radius scale of the randomly placed spheres"}, c.protocol.initialScale);
+    v(FieldSpec{"protocol.growth_stages", "-", 1, 1000, "radius growth stages of the generation"}, c.protocol.growthStages);
+    v(FieldSpec{"protocol.relax_steps", "-", 1, 1e6, "relaxation steps per growth stage"}, c.protocol.relaxSteps);
+    v(FieldSpec{"protocol.consolidation_friction", "-", 0, 10, "friction during isotropic consolidation (PHYSICS 8: 0)"}, c.protocol.consolidationFriction);
+    v(FieldSpec{"protocol.stress_tolerance", "-", 1e-5, 0.5, "consolidation: relative wall stress error"}, c.protocol.stressTolerance);
+    v(FieldSpec{"protocol.unbalanced_tolerance", "-", 1e-6, 0.5, "consolidation: unbalanced force ratio"}, c.protocol.unbalancedTolerance);
+    v(FieldSpec{"protocol.consolidation_max_steps", "-", 100, 1e8, "consolidation fails after this many steps"}, c.protocol.consolidationMaxSteps);
+    v(FieldSpec{"protocol.max_inertial_number", "-", 1e-8, 1, "quasi-static limit of the inertial number"}, c.protocol.maxInertialNumber);
+    v(FieldSpec{"output.interval_pct", "%", 1e-4, 10, "axial strain between output rows"}, c.output.interval_pct);
+    v(FieldSpec{"output.write_vtk", "", 0, 0, "write the final particle state (.vtp)"}, c.output.writeVtk);
+    v(FieldSpec{"output.threads", "-", 0, 256, "threads per test (0 = share the cores)"}, c.output.threads);
+}
+
+/// Checks relations between fields (PSD monotone and summing to 100 %, specimen holds the
+/// largest grain...). Throws ConfigError naming the field.
+void validate(const SimulationConfig& config);
+
+}  // namespace triaxlab

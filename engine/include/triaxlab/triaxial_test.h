@@ -1,0 +1,128 @@
+#pragma once
+// One drained triaxial test as a sequence of stages (PHYSICS.md section 8): generation,
+// isotropic consolidation, drained shearing. The owner drives it a chunk of steps at a time,
+// so it can be paused, stepped, reset and queried between steps (the GUI's engine thread and
+// the CLI both do this), and it publishes read-only snapshots.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "triaxlab/analysis.h"
+#include "triaxlab/config.h"
+#include "triaxlab/grain_size.h"
+#include "triaxlab/world.h"
+
+namespace triaxlab {
+
+enum class Stage { Generation, Consolidation, Shearing, Finished, Failed };
+const char* stageName(Stage stage);
+
+/// The state of the specimen at one output step. Stresses compression positive.
+struct Measurement {
+    double time = 0;             ///< simulated time [s]
+    std::int64_t step = 0;
+    double axialStrain = 0;      ///< eps_a [-]
+    double volumetricStrain = 0; ///< eps_v [-], < 0 dilation
+    double sigma1 = 0;           ///< mean platen stress [Pa]
+    double sigma3 = 0;           ///< mean lateral stress [Pa]
+    std::vector<double> segmentSigma3;  ///< lateral stress of each segment [Pa]
+    double q = 0;                ///< sigma1 - sigma3 [Pa]
+    double p = 0;                ///< (sigma1 + 2 sigma3) / 3 [Pa]
+    double coordination = 0;     ///< 2 Nc / N, particle-particle contacts [-]
+    double unbalanced = 0;       ///< mean |net force| / mean |contact force| [-]
+    double kineticEnergy = 0;    ///< translational + rotational [J]
+    double inertialNumber = 0;   ///< eps_rate d50 sqrt(rho / p) [-]
+    double porosity = 0;         ///< 1 - V_solid / V [-]
+    double particleStress[6] = {0, 0, 0, 0, 0, 0};  ///< (1/V) sum f (x) l: xx yy zz xy xz yz [Pa]
+};
+
+/// Immutable picture of the test for viewers; shared, never copied per step.
+struct Snapshot {
+    Stage stage = Stage::Generation;
+    std::int64_t step = 0;
+    double time = 0;
+    std::vector<Vec3> position, velocity, rotation;
+    std::vector<double> radius;
+    std::vector<Vec3> displacement;   ///< since the start of shearing (zero before) [m]
+    WallSystem walls;
+    Measurement latest;
+};
+
+class TriaxialTest {
+public:
+    /// Builds the distribution and places the spheres; throws ConfigError/runtime_error.
+    explicit TriaxialTest(const SimulationConfig& config);
+
+    /// Copy of a test (normally just generated) that will consolidate to `confining` [Pa].
+    TriaxialTest withConfiningStress(double confining) const;
+
+    /// Runs until `maxSteps` more steps are done, the current stage ends (when
+    /// `stopAtStageEnd`), the test finishes or fails, or requestStop() is called.
+    /// Returns the number of steps taken.
+    std::int64_t advance(std::int64_t maxSteps, bool stopAtStageEnd = false);
+    /// Asks a running advance() to return after the current step (any thread).
+    void requestStop() { m_stopRequested.store(true); }
+    /// Back to freshly placed spheres, as constructed.
+    void reset();
+
+    Stage stage() const { return m_stage; }
+    /// Stage progress in [0, 1].
+    double stageProgress() const;
+    const std::string& failure() const { return m_failure; }
+    const std::vector<Measurement>& measurements() const { return m_measurements; }
+    Measurement measure() const;
+    std::shared_ptr<const Snapshot> snapshot() const;
+    const World& world() const { return m_world; }
+    World& world() { return m_world; }
+    const GrainSizeDistribution& distribution() const { return m_distribution; }
+    const SimulationConfig& config() const { return m_config; }
+    double confiningStress() const { return m_confining; }
+    double consolidatedPorosity() const { return m_consolidatedPorosity; }
+    std::int64_t consolidationSteps() const { return m_consolidationSteps; }
+    double maxInertialNumber() const { return m_maxInertial; }
+    bool quasiStatic() const { return m_maxInertial <= m_config.protocol.maxInertialNumber; }
+    /// Shearing curve of the recorded measurements, for deriveFeatures().
+    TestCurve curve() const;
+
+private:
+    void beginGrowthStage(int index);
+    void beginConsolidation();
+    void beginShearing();
+    void stepGeneration();
+    void stepConsolidation();
+    void stepShearing();
+    bool checkHealth();
+    void fail(const std::string& message);
+    double axialStrain() const;
+    double volumetricStrain() const;
+    double solidVolume() const;
+
+    SimulationConfig m_config;
+    GrainSizeDistribution m_distribution;
+    World m_world;
+    World m_initialWorld;
+    Stage m_stage = Stage::Generation;
+    std::string m_failure;
+    double m_confining = 0;
+    int m_growthStage = 0;
+    std::int64_t m_stageSteps = 0;
+    std::int64_t m_consolidationSteps = 0;
+    int m_consolidatedChecks = 0;
+    double m_height0 = 0, m_volume0 = 0;
+    double m_nextOutput = 0;
+    double m_consolidatedPorosity = 0;
+    double m_maxInertial = 0;
+    double m_platenSpeed = 0;
+    std::vector<Vec3> m_referencePosition;
+    std::vector<Measurement> m_measurements;
+    std::atomic<bool> m_stopRequested{false};
+    mutable std::shared_ptr<const Snapshot> m_snapshot;
+
+public:
+    TriaxialTest(const TriaxialTest& other);
+    TriaxialTest& operator=(const TriaxialTest&) = delete;
+};
+
+}  // namespace triaxlab

@@ -1,0 +1,49 @@
+#pragma once
+// The boundary of a triaxial specimen: two platens normal to z and a lateral cylinder made of
+// N stacked segments (N = 1: the paper's single rigid wall), each with its own servo.
+#include <vector>
+
+namespace triaxlab {
+
+enum class WallMode { Fixed, Velocity, Servo };
+
+struct WallSystem {
+    double bottom = 0;                   ///< bottom platen height [m]
+    double top = 0;                      ///< top platen height [m]
+    double bottomVelocity = 0;           ///< [m/s], + = up
+    double topVelocity = 0;              ///< [m/s], + = up
+    std::vector<double> radius;          ///< radius of each lateral segment, bottom first [m]
+    std::vector<double> radialVelocity;  ///< [m/s], + = outward
+    WallMode platenMode = WallMode::Fixed;
+    WallMode lateralMode = WallMode::Fixed;
+    double platenTarget = 0;             ///< servo target of the platens, sigma_1 [Pa]
+    double lateralTarget = 0;            ///< servo target of the segments, sigma_3 [Pa]
+    double servoGain = 0.5;              ///< alpha of the servo [-]
+    double maxSpeed = 0.2;               ///< servo speed clamp [m/s]
+
+    // Measured at the last step.
+    double bottomForce = 0, topForce = 0;  ///< compressive force on each platen [N]
+    double bottomStiffness = 0, topStiffness = 0;  ///< summed contact stiffness [N/m]
+    int bottomContacts = 0, topContacts = 0;
+    std::vector<double> segmentForce;      ///< summed radial force on each segment [N]
+    std::vector<double> segmentStiffness;  ///< summed contact stiffness [N/m]
+    std::vector<int> segmentContacts;
+
+    int segments() const { return static_cast<int>(radius.size()); }
+    double height() const { return top - bottom; }
+    double segmentHeight() const { return height() / segments(); }
+    /// Segment holding height z (clamped to the ends).
+    int segmentAt(double z) const;
+    /// V = sum pi R_i^2 h_i [m^3]
+    double volume() const;
+    /// Mean cross-section V / H: the platen area [m^2].
+    double crossSection() const { return volume() / height(); }
+    double segmentStress(int i) const;     ///< [Pa]
+    double lateralStress() const;          ///< area-weighted mean over segments [Pa]
+    double platenStress() const;           ///< mean of both platens [Pa]
+    void setup(double radius0, double bottom0, double top0, int segmentCount);
+    /// Moves the walls by one step dt [s] according to their modes.
+    void control(double dt);
+};
+
+}  // namespace triaxlab

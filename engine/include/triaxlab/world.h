@@ -1,0 +1,125 @@
+#pragma once
+// The DEM world: spheres, walls, contact laws and the explicit time step. One step reads like
+// its table of contents (Box2D's b2World_Step): updateNeighbours, computeContactForces,
+// assembleForces, integrate, controlWalls; each stage is timed into a StepProfile.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "triaxlab/config.h"
+#include "triaxlab/contact_laws.h"
+#include "triaxlab/neighbour_list.h"
+#include "triaxlab/particles.h"
+#include "triaxlab/walls.h"
+
+namespace triaxlab {
+
+/// Accumulated wall-clock time of each stage of the step [s].
+struct StepProfile {
+    double neighbours = 0, contacts = 0, assemble = 0, integrate = 0, walls = 0;
+    std::int64_t steps = 0;
+    std::int64_t rebuilds = 0;
+    double total() const { return neighbours + contacts + assemble + integrate + walls; }
+};
+
+/// Physical parameters of the step that change between stages.
+struct StepSettings {
+    double friction = 0.25;          ///< particle-particle mu [-]
+    double platenFriction = 0.0;     ///< particle-platen mu [-]
+    RollingMode rolling = RollingMode::Blocked;
+    int rollingFactor = 0;           ///< RF for RollingMode::Factor [steps]
+    double rollingFriction = 0.15;   ///< mu_r for RollingMode::Spring [-]
+    double localDamping = 0.7;       ///< Cundall alpha [-]
+    double viscousFactor = 0.0;      ///< 2 sqrt(5/6) beta of the viscous damping [-]
+};
+
+/// A problem found while stepping: NaN, a particle outside the walls, a step too large for
+/// the integrator. The run stops and reports `message`.
+struct Instability {
+    bool detected = false;
+    std::string message;
+};
+
+class World {
+public:
+    explicit World(const SimulationConfig& config);
+
+    ParticleStore& particles() { return m_particles; }
+    const ParticleStore& particles() const { return m_particles; }
+    WallSystem& walls() { return m_walls; }
+    const WallSystem& walls() const { return m_walls; }
+    StepSettings& settings() { return m_settings; }
+    const StepSettings& settings() const { return m_settings; }
+    const StepProfile& profile() const { return m_profile; }
+    const NeighbourList& neighbours() const { return m_neighbours; }
+    const Instability& instability() const { return m_instability; }
+
+    /// Advances by one time step.
+    void step();
+    double timeStep() const { return m_dt; }
+    void setTimeStep(double dt) { m_dt = dt; }
+    /// Rayleigh time step of the current smallest sphere [s], times the safety fraction,
+    /// bounded by the stiffest linear wall spring.
+    double stableTimeStep(double safety) const;
+    double time() const { return m_time; }
+    std::int64_t stepCount() const { return m_stepCount; }
+    void setThreads(int threads) { m_threads = threads < 1 ? 1 : threads; }
+    int threads() const { return m_threads; }
+    /// Call after particles were added, removed or resized: the pair list is rebuilt and its
+    /// history dropped at the next step.
+    void invalidateNeighbours(bool dropHistory);
+    /// Contacts between spheres with overlap > 0 at the last step.
+    std::int64_t particleContacts() const { return m_particleContacts; }
+    /// Total |force| carried by particle-particle contacts at the last step [N].
+    double contactForceSum() const { return m_contactForceSum; }
+    /// Per-pair force on the first particle at the last step (pair order of neighbours()) [N].
+    const std::vector<Vec3>& pairForces() const { return m_pairForce; }
+    /// Per-particle wall force magnitude at the last step (platen + lateral) [N].
+    const std::vector<double>& wallForceMagnitude() const { return m_wallForce; }
+    /// Average stress of the particles, (1/V) sum over contacts f (x) l, walls included,
+    /// compression positive: xx yy zz xy xz yz [Pa].
+    void particleStress(double out[6]) const;
+    /// Verlet skin [m].
+    double skin() const { return m_skin; }
+    void setSkin(double skin) { m_skin = skin; }
+
+private:
+    void updateNeighbours();
+    void computeContactForces();
+    void assembleForces();
+    void integrate();
+    void controlWalls();
+    template <class Normal, bool Friction, bool Spring>
+    void contactKernel(const Normal& law);
+    void wallContacts(std::int64_t i, Vec3& force, Vec3& torque);
+
+    ParticleStore m_particles;
+    WallSystem m_walls;
+    NeighbourList m_neighbours;
+    NormalLaw m_normalLaw;
+    NormalLaw m_wallLaw;
+    StepSettings m_settings;
+    StepProfile m_profile;
+    Instability m_instability;
+    double m_dt = 1e-6;
+    double m_time = 0;
+    double m_skin = 0;
+    std::int64_t m_stepCount = 0;
+    int m_threads = 1;
+    bool m_needRebuild = true;
+    bool m_dropHistory = true;
+    std::vector<Vec3> m_positionAtBuild;
+    std::vector<double> m_radiusAtBuild;
+    double m_maxDisplacement2 = 0;
+    // Per-pair outputs of the contact phase (written once per pair, so no races).
+    std::vector<Vec3> m_pairForce, m_pairTorqueI, m_pairTorqueJ;
+    // Per-particle wall outputs, reduced serially so sums do not depend on the thread count.
+    std::vector<Vec3> m_platenShearBottom, m_platenShearTop;
+    std::vector<double> m_wallForce;
+    std::vector<double> m_bottomF, m_topF, m_bottomK, m_topK, m_lateralF, m_lateralK;
+    std::vector<std::int32_t> m_segmentOf;
+    std::int64_t m_particleContacts = 0;
+    double m_contactForceSum = 0;
+};
+
+}  // namespace triaxlab

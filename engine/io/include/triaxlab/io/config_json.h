@@ -1,0 +1,25 @@
+#pragma once
+// JSON configuration documents: reading with field-level errors (file, line, field), `--set`
+// overrides, writing back, and a stable hash for caching.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "triaxlab/config.h"
+
+namespace triaxlab::io {
+
+/// Reads a config file, applies `overrides` ("path.to.field=value", value as JSON or plain
+/// text), checks types, ranges and unknown fields, then validate(). Throws ConfigError whose
+/// message starts with "FILE:LINE: field: ".
+SimulationConfig loadConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+/// Same from text already in memory; `source` names it in messages.
+SimulationConfig parseConfig(const std::string& text, const std::string& source,
+                             const std::vector<std::string>& overrides = {});
+nlohmann::json toJson(const SimulationConfig& config);
+/// 16 hex digits identifying the configuration (FNV-1a of its canonical JSON).
+std::string configHash(const SimulationConfig& config);
+/// One line per field: path, unit, range, default, help (for `triaxlab-cli params`).
+std::string describeFields();
+
+}  // namespace triaxlab::io

@@ -1,0 +1,55 @@
+#pragma once
+// Runs a configured series: one specimen generation shared by all confining stresses, then
+// the tests in parallel over the machine's cores, then the derived quantities and the files.
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "triaxlab/analysis.h"
+#include "triaxlab/triaxial_test.h"
+
+namespace triaxlab::io {
+
+struct TestResult {
+    double sigma3 = 0;                   ///< target confining stress [Pa]
+    Stage stage = Stage::Generation;     ///< Finished, or Failed with `failure`
+    std::string failure;
+    std::vector<Measurement> measurements;
+    TestFeatures features;
+    bool featuresValid = false;
+    double consolidatedPorosity = 0;     ///< [-]
+    double maxInertialNumber = 0;        ///< [-]
+    bool quasiStatic = false;
+    std::int64_t particles = 0, steps = 0, consolidationSteps = 0;
+    double wallSeconds = 0;
+    double timeStep = 0;                 ///< [s]
+    StepProfile profile;
+};
+
+struct SeriesResult {
+    std::vector<TestResult> tests;
+    FailureEnvelope envelope;
+    std::int64_t particles = 0;
+    double generationSeconds = 0;
+    std::int64_t generationSteps = 0;
+    double wallSeconds = 0;
+    double d50 = 0;                      ///< [m]
+    bool ok() const;
+};
+
+/// Progress of one test: index (-1 = the shared generation), stage, fraction of the stage.
+using ProgressCallback = std::function<void(int test, Stage stage, double fraction, const Measurement* latest)>;
+
+struct SeriesOptions {
+    std::string outDir;                  ///< empty: write nothing
+    int cores = 0;                       ///< 0 = hardware concurrency
+    ProgressCallback progress;
+};
+
+SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& options);
+
+/// summary.json: `tests`, `envelope`, `cost` and more (stable names, see README).
+nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& result);
+
+}  // namespace triaxlab::io

@@ -1,0 +1,26 @@
+#pragma once
+// Files a run writes: the per-test CSV time series and the VTK XML PolyData (.vtp) of the
+// particles and of the walls, which ParaView opens directly.
+#include <string>
+#include <vector>
+
+#include "triaxlab/triaxial_test.h"
+
+namespace triaxlab::io {
+
+/// Columns: eps_a_pct, q_kPa, eps_v_pct, p_kPa, sigma1_kPa, sigma3_kPa, time_s, step,
+/// coordination, unbalanced, kinetic_J, inertial, porosity, particle stress (kPa), and the
+/// lateral stress of each segment. Throws std::runtime_error if the file cannot be written.
+void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement>& rows);
+
+/// Spheres as points with radius, velocity, displacement, rotation (vector and angle) and the
+/// magnitude of the contact forces on each sphere. Binary-free ASCII XML.
+void writeParticlesVtp(const std::string& path, const Snapshot& snapshot, const std::vector<double>& contactForce);
+
+/// Platens as discs and each lateral segment as an open cylinder band at its radius.
+void writeWallsVtp(const std::string& path, const WallSystem& walls, double platenRadius);
+
+/// Sum of |f| of the contacts on each sphere at the last step [N].
+std::vector<double> contactForcePerParticle(const World& world);
+
+}  // namespace triaxlab::io

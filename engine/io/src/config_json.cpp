@@ -1,0 +1,189 @@
+#include "triaxlab/io/config_json.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <iomanip>
+#include <set>
+#include <sstream>
+#include <type_traits>
+
+namespace triaxlab::io {
+namespace {
+
+using nlohmann::json;
+
+json::json_pointer pointerOf(const std::string& dotted) {
+    std::string p;
+    std::stringstream ss(dotted);
+    for (std::string part; std::getline(ss, part, '.');) p += "/" + part;
+    return json::json_pointer(p);
+}
+
+// nlohmann keeps no line numbers: find the key's line by walking the path's names in order.
+int lineOfField(const std::string& text, const std::string& dotted) {
+    std::size_t pos = 0;
+    std::stringstream ss(dotted);
+    for (std::string part; std::getline(ss, part, '.');) {
+        const std::size_t at = text.find("\"" + part + "\"", pos);
+        if (at == std::string::npos) return 0;
+        pos = at;
+    }
+    return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+}
+
+std::string describe(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+
+struct Binder {
+    const json& doc;
+    std::set<std::string>& known;
+
+    void checkRange(const FieldSpec& f, double v) const {
+        if (!std::isfinite(v)) throw ConfigError(f.path, "must be a finite number");
+        if (v < f.min || v > f.max)
+            throw ConfigError(f.path, describe(v) + " is outside the range [" + describe(f.min) + ", " + describe(f.max) +
+                                          "]" + (std::string(f.unit).empty() ? "" : " " + std::string(f.unit)));
+    }
+    template <class T>
+    void operator()(const FieldSpec& f, T& ref) const {
+        known.insert(f.path);
+        const auto ptr = pointerOf(f.path);
+        if (!doc.contains(ptr)) return;
+        const json& v = doc.at(ptr);
+        if constexpr (std::is_same_v<T, std::string>) {
+            if (!v.is_string()) throw ConfigError(f.path, "must be text, got " + v.dump());
+            ref = v.get<std::string>();
+            if (!f.choices.empty() && std::find(f.choices.begin(), f.choices.end(), ref) == f.choices.end()) {
+                std::string all;
+                for (const auto& c : f.choices) all += (all.empty() ? "" : ", ") + c;
+                throw ConfigError(f.path, "'" + ref + "' is not one of: " + all);
+            }
+        } else if constexpr (std::is_same_v<T, bool>) {
+            if (!v.is_boolean()) throw ConfigError(f.path, "must be true or false, got " + v.dump());
+            ref = v.get<bool>();
+        } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+            if (!v.is_array()) throw ConfigError(f.path, "must be a list of numbers, got " + v.dump());
+            ref.clear();
+            for (std::size_t k = 0; k < v.size(); ++k) {
+                if (!v[k].is_number()) throw ConfigError(f.path, "entry " + std::to_string(k) + " is not a number: " + v[k].dump());
+                checkRange(f, v[k].get<double>());
+                ref.push_back(v[k].get<double>());
+            }
+        } else if constexpr (std::is_integral_v<T>) {
+            if (!v.is_number()) throw ConfigError(f.path, "must be a whole number, got " + v.dump());
+            const double d = v.get<double>();
+            if (d != std::floor(d)) throw ConfigError(f.path, "must be a whole number, got " + v.dump());
+            checkRange(f, d);
+            ref = static_cast<T>(d);
+        } else {
+            if (!v.is_number()) throw ConfigError(f.path, "must be a number, got " + v.dump());
+            checkRange(f, v.get<double>());
+            ref = v.get<double>();
+        }
+    }
+};
+
+void collectLeaves(const json& node, const std::string& prefix, std::vector<std::string>& out) {
+    if (node.is_object()) {
+        for (auto it = node.begin(); it != node.end(); ++it)
+            collectLeaves(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
+    } else {
+        out.push_back(prefix);
+    }
+}
+
+json parseValue(const std::string& text) {
+    try {
+        return json::parse(text);
+    } catch (const json::parse_error&) {
+        return json(text);   // plain text, e.g. --set boundary.lateral=segmented
+    }
+}
+
+}  // namespace
+
+SimulationConfig parseConfig(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
+    json doc;
+    try {
+        doc = json::parse(text);
+    } catch (const json::parse_error& e) {
+        const std::size_t upto = std::min<std::size_t>(e.byte, text.size());
+        const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n');
+        throw ConfigError("", source + ":" + std::to_string(line) + ": not valid JSON: " + e.what());
+    }
+    if (!doc.is_object()) throw ConfigError("", source + ":1: the document must be a JSON object");
+    SimulationConfig config;
+    std::set<std::string> known;
+    visitFields(config, [&](const FieldSpec& f, auto&) { known.insert(f.path); });
+    for (const std::string& o : overrides) {
+        const auto eq = o.find('=');
+        if (eq == std::string::npos || eq == 0) throw ConfigError("", "--set " + o + ": expected path.to.field=value");
+        const std::string path = o.substr(0, eq);
+        if (!known.count(path)) throw ConfigError(path, "--set " + o + ": no such field (see `triaxlab-cli params`)");
+        doc[pointerOf(path)] = parseValue(o.substr(eq + 1));
+    }
+    auto where = [&](const std::string& field) {
+        const int line = lineOfField(text, field);
+        return source + (line > 0 ? ":" + std::to_string(line) : "") + ": ";
+    };
+    std::vector<std::string> leaves;
+    collectLeaves(doc, "", leaves);
+    for (const std::string& leaf : leaves)
+        if (!known.count(leaf) && leaf.rfind("_comment", 0) != 0 && leaf.find("._comment") == std::string::npos)
+            throw ConfigError(leaf, where(leaf) + leaf + ": unknown field (misspelt? see `triaxlab-cli params`)");
+    try {
+        visitFields(config, Binder{doc, known});
+        validate(config);
+    } catch (const ConfigError& e) {
+        throw ConfigError(e.field(), where(e.field()) + e.what());
+    }
+    return config;
+}
+
+SimulationConfig loadConfig(const std::string& path, const std::vector<std::string>& overrides) {
+    std::ifstream in(path);
+    if (!in) throw ConfigError("", path + ": cannot open the configuration file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return parseConfig(ss.str(), path, overrides);
+}
+
+json toJson(const SimulationConfig& config) {
+    json doc = json::object();
+    SimulationConfig copy = config;
+    visitFields(copy, [&](const FieldSpec& f, auto& ref) { doc[pointerOf(f.path)] = ref; });
+    return doc;
+}
+
+std::string configHash(const SimulationConfig& config) {
+    const std::string text = toJson(config).dump();
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+    std::ostringstream s;
+    s << std::hex << std::setw(16) << std::setfill('0') << h;
+    return s.str();
+}
+
+std::string describeFields() {
+    std::ostringstream out;
+    SimulationConfig config;
+    visitFields(config, [&](const FieldSpec& f, auto& ref) {
+        out << std::left << std::setw(36) << f.path << " [" << f.unit << "] ";
+        using T = std::decay_t<decltype(ref)>;
+        if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) out << "range " << f.min << " .. " << f.max << ", ";
+        if (!f.choices.empty()) {
+            out << "one of";
+            for (const auto& c : f.choices) out << " " << c;
+            out << ", ";
+        }
+        out << "default " << json(ref).dump() << ": " << f.help << "\n";
+    });
+    return out.str();
+}
+
+}  // namespace triaxlab::io

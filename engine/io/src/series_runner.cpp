@@ -1,0 +1,177 @@
+#include "triaxlab/io/series_runner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "triaxlab/io/config_json.h"
+#include "triaxlab/io/writers.h"
+
+namespace triaxlab::io {
+namespace {
+using Clock = std::chrono::steady_clock;
+constexpr std::int64_t kChunk = 2000;   // steps between progress reports
+
+std::string testStem(double sigma3) {
+    return "test_" + std::to_string(static_cast<long long>(std::llround(sigma3 / 1e3))) + "kPa";
+}
+}  // namespace
+
+bool SeriesResult::ok() const {
+    return std::all_of(tests.begin(), tests.end(), [](const TestResult& t) { return t.stage == Stage::Finished; });
+}
+
+SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& options) {
+    const int cores = options.cores > 0 ? options.cores : std::max(1u, std::thread::hardware_concurrency());
+    SeriesResult result;
+    std::mutex reportMutex;
+    auto report = [&](int test, Stage stage, double fraction, const Measurement* latest) {
+        if (!options.progress) return;
+        std::lock_guard lock(reportMutex);
+        options.progress(test, stage, fraction, latest);
+    };
+
+    // One generation serves every confining stress: the specimens start identical, as the
+    // paper's three tests started from one preparation procedure.
+    const auto t0 = Clock::now();
+    TriaxialTest prototype(config);
+    prototype.world().setThreads(config.output.threads > 0 ? config.output.threads : cores);
+    while (prototype.stage() == Stage::Generation) {
+        prototype.advance(kChunk, true);
+        report(-1, prototype.stage(), prototype.stageProgress(), nullptr);
+    }
+    result.generationSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    result.generationSteps = prototype.world().stepCount();
+    result.particles = static_cast<std::int64_t>(prototype.world().particles().size());
+    result.d50 = prototype.distribution().d50;
+
+    const auto& pressures = config.protocol.confining_kPa;
+    const int tests = static_cast<int>(pressures.size());
+    const int workers = std::min(cores, tests);
+    const int threadsPerTest = config.output.threads > 0 ? config.output.threads : std::max(1, cores / std::max(1, workers));
+    result.tests.resize(tests);
+    std::atomic<int> next{0};
+    if (!options.outDir.empty()) std::filesystem::create_directories(options.outDir);
+
+    auto runOne = [&](int index) {
+        const auto start = Clock::now();
+        TriaxialTest test = prototype.withConfiningStress(1e3 * pressures[index]);
+        test.world().setThreads(threadsPerTest);
+        if (prototype.stage() == Stage::Failed) {
+            result.tests[index].stage = Stage::Failed;
+            result.tests[index].failure = prototype.failure();
+            return;
+        }
+        while (test.stage() != Stage::Finished && test.stage() != Stage::Failed) {
+            test.advance(kChunk);
+            const Measurement* latest = test.measurements().empty() ? nullptr : &test.measurements().back();
+            report(index, test.stage(), test.stageProgress(), latest);
+        }
+        TestResult& r = result.tests[index];
+        r.sigma3 = 1e3 * pressures[index];
+        r.stage = test.stage();
+        r.failure = test.failure();
+        r.measurements = test.measurements();
+        r.consolidatedPorosity = test.consolidatedPorosity();
+        r.maxInertialNumber = test.maxInertialNumber();
+        r.quasiStatic = test.quasiStatic();
+        r.particles = static_cast<std::int64_t>(test.world().particles().size());
+        r.steps = test.world().stepCount() - result.generationSteps;
+        r.consolidationSteps = test.consolidationSteps();
+        r.timeStep = test.world().timeStep();
+        r.profile = test.world().profile();
+        if (r.stage == Stage::Finished && r.measurements.size() >= 3) {
+            r.features = deriveFeatures(test.curve());
+            r.featuresValid = true;
+        }
+        if (!options.outDir.empty()) {
+            const std::string stem = options.outDir + "/" + testStem(r.sigma3);
+            writeMeasurementsCsv(stem + ".csv", r.measurements);
+            if (config.output.writeVtk) {
+                writeParticlesVtp(stem + "_particles.vtp", *test.snapshot(), contactForcePerParticle(test.world()));
+                writeWallsVtp(stem + "_walls.vtp", test.world().walls(), test.world().walls().radius.front());
+            }
+        }
+        r.wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
+    };
+    std::vector<std::thread> pool;
+    for (int w = 0; w < workers; ++w)
+        pool.emplace_back([&] {
+            for (int i = next++; i < tests; i = next++) runOne(i);
+        });
+    for (auto& t : pool) t.join();
+
+    std::vector<FailurePoint> failure;
+    for (const TestResult& r : result.tests)
+        if (r.featuresValid) failure.push_back({1e3 * r.features.sigma3_kPa, 1e3 * (r.features.q_peak_kPa + r.features.sigma3_kPa)});
+    result.envelope = fitFailureEnvelope(failure);
+    result.wallSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!options.outDir.empty()) {
+        std::ofstream out(options.outDir + "/summary.json");
+        out << summaryJson(config, result).dump(2) << "\n";
+        std::ofstream cfg(options.outDir + "/config.json");
+        cfg << toJson(config).dump(2) << "\n";
+    }
+    return result;
+}
+
+nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& result) {
+    using nlohmann::json;
+    json tests = json::array();
+    std::int64_t steps = result.generationSteps;
+    for (const TestResult& r : result.tests) {
+        steps += r.steps;
+        json t;
+        t["sigma3_kPa"] = r.sigma3 / 1e3;
+        t["status"] = stageName(r.stage);
+        if (!r.failure.empty()) t["failure"] = r.failure;
+        const TestFeatures& f = r.features;
+        t["q_peak_kPa"] = f.q_peak_kPa;
+        t["eps_a_peak_pct"] = f.eps_a_peak_pct;
+        t["E50_MPa"] = f.E50_MPa;
+        t["poisson"] = f.poisson;
+        t["psi_max_deg"] = f.psi_max_deg;
+        t["phi_peak_deg"] = f.phi_peak_deg;
+        t["q_res_kPa"] = f.q_res_kPa;
+        t["eps_v_end_pct"] = f.eps_v_end_pct;
+        t["has_peak"] = f.hasPeak;
+        t["inertial_number_max"] = r.maxInertialNumber;
+        t["quasi_static"] = r.quasiStatic;
+        t["porosity_consolidated"] = r.consolidatedPorosity;
+        t["sigma3_measured_kPa"] = f.sigma3_kPa;
+        t["steps"] = r.steps;
+        t["consolidation_steps"] = r.consolidationSteps;
+        t["time_step_s"] = r.timeStep;
+        t["wall_s"] = r.wallSeconds;
+        const StepProfile& p = r.profile;
+        t["profile_s"] = {{"neighbours", p.neighbours}, {"contacts", p.contacts}, {"assemble", p.assemble},
+                          {"integrate", p.integrate}, {"walls", p.walls}, {"rebuilds", p.rebuilds}};
+        tests.push_back(t);
+    }
+    json s;
+    s["name"] = config.name;
+    s["config_hash"] = configHash(config);
+    s["tests"] = tests;
+    s["envelope"] = {{"phi_deg", result.envelope.phi_deg}, {"c_kPa", result.envelope.c_kPa},
+                     {"r2", result.envelope.r2}, {"valid", result.envelope.valid}};
+    json circles = json::array();
+    for (const TestResult& r : result.tests) {
+        if (!r.featuresValid) continue;
+        const MohrCircle c = mohrCircle({1e3 * r.features.sigma3_kPa, 1e3 * (r.features.q_peak_kPa + r.features.sigma3_kPa)});
+        circles.push_back({{"centre_kPa", c.centre / 1e3}, {"radius_kPa", c.radius / 1e3}});
+    }
+    s["mohr_circles"] = circles;
+    s["specimen"] = {{"particles", result.particles}, {"d50_mm", result.d50 * 1e3}};
+    s["cost"] = {{"particles", result.particles},
+                 {"steps", steps},
+                 {"wall_s", result.wallSeconds},
+                 {"generation_s", result.generationSeconds},
+                 {"particle_steps_per_s", result.wallSeconds > 0 ? double(result.particles) * double(steps) / result.wallSeconds : 0.0}};
+    return s;
+}
+
+}  // namespace triaxlab::io

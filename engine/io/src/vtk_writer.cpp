@@ -1,0 +1,129 @@
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <numbers>
+#include <stdexcept>
+
+#include "triaxlab/io/writers.h"
+
+namespace triaxlab::io {
+namespace {
+
+void vectorArray(std::ostream& out, const char* name, const std::vector<Vec3>& v) {
+    out << "<DataArray type=\"Float64\" Name=\"" << name << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    for (const Vec3& x : v) out << x.x() << ' ' << x.y() << ' ' << x.z() << '\n';
+    out << "</DataArray>\n";
+}
+
+void scalarArray(std::ostream& out, const char* name, const std::vector<double>& v) {
+    out << "<DataArray type=\"Float64\" Name=\"" << name << "\" format=\"ascii\">\n";
+    for (double x : v) out << x << '\n';
+    out << "</DataArray>\n";
+}
+
+}  // namespace
+
+std::vector<double> contactForcePerParticle(const World& world) {
+    const auto& nl = world.neighbours();
+    std::vector<double> f(world.particles().size(), 0.0);
+    const auto& forces = world.pairForces();
+    if (forces.size() != nl.pairCount()) return f;
+    for (std::size_t i = 0; i + 1 < nl.start().size(); ++i)
+        for (std::int64_t k = nl.start()[i]; k < nl.start()[i + 1]; ++k) {
+            const double m = forces[k].norm();
+            f[i] += m;
+            f[nl.second()[k]] += m;
+        }
+    const auto& wall = world.wallForceMagnitude();
+    for (std::size_t i = 0; i < f.size() && i < wall.size(); ++i) f[i] += wall[i];
+    return f;
+}
+
+void writeParticlesVtp(const std::string& path, const Snapshot& s, const std::vector<double>& contactForce) {
+    std::ofstream out(path);
+    if (!out) throw std::runtime_error(path + ": cannot write");
+    const std::size_t n = s.position.size();
+    out << std::setprecision(9);
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
+        << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n << "\">\n<PointData Scalars=\"radius\">\n";
+    scalarArray(out, "radius", s.radius);
+    std::vector<double> diameter(n), angle(n), speed(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        diameter[i] = 2 * s.radius[i];
+        angle[i] = s.rotation[i].norm();
+        speed[i] = s.velocity[i].norm();
+    }
+    scalarArray(out, "diameter", diameter);
+    vectorArray(out, "velocity", s.velocity);
+    scalarArray(out, "speed", speed);
+    vectorArray(out, "displacement", s.displacement);
+    vectorArray(out, "rotation", s.rotation);
+    scalarArray(out, "rotation_angle", angle);
+    if (contactForce.size() == n) scalarArray(out, "contact_force", contactForce);
+    out << "</PointData>\n<Points>\n";
+    vectorArray(out, "position", s.position);
+    out << "</Points>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < n; ++i) out << i << '\n';
+    out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < n; ++i) out << i + 1 << '\n';
+    out << "</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+    if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+void writeWallsVtp(const std::string& path, const WallSystem& w, double platenRadius) {
+    std::ofstream out(path);
+    if (!out) throw std::runtime_error(path + ": cannot write");
+    constexpr int kSides = 48;
+    std::vector<Vec3> points;
+    std::vector<std::vector<int>> polys;
+    std::vector<double> wallId, stress;
+    // Platen discs.
+    for (int which = 0; which < 2; ++which) {
+        const double z = which == 0 ? w.bottom : w.top;
+        std::vector<int> poly;
+        for (int k = 0; k < kSides; ++k) {
+            const double a = 2 * std::numbers::pi * k / kSides;
+            poly.push_back(static_cast<int>(points.size()));
+            points.emplace_back(platenRadius * std::cos(a), platenRadius * std::sin(a), z);
+        }
+        polys.push_back(poly);
+        wallId.push_back(-1 - which);
+        stress.push_back((which == 0 ? w.bottomForce : w.topForce) / w.crossSection());
+    }
+    // Lateral segments as bands of quads.
+    const double h = w.segmentHeight();
+    for (int s = 0; s < w.segments(); ++s) {
+        const double z0 = w.bottom + s * h, z1 = z0 + h, r = w.radius[s];
+        const int base = static_cast<int>(points.size());
+        for (int k = 0; k < kSides; ++k) {
+            const double a = 2 * std::numbers::pi * k / kSides;
+            points.emplace_back(r * std::cos(a), r * std::sin(a), z0);
+            points.emplace_back(r * std::cos(a), r * std::sin(a), z1);
+        }
+        for (int k = 0; k < kSides; ++k) {
+            const int a = base + 2 * k, b = base + 2 * ((k + 1) % kSides);
+            polys.push_back({a, b, b + 1, a + 1});
+            wallId.push_back(s);
+            stress.push_back(w.segmentStress(s));
+        }
+    }
+    out << std::setprecision(9);
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
+        << "<Piece NumberOfPoints=\"" << points.size() << "\" NumberOfPolys=\"" << polys.size() << "\">\n<CellData>\n";
+    scalarArray(out, "wall_id", wallId);
+    scalarArray(out, "normal_stress_Pa", stress);
+    out << "</CellData>\n<Points>\n";
+    vectorArray(out, "position", points);
+    out << "</Points>\n<Polys>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+    for (const auto& p : polys) {
+        for (int v : p) out << v << ' ';
+        out << '\n';
+    }
+    out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+    std::size_t offset = 0;
+    for (const auto& p : polys) out << (offset += p.size()) << '\n';
+    out << "</DataArray>\n</Polys>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+    if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace triaxlab::io

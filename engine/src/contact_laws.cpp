@@ -1,0 +1,71 @@
+#include "triaxlab/contact_laws.h"
+
+#include <numbers>
+
+namespace triaxlab {
+
+const std::vector<ContactLawInfo>& contactLawRegistry() {
+    static const std::vector<ContactLawInfo> registry{
+        {"hertz", ContactRole::Normal, "Hertz elastic spheres, Fn = 4/3 E* sqrt(R*) d^1.5 (Itasca 'hertz')",
+         {"material.shear_modulus_Pa", "material.poisson_ratio"}},
+        {"linear", ContactRole::Normal, "Linear spring of the wall stiffness, Fn = k d",
+         {"boundary.wall_stiffness_N_m"}},
+        {"mindlin", ContactRole::Tangential,
+         "Incremental Mindlin spring kt = 8 G* a with Coulomb slip at mu Fn", {"material.friction"}},
+        {"none", ContactRole::Tangential, "Frictionless contacts", {}},
+        {"free", ContactRole::Rolling, "Spheres roll freely", {}},
+        {"blocked", ContactRole::Rolling,
+         "Rotation blocked at every step: the paper's 'no rolling' (stands for grain interlocking)", {}},
+        {"rf", ContactRole::Rolling,
+         "Rotation blocked for RF steps between free steps (paper's rolling resistance factor)",
+         {"contact.rolling_factor"}},
+        {"rrlinear", ContactRole::Rolling,
+         "Elastic-plastic rolling spring kr = kt R*^2, |Mr| <= mu_r R* Fn (Ai et al. 2011 type C)",
+         {"contact.rolling_friction"}},
+        {"none", ContactRole::Cohesion, "Dry, cohesionless contacts", {}},
+    };
+    return registry;
+}
+
+const ContactLawInfo* findContactLaw(ContactRole role, std::string_view name) {
+    for (const auto& law : contactLawRegistry())
+        if (law.role == role && law.name == name) return &law;
+    return nullptr;
+}
+
+std::string_view roleName(ContactRole role) {
+    switch (role) {
+        case ContactRole::Normal: return "normal";
+        case ContactRole::Tangential: return "tangential";
+        case ContactRole::Rolling: return "rolling";
+        case ContactRole::Cohesion: return "cohesion";
+    }
+    return "?";
+}
+
+static NormalLaw makeNormal(const std::string& name, const std::string& field, const SimulationConfig& c) {
+    if (!findContactLaw(ContactRole::Normal, name))
+        throw ConfigError(field, "unknown normal contact law '" + name + "'");
+    if (name == "hertz") return HertzNormal::fromMaterial(c.material.shearModulus, c.material.poissonRatio);
+    return LinearNormal{c.boundary.wallStiffness};
+}
+
+NormalLaw makeParticleNormalLaw(const SimulationConfig& c) { return makeNormal(c.contact.normal, "contact.normal", c); }
+NormalLaw makeWallNormalLaw(const SimulationConfig& c) { return makeNormal(c.boundary.wallContact, "boundary.wall_contact", c); }
+
+RollingMode rollingModeFromName(const std::string& name) {
+    if (name == "free") return RollingMode::Free;
+    if (name == "blocked") return RollingMode::Blocked;
+    if (name == "rf") return RollingMode::Factor;
+    if (name == "rrlinear") return RollingMode::Spring;
+    throw ConfigError("contact.rolling", "unknown rolling law '" + name + "' (free, blocked, rf, rrlinear)");
+}
+
+double viscousDampingFactor(double e) {
+    if (e >= 1.0) return 0.0;
+    const double lnE = std::log(e);
+    const double beta = -lnE / std::sqrt(lnE * lnE + std::numbers::pi * std::numbers::pi);
+    return 2.0 * std::sqrt(5.0 / 6.0) * beta;
+}
+
+}  // namespace triaxlab

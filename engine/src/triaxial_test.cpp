@@ -1,0 +1,329 @@
+#include "triaxlab/triaxial_test.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "triaxlab/generator.h"
+
+namespace triaxlab {
+
+const char* stageName(Stage stage) {
+    switch (stage) {
+        case Stage::Generation: return "generation";
+        case Stage::Consolidation: return "consolidation";
+        case Stage::Shearing: return "shearing";
+        case Stage::Finished: return "finished";
+        case Stage::Failed: return "failed";
+    }
+    return "?";
+}
+
+namespace {
+constexpr int kCheckInterval = 100;        // steps between health and convergence checks
+constexpr int kConvergedChecks = 3;        // consecutive converged checks that end consolidation
+constexpr int kGrowthRebuildInterval = 25; // growing radii eat the Verlet skin
+}  // namespace
+
+TriaxialTest::TriaxialTest(const SimulationConfig& config)
+    : m_config(config), m_world(config), m_initialWorld(config) {
+    validate(config);
+    const double radius = 0.5e-3 * config.specimen.diameter_mm;
+    const double height = 1e-3 * config.specimen.height_mm;
+    const double volume = std::numbers::pi * radius * radius * height;
+    const double solid = (1.0 - config.specimen.porosity) * volume;
+    m_distribution = buildDistribution(config.grainSize, solid);
+    placeSpheres(m_world.particles(), m_distribution, solid, radius, height, config.protocol.initialScale,
+                 static_cast<std::uint64_t>(config.specimen.seed));
+    const int segments = config.boundary.lateral == "segmented" ? config.boundary.segments : 1;
+    m_world.walls().setup(radius, 0.0, height, segments);
+    m_world.setThreads(config.output.threads > 0 ? config.output.threads : 1);
+    double rMin = 1e300;
+    for (double r : m_world.particles().fullRadius) rMin = std::min(rMin, r);
+    m_world.setSkin(0.4 * rMin);
+    m_confining = config.protocol.confining_kPa.empty() ? 100e3 : 1e3 * config.protocol.confining_kPa.front();
+    m_initialWorld = m_world;
+    reset();
+}
+
+TriaxialTest::TriaxialTest(const TriaxialTest& o)
+    : m_config(o.m_config), m_distribution(o.m_distribution), m_world(o.m_world), m_initialWorld(o.m_initialWorld),
+      m_stage(o.m_stage), m_failure(o.m_failure), m_confining(o.m_confining), m_growthStage(o.m_growthStage),
+      m_stageSteps(o.m_stageSteps), m_consolidationSteps(o.m_consolidationSteps),
+      m_consolidatedChecks(o.m_consolidatedChecks), m_height0(o.m_height0), m_volume0(o.m_volume0),
+      m_nextOutput(o.m_nextOutput), m_consolidatedPorosity(o.m_consolidatedPorosity), m_maxInertial(o.m_maxInertial),
+      m_platenSpeed(o.m_platenSpeed), m_referencePosition(o.m_referencePosition), m_measurements(o.m_measurements) {}
+
+TriaxialTest TriaxialTest::withConfiningStress(double confining) const {
+    TriaxialTest copy(*this);
+    copy.m_confining = confining;
+    return copy;
+}
+
+void TriaxialTest::reset() {
+    m_world = m_initialWorld;
+    m_stage = Stage::Generation;
+    m_failure.clear();
+    m_measurements.clear();
+    m_referencePosition.clear();
+    m_consolidationSteps = 0;
+    m_maxInertial = 0;
+    m_snapshot.reset();
+    auto& s = m_world.settings();
+    s.friction = 0.0;   // grains grow frictionless (paper, section 3.1)
+    s.rolling = RollingMode::Free;
+    beginGrowthStage(0);
+}
+
+double TriaxialTest::solidVolume() const {
+    double v = 0;
+    for (double r : m_world.particles().radius) v += r * r * r;
+    return 4.0 / 3.0 * std::numbers::pi * v;
+}
+
+void TriaxialTest::beginGrowthStage(int index) {
+    m_growthStage = index;
+    m_stageSteps = 0;
+    // The Rayleigh step shrinks with the radius: take it at the start of each stage.
+    m_world.setTimeStep(m_world.stableTimeStep(m_config.protocol.timestepSafety));
+    m_world.invalidateNeighbours(true);
+}
+
+void TriaxialTest::stepGeneration() {
+    const auto& pr = m_config.protocol;
+    const double s0 = pr.initialScale;
+    const double from = s0 + (1.0 - s0) * m_growthStage / pr.growthStages;
+    const double to = s0 + (1.0 - s0) * (m_growthStage + 1) / pr.growthStages;
+    // Grow over the first half of the stage, relax over the second half.
+    const std::int64_t ramp = std::max<std::int64_t>(1, pr.relaxSteps / 2);
+    if (m_stageSteps < ramp) {
+        const double t = double(m_stageSteps + 1) / ramp;
+        m_world.particles().setRadiusScale(from + (to - from) * t);
+        if (m_stageSteps % kGrowthRebuildInterval == 0) m_world.invalidateNeighbours(false);
+    }
+    m_world.step();
+    if (++m_stageSteps >= pr.relaxSteps) {
+        if (m_growthStage + 1 < pr.growthStages) beginGrowthStage(m_growthStage + 1);
+        else beginConsolidation();
+    }
+}
+
+void TriaxialTest::beginConsolidation() {
+    m_stage = Stage::Consolidation;
+    m_stageSteps = 0;
+    m_consolidatedChecks = 0;
+    m_world.particles().setRadiusScale(1.0);
+    m_world.setTimeStep(m_world.stableTimeStep(m_config.protocol.timestepSafety));
+    m_world.invalidateNeighbours(false);
+    auto& s = m_world.settings();
+    s.friction = m_config.protocol.consolidationFriction;
+    s.rolling = rollingModeFromName(m_config.contact.rolling);
+    auto& w = m_world.walls();
+    w.platenMode = WallMode::Servo;
+    w.lateralMode = WallMode::Servo;
+    w.platenTarget = w.lateralTarget = m_confining;
+}
+
+void TriaxialTest::stepConsolidation() {
+    m_world.step();
+    ++m_stageSteps;
+    ++m_consolidationSteps;
+    if (m_stageSteps % kCheckInterval != 0) return;
+    const auto& w = m_world.walls();
+    const double area = w.crossSection();
+    double worst = std::max(std::abs(w.bottomForce / area - m_confining), std::abs(w.topForce / area - m_confining));
+    for (int i = 0; i < w.segments(); ++i) worst = std::max(worst, std::abs(w.segmentStress(i) - m_confining));
+    worst /= m_confining;
+    const Measurement m = measure();
+    const bool converged = worst < m_config.protocol.stressTolerance && m.unbalanced < m_config.protocol.unbalancedTolerance;
+    m_consolidatedChecks = converged ? m_consolidatedChecks + 1 : 0;
+    if (m_consolidatedChecks >= kConvergedChecks) {
+        beginShearing();
+    } else if (m_stageSteps >= m_config.protocol.consolidationMaxSteps) {
+        std::ostringstream msg;
+        msg << "isotropic consolidation to " << m_confining / 1e3 << " kPa did not converge in " << m_stageSteps
+            << " steps (stress error " << worst * 100 << " %, unbalanced force ratio " << m.unbalanced
+            << "); raise protocol.consolidation_max_steps or the tolerances";
+        fail(msg.str());
+    }
+}
+
+void TriaxialTest::beginShearing() {
+    m_stage = Stage::Shearing;
+    m_stageSteps = 0;
+    auto& s = m_world.settings();
+    s.friction = m_config.material.friction;   // final micro parameters (PHYSICS.md section 8)
+    s.rolling = rollingModeFromName(m_config.contact.rolling);
+    auto& w = m_world.walls();
+    m_height0 = w.height();
+    m_volume0 = w.volume();
+    m_consolidatedPorosity = 1.0 - solidVolume() / m_volume0;
+    m_referencePosition = m_world.particles().position;
+    m_platenSpeed = 0.5 * m_config.protocol.strainRate * m_height0;
+    w.platenMode = WallMode::Velocity;
+    w.bottomVelocity = m_platenSpeed;
+    w.topVelocity = -m_platenSpeed;
+    m_nextOutput = 0;
+    m_measurements.push_back(measure());
+    m_nextOutput += m_config.output.interval_pct / 100.0;
+}
+
+void TriaxialTest::stepShearing() {
+    m_world.step();
+    ++m_stageSteps;
+    const double eps = axialStrain();
+    const double final = m_config.protocol.finalAxialStrain_pct / 100.0;
+    if (eps >= m_nextOutput || eps >= final) {
+        m_measurements.push_back(measure());
+        m_maxInertial = std::max(m_maxInertial, m_measurements.back().inertialNumber);
+        while (m_nextOutput <= eps) m_nextOutput += m_config.output.interval_pct / 100.0;
+    }
+    if (eps >= final) m_stage = Stage::Finished;
+}
+
+double TriaxialTest::axialStrain() const {
+    return m_height0 > 0 ? (m_height0 - m_world.walls().height()) / m_height0 : 0.0;
+}
+
+double TriaxialTest::volumetricStrain() const {
+    return m_volume0 > 0 ? (m_volume0 - m_world.walls().volume()) / m_volume0 : 0.0;
+}
+
+void TriaxialTest::fail(const std::string& message) {
+    m_stage = Stage::Failed;
+    m_failure = message;
+}
+
+bool TriaxialTest::checkHealth() {
+    if (m_world.instability().detected) {
+        fail(m_world.instability().message);
+        return false;
+    }
+    const auto& p = m_world.particles();
+    const auto& w = m_world.walls();
+    const double rWall = *std::max_element(w.radius.begin(), w.radius.end());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const Vec3& x = p.position[i];
+        const double r = p.radius[i];
+        if (std::hypot(x.x(), x.y()) > rWall + 2 * r || x.z() < w.bottom - 2 * r || x.z() > w.top + 2 * r) {
+            std::ostringstream msg;
+            msg << "sphere " << i << " escaped the walls at (" << x.x() * 1e3 << ", " << x.y() * 1e3 << ", "
+                << x.z() * 1e3 << ") mm, step " << m_world.stepCount();
+            fail(msg.str());
+            return false;
+        }
+    }
+    if (m_stage == Stage::Shearing) {
+        // Quasi-static shearing keeps grain speeds near the platen speed; kinetic energy far
+        // above that scale means the packing exploded.
+        double mass = 0;
+        for (double m : p.mass) mass += m;
+        const double vRef = std::max(100.0 * m_platenSpeed, 0.05);
+        const double ke = measure().kineticEnergy;
+        if (ke > 0.5 * mass * vRef * vRef) {
+            std::ostringstream msg;
+            msg << "kinetic energy exploded to " << ke << " J at step " << m_world.stepCount();
+            fail(msg.str());
+            return false;
+        }
+    }
+    return true;
+}
+
+std::int64_t TriaxialTest::advance(std::int64_t maxSteps, bool stopAtStageEnd) {
+    m_stopRequested.store(false);
+    std::int64_t done = 0;
+    const Stage startStage = m_stage;
+    while (done < maxSteps && m_stage != Stage::Finished && m_stage != Stage::Failed) {
+        switch (m_stage) {
+            case Stage::Generation: stepGeneration(); break;
+            case Stage::Consolidation: stepConsolidation(); break;
+            case Stage::Shearing: stepShearing(); break;
+            default: break;
+        }
+        ++done;
+        if (m_world.stepCount() % kCheckInterval == 0 || m_stage == Stage::Finished) checkHealth();
+        if (m_stopRequested.load() || (stopAtStageEnd && m_stage != startStage)) break;
+    }
+    return done;
+}
+
+double TriaxialTest::stageProgress() const {
+    switch (m_stage) {
+        case Stage::Generation:
+            return (m_growthStage + double(m_stageSteps) / m_config.protocol.relaxSteps) / m_config.protocol.growthStages;
+        case Stage::Consolidation: return double(m_consolidatedChecks) / kConvergedChecks;
+        case Stage::Shearing: return std::min(1.0, axialStrain() / (m_config.protocol.finalAxialStrain_pct / 100.0));
+        default: return 1.0;
+    }
+}
+
+Measurement TriaxialTest::measure() const {
+    Measurement m;
+    const auto& p = m_world.particles();
+    const auto& w = m_world.walls();
+    m.time = m_world.time();
+    m.step = m_world.stepCount();
+    m.axialStrain = axialStrain();
+    m.volumetricStrain = volumetricStrain();
+    m.sigma1 = w.platenStress();
+    m.sigma3 = w.lateralStress();
+    for (int i = 0; i < w.segments(); ++i) m.segmentSigma3.push_back(w.segmentStress(i));
+    m.q = m.sigma1 - m.sigma3;
+    m.p = (m.sigma1 + 2.0 * m.sigma3) / 3.0;
+    const double n = static_cast<double>(p.size());
+    m.coordination = 2.0 * static_cast<double>(m_world.particleContacts()) / n;
+    double net = 0, ke = 0, wallForce = 0;
+    std::int64_t wallContacts = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        net += p.force[i].norm();
+        ke += 0.5 * p.mass[i] * p.velocity[i].squaredNorm() + 0.5 * p.inertia[i] * p.angularVelocity[i].squaredNorm();
+        if (m_world.wallForceMagnitude().size() == p.size() && m_world.wallForceMagnitude()[i] > 0) {
+            wallForce += m_world.wallForceMagnitude()[i];
+            ++wallContacts;
+        }
+    }
+    const double contacts = static_cast<double>(m_world.particleContacts() + wallContacts);
+    const double meanContact = contacts > 0 ? (m_world.contactForceSum() + wallForce) / contacts : 0.0;
+    m.unbalanced = meanContact > 0 ? (net / n) / meanContact : 1.0;
+    m.kineticEnergy = ke;
+    if (m_stage == Stage::Shearing && m.p > 0)
+        m.inertialNumber = m_config.protocol.strainRate * m_distribution.d50 * std::sqrt(p.density / m.p);
+    m.porosity = 1.0 - solidVolume() / w.volume();
+    m_world.particleStress(m.particleStress);
+    return m;
+}
+
+std::shared_ptr<const Snapshot> TriaxialTest::snapshot() const {
+    if (m_snapshot && m_snapshot->step == m_world.stepCount() && m_snapshot->stage == m_stage) return m_snapshot;
+    auto s = std::make_shared<Snapshot>();
+    const auto& p = m_world.particles();
+    s->stage = m_stage;
+    s->step = m_world.stepCount();
+    s->time = m_world.time();
+    s->position = p.position;
+    s->velocity = p.velocity;
+    s->rotation = p.rotation;
+    s->radius = p.radius;
+    s->displacement.resize(p.size(), Vec3::Zero());
+    if (m_referencePosition.size() == p.size())
+        for (std::size_t i = 0; i < p.size(); ++i) s->displacement[i] = p.position[i] - m_referencePosition[i];
+    s->walls = m_world.walls();
+    s->latest = measure();
+    m_snapshot = s;
+    return m_snapshot;
+}
+
+TestCurve TriaxialTest::curve() const {
+    TestCurve c;
+    for (const Measurement& m : m_measurements) {
+        c.axialStrain.push_back(m.axialStrain);
+        c.volumetricStrain.push_back(m.volumetricStrain);
+        c.deviatoricStress.push_back(m.q);
+        c.confiningStress.push_back(m.sigma3);
+    }
+    return c;
+}
+
+}  // namespace triaxlab

@@ -1,0 +1,77 @@
+#include "triaxlab/walls.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace triaxlab {
+
+int WallSystem::segmentAt(double z) const {
+    const int i = static_cast<int>(std::floor((z - bottom) / segmentHeight()));
+    return std::clamp(i, 0, segments() - 1);
+}
+
+double WallSystem::volume() const {
+    double v = 0;
+    for (double r : radius) v += std::numbers::pi * r * r;
+    return v * segmentHeight();
+}
+
+double WallSystem::segmentStress(int i) const {
+    return segmentForce[i] / (2.0 * std::numbers::pi * radius[i] * segmentHeight());
+}
+
+double WallSystem::lateralStress() const {
+    double force = 0, area = 0;
+    for (int i = 0; i < segments(); ++i) {
+        force += segmentForce[i];
+        area += 2.0 * std::numbers::pi * radius[i] * segmentHeight();
+    }
+    return force / area;
+}
+
+double WallSystem::platenStress() const { return 0.5 * (bottomForce + topForce) / crossSection(); }
+
+void WallSystem::setup(double radius0, double bottom0, double top0, int segmentCount) {
+    bottom = bottom0;
+    top = top0;
+    radius.assign(segmentCount, radius0);
+    radialVelocity.assign(segmentCount, 0.0);
+    segmentForce.assign(segmentCount, 0.0);
+    segmentStiffness.assign(segmentCount, 0.0);
+    segmentContacts.assign(segmentCount, 0);
+    bottomVelocity = topVelocity = 0;
+}
+
+namespace {
+// PFC servo: v = alpha (F - F_target) / (K dt), with K the summed contact stiffness; a wall
+// with no contact moves towards the specimen at the clamp speed (PHYSICS.md section 7).
+double servoSpeed(double force, double target, double stiffness, int contacts, double alpha, double vmax, double dt) {
+    if (contacts == 0 || stiffness <= 0) return -vmax;
+    return std::clamp(alpha * (force - target) / (stiffness * dt), -vmax, vmax);
+}
+}  // namespace
+
+void WallSystem::control(double dt) {
+    if (platenMode == WallMode::Servo) {
+        const double area = crossSection();
+        bottomVelocity = -servoSpeed(bottomForce, platenTarget * area, bottomStiffness, bottomContacts, servoGain, maxSpeed, dt);
+        topVelocity = servoSpeed(topForce, platenTarget * area, topStiffness, topContacts, servoGain, maxSpeed, dt);
+    } else if (platenMode == WallMode::Fixed) {
+        bottomVelocity = topVelocity = 0;
+    }
+    const double h = segmentHeight();
+    for (int i = 0; i < segments(); ++i) {
+        if (lateralMode == WallMode::Servo) {
+            const double target = lateralTarget * 2.0 * std::numbers::pi * radius[i] * h;
+            radialVelocity[i] = servoSpeed(segmentForce[i], target, segmentStiffness[i], segmentContacts[i], servoGain, maxSpeed, dt);
+        } else if (lateralMode == WallMode::Fixed) {
+            radialVelocity[i] = 0;
+        }
+        radius[i] += radialVelocity[i] * dt;
+    }
+    bottom += bottomVelocity * dt;
+    top += topVelocity * dt;
+}
+
+}  // namespace triaxlab

@@ -1,0 +1,414 @@
+#include "triaxlab/world.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace triaxlab {
+
+void ParticleStore::add(const Vec3& x, double r) {
+    position.push_back(x);
+    velocity.push_back(Vec3::Zero());
+    angularVelocity.push_back(Vec3::Zero());
+    rotation.push_back(Vec3::Zero());
+    force.push_back(Vec3::Zero());
+    torque.push_back(Vec3::Zero());
+    radius.push_back(r);
+    fullRadius.push_back(r);
+    const double m = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    mass.push_back(m);
+    inertia.push_back(0.4 * m * r * r);
+}
+
+void ParticleStore::setRadiusScale(double scale) {
+    for (std::size_t i = 0; i < size(); ++i) {
+        const double r = fullRadius[i] * scale;
+        radius[i] = r;
+        mass[i] = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+        inertia[i] = 0.4 * mass[i] * r * r;
+    }
+}
+
+void ParticleStore::clear() {
+    const double rho = density;
+    *this = ParticleStore{};
+    density = rho;
+}
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+// Rotates a stored tangential vector into the plane normal to n, keeping its length
+// (LAMMPS granular history treatment).
+inline void projectKeepLength(Vec3& v, const Vec3& n) {
+    const double before = v.squaredNorm();
+    if (before == 0) return;
+    v -= v.dot(n) * n;
+    const double after = v.squaredNorm();
+    if (after > 0) v *= std::sqrt(before / after);
+}
+}  // namespace
+
+World::World(const SimulationConfig& config)
+    : m_normalLaw(makeParticleNormalLaw(config)), m_wallLaw(makeWallNormalLaw(config)) {
+    m_particles.density = config.material.density;
+    m_settings.friction = config.material.friction;
+    m_settings.platenFriction = config.boundary.platenFriction;
+    m_settings.rolling = rollingModeFromName(config.contact.rolling);
+    m_settings.rollingFactor = config.contact.rollingFactor;
+    m_settings.rollingFriction = config.contact.rollingFriction;
+    m_settings.localDamping = config.contact.localDamping;
+    m_settings.viscousFactor = viscousDampingFactor(config.contact.restitution);
+    m_walls.servoGain = config.boundary.servoGain;
+    m_walls.maxSpeed = config.boundary.maxWallSpeed;
+}
+
+double World::stableTimeStep(double safety) const {
+    double rMin = 1e300, mMin = 1e300;
+    for (std::size_t i = 0; i < m_particles.size(); ++i) {
+        rMin = std::min(rMin, m_particles.radius[i]);
+        mMin = std::min(mMin, m_particles.mass[i]);
+    }
+    double dt = 1e300;
+    // Rayleigh wave step (PHYSICS.md section 2).
+    auto rayleigh = [&](const HertzNormal& h) {
+        const double nu = h.poissonRatio;
+        return std::numbers::pi * rMin * std::sqrt(m_particles.density / h.shearModulus) / (0.1631 * nu + 0.8766);
+    };
+    auto springLimit = [&](double k) { return 2.0 * std::sqrt(mMin / k); };
+    std::visit([&](const auto& law) {
+        using T = std::decay_t<decltype(law)>;
+        if constexpr (std::is_same_v<T, HertzNormal>) dt = std::min(dt, rayleigh(law));
+        else dt = std::min(dt, springLimit(law.stiffness));
+    }, m_normalLaw);
+    std::visit([&](const auto& law) {
+        using T = std::decay_t<decltype(law)>;
+        if constexpr (std::is_same_v<T, LinearNormal>) dt = std::min(dt, springLimit(law.stiffness));
+    }, m_wallLaw);
+    return safety * dt;
+}
+
+void World::invalidateNeighbours(bool dropHistory) {
+    m_needRebuild = true;
+    m_dropHistory = m_dropHistory || dropHistory;
+}
+
+void World::step() {
+    auto t0 = Clock::now();
+    updateNeighbours();
+    auto t1 = Clock::now();
+    computeContactForces();
+    auto t2 = Clock::now();
+    assembleForces();
+    auto t3 = Clock::now();
+    integrate();
+    auto t4 = Clock::now();
+    controlWalls();
+    auto t5 = Clock::now();
+    m_profile.neighbours += seconds(t0, t1);
+    m_profile.contacts += seconds(t1, t2);
+    m_profile.assemble += seconds(t2, t3);
+    m_profile.integrate += seconds(t3, t4);
+    m_profile.walls += seconds(t4, t5);
+    ++m_profile.steps;
+    ++m_stepCount;
+    m_time += m_dt;
+}
+
+void World::updateNeighbours() {
+    const std::size_t n = m_particles.size();
+    if (m_skin <= 0) {
+        double rMin = 1e300;
+        for (double r : m_particles.radius) rMin = std::min(rMin, r);
+        m_skin = 0.4 * rMin;
+    }
+    // Verlet criterion: rebuild when some sphere may have moved half the skin.
+    if (!m_needRebuild && 4.0 * m_maxDisplacement2 < m_skin * m_skin && m_positionAtBuild.size() == n) return;
+    if (m_dropHistory) m_neighbours.clearHistory();
+    m_neighbours.build(m_particles, m_skin, m_threads);
+    if (m_dropHistory) m_neighbours.clearHistory();
+    m_positionAtBuild = m_particles.position;
+    m_maxDisplacement2 = 0;
+    m_needRebuild = m_dropHistory = false;
+    const std::size_t pairs = m_neighbours.pairCount();
+    m_pairForce.assign(pairs, Vec3::Zero());
+    m_pairTorqueI.assign(pairs, Vec3::Zero());
+    m_pairTorqueJ.assign(pairs, Vec3::Zero());
+    if (m_platenShearBottom.size() != n) {
+        m_platenShearBottom.assign(n, Vec3::Zero());
+        m_platenShearTop.assign(n, Vec3::Zero());
+        for (auto* v : {&m_wallForce, &m_bottomF, &m_topF, &m_bottomK, &m_topK, &m_lateralF, &m_lateralK}) v->assign(n, 0.0);
+        m_segmentOf.assign(n, 0);
+    }
+    ++m_profile.rebuilds;
+}
+
+void World::computeContactForces() {
+    const bool friction = m_settings.friction > 0;
+    const bool spring = m_settings.rolling == RollingMode::Spring;
+    std::visit([&](const auto& law) {
+        if (friction && spring) contactKernel<std::decay_t<decltype(law)>, true, true>(law);
+        else if (friction) contactKernel<std::decay_t<decltype(law)>, true, false>(law);
+        else if (spring) contactKernel<std::decay_t<decltype(law)>, false, true>(law);
+        else contactKernel<std::decay_t<decltype(law)>, false, false>(law);
+    }, m_normalLaw);
+}
+
+template <class Normal, bool Friction, bool Spring>
+void World::contactKernel(const Normal& law) {
+    const auto& p = m_particles;
+    const auto& start = m_neighbours.start();
+    const auto& second = m_neighbours.second();
+    auto& history = m_neighbours.history();
+    const std::int64_t n = static_cast<std::int64_t>(p.size());
+    const double dt = m_dt, mu = m_settings.friction, muR = m_settings.rollingFriction;
+    const double viscous = m_settings.viscousFactor;
+    std::int64_t contacts = 0;
+    double forceSum = 0;
+#pragma omp parallel for schedule(dynamic, 128) num_threads(m_threads) reduction(+ : contacts, forceSum)
+    for (std::int64_t i = 0; i < n; ++i) {
+        const Vec3 xi = p.position[i];
+        const Vec3 vi = p.velocity[i];
+        const Vec3 wi = p.angularVelocity[i];
+        const double ri = p.radius[i];
+        for (std::int64_t k = start[i]; k < start[i + 1]; ++k) {
+            const std::int32_t j = second[k];
+            const Vec3 d = p.position[j] - xi;
+            const double rj = p.radius[j];
+            const double dist2 = d.squaredNorm();
+            const double reach = ri + rj;
+            if (dist2 >= reach * reach) {
+                m_pairForce[k].setZero();
+                m_pairTorqueI[k].setZero();
+                m_pairTorqueJ[k].setZero();
+                history[k] = PairHistory{};
+                continue;
+            }
+            const double dist = std::sqrt(dist2);
+            const Vec3 nrm = d / dist;   // from i to j
+            const double overlap = reach - dist;
+            const double rStar = ri * rj / reach;
+            const NormalResponse resp = law.compute(overlap, rStar);
+            const double armI = ri - 0.5 * overlap, armJ = rj - 0.5 * overlap;
+            // Velocity of j's surface relative to i's at the contact point.
+            const Vec3 vRel = p.velocity[j] - vi - (armI * wi + armJ * p.angularVelocity[j]).cross(nrm);
+            const double vn = vRel.dot(nrm);
+            double fn = resp.force;
+            double damp = 0;
+            if (viscous > 0) {
+                const double mStar = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+                damp = viscous * std::sqrt(resp.stiffness * mStar);
+                fn = std::max(0.0, fn - damp * vn);
+            }
+            Vec3 force = -fn * nrm;   // on i
+            if constexpr (Friction) {
+                Vec3& shear = history[k].shear;
+                projectKeepLength(shear, nrm);
+                const Vec3 vt = vRel - vn * nrm;
+                shear += resp.tangentialStiffness * dt * vt;
+                const double cap = mu * resp.force;
+                const double s2 = shear.squaredNorm();
+                if (s2 > cap * cap) shear *= cap / std::sqrt(s2);   // Coulomb slip
+                else if (viscous > 0) force += damp * vt;
+                force += shear;
+            }
+            Vec3 torqueI = armI * nrm.cross(force);
+            Vec3 torqueJ = armJ * nrm.cross(force);
+            if constexpr (Spring) {
+                Vec3& moment = history[k].rolling;   // on j
+                projectKeepLength(moment, nrm);
+                Vec3 dTheta = (p.angularVelocity[j] - wi) * dt;
+                dTheta -= dTheta.dot(nrm) * nrm;     // twisting is not rolling
+                moment -= resp.tangentialStiffness * rStar * rStar * dTheta;
+                const double cap = muR * rStar * resp.force;
+                const double m2 = moment.squaredNorm();
+                if (m2 > cap * cap) moment *= cap / std::sqrt(m2);
+                torqueI -= moment;
+                torqueJ += moment;
+            }
+            m_pairForce[k] = force;
+            m_pairTorqueI[k] = torqueI;
+            m_pairTorqueJ[k] = torqueJ;
+            ++contacts;
+            forceSum += force.norm();
+        }
+    }
+    m_particleContacts = contacts;
+    m_contactForceSum = forceSum;
+}
+
+void World::wallContacts(std::int64_t i, Vec3& force, Vec3& torque) {
+    const auto& p = m_particles;
+    const Vec3& x = p.position[i];
+    const double r = p.radius[i];
+    double wallTotal = 0;
+    m_bottomF[i] = m_topF[i] = m_bottomK[i] = m_topK[i] = m_lateralF[i] = m_lateralK[i] = 0;
+    auto normalOf = [&](double overlap, double rStar) {
+        return std::visit([&](const auto& law) { return law.compute(overlap, rStar); }, m_wallLaw);
+    };
+    // Platens: normal +z (bottom) or -z (top); optional friction with a per-particle spring.
+    auto platen = [&](double overlap, double sign, double wallVelocity, Vec3& shear, double& outF, double& outK) {
+        if (overlap <= 0) {
+            shear.setZero();
+            return;
+        }
+        const NormalResponse resp = normalOf(overlap, r);
+        const Vec3 nrm(0, 0, sign);   // from the wall into the particle
+        Vec3 f = resp.force * nrm;
+        if (m_settings.platenFriction > 0) {
+            const Vec3 contactVelocity = p.velocity[i] + p.angularVelocity[i].cross(-r * nrm) - Vec3(0, 0, wallVelocity);
+            const Vec3 vt = contactVelocity - contactVelocity.dot(nrm) * nrm;
+            projectKeepLength(shear, nrm);
+            shear -= resp.tangentialStiffness * m_dt * vt;
+            const double cap = m_settings.platenFriction * resp.force;
+            if (shear.squaredNorm() > cap * cap) shear *= cap / shear.norm();
+            f += shear;
+            torque += (-r * nrm).cross(shear);
+        }
+        force += f;
+        outF = resp.force;
+        outK = resp.stiffness;
+        wallTotal += f.norm();
+    };
+    platen(m_walls.bottom + r - x.z(), 1.0, m_walls.bottomVelocity, m_platenShearBottom[i], m_bottomF[i], m_bottomK[i]);
+    platen(x.z() + r - m_walls.top, -1.0, m_walls.topVelocity, m_platenShearTop[i], m_topF[i], m_topK[i]);
+    // Lateral segment holding the sphere's centre; frictionless (Table 3 of the paper).
+    const int s = m_walls.segmentAt(x.z());
+    m_segmentOf[i] = s;
+    const double rho = std::hypot(x.x(), x.y());
+    const double overlap = rho + r - m_walls.radius[s];
+    if (overlap > 0 && rho > 0) {
+        const NormalResponse resp = normalOf(overlap, r);
+        force -= resp.force / rho * Vec3(x.x(), x.y(), 0);
+        m_lateralF[i] = resp.force;
+        m_lateralK[i] = resp.stiffness;
+        wallTotal += resp.force;
+    }
+    m_wallForce[i] = wallTotal;
+}
+
+void World::assembleForces() {
+    auto& p = m_particles;
+    const auto& start = m_neighbours.start();
+    const auto& rstart = m_neighbours.reverseStart();
+    const auto& rpair = m_neighbours.reversePair();
+    const std::int64_t n = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for schedule(static) num_threads(m_threads)
+    for (std::int64_t i = 0; i < n; ++i) {
+        Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+        for (std::int64_t k = start[i]; k < start[i + 1]; ++k) {
+            f += m_pairForce[k];
+            t += m_pairTorqueI[k];
+        }
+        for (std::int64_t r = rstart[i]; r < rstart[i + 1]; ++r) {
+            const std::int64_t k = rpair[r];
+            f -= m_pairForce[k];
+            t += m_pairTorqueJ[k];
+        }
+        wallContacts(i, f, t);
+        p.force[i] = f;
+        p.torque[i] = t;
+    }
+    // Serial reduction in particle order: wall forces do not depend on the thread count.
+    auto& w = m_walls;
+    w.bottomForce = w.topForce = w.bottomStiffness = w.topStiffness = 0;
+    w.bottomContacts = w.topContacts = 0;
+    std::fill(w.segmentForce.begin(), w.segmentForce.end(), 0.0);
+    std::fill(w.segmentStiffness.begin(), w.segmentStiffness.end(), 0.0);
+    std::fill(w.segmentContacts.begin(), w.segmentContacts.end(), 0);
+    for (std::int64_t i = 0; i < n; ++i) {
+        if (m_bottomF[i] > 0) { w.bottomForce += m_bottomF[i]; w.bottomStiffness += m_bottomK[i]; ++w.bottomContacts; }
+        if (m_topF[i] > 0) { w.topForce += m_topF[i]; w.topStiffness += m_topK[i]; ++w.topContacts; }
+        if (m_lateralF[i] > 0) {
+            const int s = m_segmentOf[i];
+            w.segmentForce[s] += m_lateralF[i];
+            w.segmentStiffness[s] += m_lateralK[i];
+            ++w.segmentContacts[s];
+        }
+    }
+}
+
+void World::integrate() {
+    auto& p = m_particles;
+    const std::int64_t n = static_cast<std::int64_t>(p.size());
+    const double dt = m_dt, alpha = m_settings.localDamping;
+    bool rotate = true;
+    switch (m_settings.rolling) {
+        case RollingMode::Blocked: rotate = false; break;
+        // RF blocked steps, then one free step.
+        case RollingMode::Factor: rotate = (m_stepCount % (m_settings.rollingFactor + 1)) == m_settings.rollingFactor; break;
+        default: break;
+    }
+    double maxDisp2 = m_maxDisplacement2;
+    int unstable = 0;
+    std::int64_t badParticle = -1;
+#pragma omp parallel for schedule(static) num_threads(m_threads) reduction(max : maxDisp2) reduction(+ : unstable)
+    for (std::int64_t i = 0; i < n; ++i) {
+        // Cundall local damping per degree of freedom: F - alpha |F| sign(v).
+        Vec3 f = p.force[i];
+        const Vec3& v0 = p.velocity[i];
+        for (int c = 0; c < 3; ++c) f[c] -= alpha * std::abs(f[c]) * (v0[c] > 0 ? 1.0 : (v0[c] < 0 ? -1.0 : 0.0));
+        p.velocity[i] += f * (dt / p.mass[i]);
+        p.position[i] += p.velocity[i] * dt;
+        if (rotate) {
+            Vec3 t = p.torque[i];
+            const Vec3& w0 = p.angularVelocity[i];
+            for (int c = 0; c < 3; ++c) t[c] -= alpha * std::abs(t[c]) * (w0[c] > 0 ? 1.0 : (w0[c] < 0 ? -1.0 : 0.0));
+            p.angularVelocity[i] += t * (dt / p.inertia[i]);
+            p.rotation[i] += p.angularVelocity[i] * dt;
+        } else {
+            p.angularVelocity[i].setZero();
+        }
+        maxDisp2 = std::max(maxDisp2, (p.position[i] - m_positionAtBuild[i]).squaredNorm());
+        // An explicit step that moves a sphere by a tenth of its radius has lost accuracy;
+        // NaN fails the comparison too.
+        const double step = p.velocity[i].norm() * dt;
+        if (!(step < 0.1 * p.radius[i])) ++unstable;
+    }
+    m_maxDisplacement2 = maxDisp2;
+    if (unstable > 0 && !m_instability.detected) {
+        for (std::int64_t i = 0; i < n && badParticle < 0; ++i)
+            if (!(p.velocity[i].norm() * dt < 0.1 * p.radius[i])) badParticle = i;
+        std::ostringstream msg;
+        msg << "unstable integration at step " << m_stepCount << ": " << unstable << " sphere(s) moved more than 0.1 radius in one step";
+        if (badParticle >= 0) msg << " (sphere " << badParticle << ", speed " << p.velocity[badParticle].norm() << " m/s)";
+        msg << "; reduce protocol.timestep_safety or the loading rate";
+        m_instability = {true, msg.str()};
+    }
+}
+
+void World::particleStress(double out[6]) const {
+    Eigen::Matrix3d sigma = Eigen::Matrix3d::Zero();
+    const auto& p = m_particles;
+    const auto& start = m_neighbours.start();
+    const auto& second = m_neighbours.second();
+    if (m_pairForce.size() == second.size()) {
+        for (std::size_t i = 0; i + 1 < start.size(); ++i)
+            for (std::int64_t k = start[i]; k < start[i + 1]; ++k)
+                sigma -= m_pairForce[k] * (p.position[second[k]] - p.position[i]).transpose();  // f on j = -f on i
+    }
+    if (m_bottomF.size() == p.size()) {
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const Vec3& x = p.position[i];
+            sigma(2, 2) += m_bottomF[i] * (x.z() - m_walls.bottom) + m_topF[i] * (m_walls.top - x.z());
+            const double rho = std::hypot(x.x(), x.y());
+            if (m_lateralF[i] > 0 && rho > 0) {
+                // Force -F e_r at the contact point, branch from the contact to the centre.
+                const double arm = m_walls.radius[m_segmentOf[i]] - rho;
+                const Vec3 er(x.x() / rho, x.y() / rho, 0);
+                sigma += m_lateralF[i] * arm * er * er.transpose();
+            }
+        }
+    }
+    sigma /= m_walls.volume();
+    sigma = 0.5 * (sigma + sigma.transpose()).eval();
+    out[0] = sigma(0, 0); out[1] = sigma(1, 1); out[2] = sigma(2, 2);
+    out[3] = sigma(0, 1); out[4] = sigma(0, 2); out[5] = sigma(1, 2);
+}
+
+void World::controlWalls() { m_walls.control(m_dt); }
+
+}  // namespace triaxlab

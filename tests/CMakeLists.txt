@@ -1,0 +1,5 @@
+find_package(GTest REQUIRED)
+add_executable(triaxlab_tests analysis_test.cpp)
+target_link_libraries(triaxlab_tests PRIVATE triaxlab_io GTest::gtest GTest::gtest_main triaxlab_warnings)
+include(GoogleTest)
+gtest_discover_tests(triaxlab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
