@@ -21,8 +21,8 @@ int main(int argc, char** argv) {
 
     BenchOptions bench;
     auto* benchCmd = app.add_subcommand("bench", "Time the step loop on dense packings");
-    benchCmd->add_option("--sizes", bench.sizes, "Particle counts")->capture_default_str();
-    benchCmd->add_option("--threads", bench.threads, "Thread counts")->capture_default_str();
+    benchCmd->add_option("--sizes", bench.sizes, "Particle counts")->delimiter(',')->capture_default_str();
+    benchCmd->add_option("--threads", bench.threads, "Thread counts")->delimiter(',')->capture_default_str();
     benchCmd->add_option("--steps", bench.steps, "Timed steps per run (0 = automatic)");
     benchCmd->add_option("--json", bench.json, "Write the figures as JSON");
 

@@ -1,6 +1,7 @@
 #include "triaxlab/generator.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -65,8 +66,19 @@ void placeSpheres(ParticleStore& particles, const GrainSizeDistribution& dist, d
             throw std::runtime_error("could not place sphere " + std::to_string(placed.size() + 1) + " of " +
                                      std::to_string(radii.size()) + ": lower protocol.initial_scale");
     }
+    // Store spheres in grid order so that neighbours sit close in memory: the force loop
+    // then reads cached data (random order costs about half the speed at 20,000 spheres).
+    std::vector<std::size_t> order(placed.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    const double sortCell = 2.0 * radii.front();
+    auto cellKey = [&](std::size_t i) {
+        const Vec3& x = placed[i];
+        return std::array<long, 3>{long(std::floor(x.z() / sortCell)), long(std::floor(x.y() / sortCell)),
+                                   long(std::floor(x.x() / sortCell))};
+    };
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cellKey(a) < cellKey(b); });
     particles.clear();
-    for (std::size_t i = 0; i < placed.size(); ++i) particles.add(placed[i], radii[i]);
+    for (std::size_t i : order) particles.add(placed[i], radii[i]);
     particles.setRadiusScale(scale);
 }
 
