@@ -21,4 +21,8 @@ struct BenchOptions {
 };
 int benchCommand(const BenchOptions& options);
 
+/// Validates a config, places the spheres and prints particle count, d50, time step and the
+/// inertial number each confining stress will see.
+int checkCommand(const std::string& config, const std::vector<std::string>& overrides);
+
 }  // namespace triaxlab::cli

@@ -26,12 +26,19 @@ int main(int argc, char** argv) {
     benchCmd->add_option("--steps", bench.steps, "Timed steps per run (0 = automatic)");
     benchCmd->add_option("--json", bench.json, "Write the figures as JSON");
 
+    std::string checkConfig;
+    std::vector<std::string> checkOverrides;
+    auto* checkCmd = app.add_subcommand("check", "Validate a config and print the specimen it gives");
+    checkCmd->add_option("config", checkConfig, "JSON configuration")->required()->check(CLI::ExistingFile);
+    checkCmd->add_option("--set", checkOverrides, "Override a field: path.to.field=value (repeatable)");
+
     auto* paramsCmd = app.add_subcommand("params", "List every configuration field with unit, range and default");
 
     CLI11_PARSE(app, argc, argv);
     try {
         if (*runCmd) return runCommand(run);
         if (*benchCmd) return benchCommand(bench);
+        if (*checkCmd) return checkCommand(checkConfig, checkOverrides);
         if (*paramsCmd) {
             std::cout << triaxlab::io::describeFields();
             return 0;

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -48,6 +49,27 @@ int runCommand(const RunOptions& options) {
                     result.envelope.c_kPa, result.envelope.r2);
     if (!options.outDir.empty()) std::printf("results in %s/ (summary.json, test_*.csv, *_particles.vtp)\n", options.outDir.c_str());
     return failures == 0 ? 0 : 1;
+}
+
+int checkCommand(const std::string& path, const std::vector<std::string>& overrides) {
+    const SimulationConfig config = io::loadConfig(path, overrides);
+    const TriaxialTest test(config);
+    const auto& d = test.distribution();
+    std::printf("%s: valid\n  %zu particles, diameters %.3f-%.3f mm, d50 %.3f mm, porosity %.3f\n", path.c_str(),
+                test.world().particles().size(), d.diameter.front() * 1e3, d.diameter.back() * 1e3, d.d50 * 1e3,
+                config.specimen.porosity);
+    World probe = test.world();
+    probe.particles().setRadiusScale(1.0);
+    const double dt = probe.stableTimeStep(config.protocol.timestepSafety);
+    const double shearSteps = config.protocol.finalAxialStrain_pct / 100.0 / config.protocol.strainRate / dt;
+    std::printf("  time step %.3e s, about %.0f shearing steps\n", dt, shearSteps);
+    for (double s : config.protocol.confining_kPa) {
+        // I at the start of shearing, p = sigma3; it falls as p grows.
+        const double inertial = config.protocol.strainRate * d.d50 * std::sqrt(config.material.density / (1e3 * s));
+        std::printf("  sigma3 %6.0f kPa: inertial number at start %.2e%s\n", s, inertial,
+                    inertial > config.protocol.maxInertialNumber ? "  (above the quasi-static limit)" : "");
+    }
+    return 0;
 }
 
 }  // namespace triaxlab::cli

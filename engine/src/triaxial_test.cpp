@@ -58,6 +58,10 @@ TriaxialTest::TriaxialTest(const TriaxialTest& o)
 TriaxialTest TriaxialTest::withConfiningStress(double confining) const {
     TriaxialTest copy(*this);
     copy.m_confining = confining;
+    if (copy.m_stage == Stage::Consolidation) {   // generation already handed over to the servo
+        copy.m_world.walls().platenTarget = confining;
+        copy.m_world.walls().lateralTarget = confining;
+    }
     return copy;
 }
 

@@ -167,8 +167,7 @@ void World::contactKernel(const Normal& law) {
     const double dt = m_dt, mu = m_settings.friction, muR = m_settings.rollingFriction;
     const double viscous = m_settings.viscousFactor;
     std::int64_t contacts = 0;
-    double forceSum = 0;
-#pragma omp parallel for schedule(dynamic, 128) num_threads(m_threads) reduction(+ : contacts, forceSum)
+#pragma omp parallel for schedule(dynamic, 128) num_threads(m_threads) reduction(+ : contacts)
     for (std::int64_t i = 0; i < n; ++i) {
         const Vec3 xi = p.position[i];
         const Vec3 vi = p.velocity[i];
@@ -233,11 +232,9 @@ void World::contactKernel(const Normal& law) {
             m_pairTorqueI[k] = torqueI;
             m_pairTorqueJ[k] = torqueJ;
             ++contacts;
-            forceSum += force.norm();
         }
     }
     m_particleContacts = contacts;
-    m_contactForceSum = forceSum;
 }
 
 void World::wallContacts(std::int64_t i, Vec3& force, Vec3& torque) {
@@ -378,6 +375,13 @@ void World::integrate() {
         msg << "; reduce protocol.timestep_safety or the loading rate";
         m_instability = {true, msg.str()};
     }
+}
+
+double World::contactForceSum() const {
+    // Serial, in pair order: the same sum for any thread count.
+    double sum = 0;
+    for (const Vec3& f : m_pairForce) sum += f.norm();
+    return sum;
 }
 
 void World::particleStress(double out[6]) const {

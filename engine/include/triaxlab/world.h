@@ -71,7 +71,7 @@ public:
     /// Contacts between spheres with overlap > 0 at the last step.
     std::int64_t particleContacts() const { return m_particleContacts; }
     /// Total |force| carried by particle-particle contacts at the last step [N].
-    double contactForceSum() const { return m_contactForceSum; }
+    double contactForceSum() const;
     /// Per-pair force on the first particle at the last step (pair order of neighbours()) [N].
     const std::vector<Vec3>& pairForces() const { return m_pairForce; }
     /// Per-particle wall force magnitude at the last step (platen + lateral) [N].
@@ -119,7 +119,6 @@ private:
     std::vector<double> m_bottomF, m_topF, m_bottomK, m_topK, m_lateralF, m_lateralK;
     std::vector<std::int32_t> m_segmentOf;
     std::int64_t m_particleContacts = 0;
-    double m_contactForceSum = 0;
 };
 
 }  // namespace triaxlab

@@ -1,0 +1,81 @@
+// Bad configurations give errors that name the file, the line and the field.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "triaxlab/io/config_json.h"
+
+namespace triaxlab {
+namespace {
+
+std::string errorOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
+    try {
+        io::parseConfig(text, "bad.json", overrides);
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+const char* kValidCurve = R"("grain_size": {"sieve_mm": [0.2, 0.4, 0.8], "passing_pct": [0, 50, 100]})";
+
+std::string doc(const std::string& extra) { return std::string("{\n") + kValidCurve + (extra.empty() ? "" : ",\n" + extra) + "\n}"; }
+
+TEST(Config, ValidDocumentLoadsAndOverridesApply) {
+    const SimulationConfig c = io::parseConfig(doc(R"("material": {"friction": 0.4})"), "ok.json",
+                                               {"material.shear_modulus_Pa=5e8", "boundary.lateral=segmented"});
+    EXPECT_DOUBLE_EQ(c.material.friction, 0.4);
+    EXPECT_DOUBLE_EQ(c.material.shearModulus, 5e8);
+    EXPECT_EQ(c.boundary.lateral, "segmented");
+    EXPECT_EQ(io::configHash(c), io::configHash(io::parseConfig(io::toJson(c).dump(), "again.json")));
+}
+
+TEST(Config, OutOfRangeValueNamesLineAndField) {
+    const std::string e = errorOf(doc("\"specimen\": {\n  \"porosity\": 0.95\n}"));
+    EXPECT_NE(e.find("bad.json:5:"), std::string::npos) << e;
+    EXPECT_NE(e.find("specimen.porosity"), std::string::npos) << e;
+    EXPECT_NE(e.find("0.95"), std::string::npos) << e;
+}
+
+TEST(Config, WrongTypeUnknownFieldAndBadChoice) {
+    EXPECT_NE(errorOf(doc(R"("material": {"friction": "high"})")).find("material.friction: must be a number"), std::string::npos);
+    const std::string unknown = errorOf(doc(R"("material": {"frction": 0.3})"));
+    EXPECT_NE(unknown.find("material.frction"), std::string::npos) << unknown;
+    EXPECT_NE(unknown.find("unknown field"), std::string::npos) << unknown;
+    const std::string choice = errorOf(doc(R"("boundary": {"lateral": "membrane"})"));
+    EXPECT_NE(choice.find("boundary.lateral"), std::string::npos) << choice;
+    EXPECT_NE(choice.find("rigid, segmented"), std::string::npos) << choice;
+    EXPECT_NE(errorOf(doc(R"("boundary": {"segments": 2.5})")).find("whole number"), std::string::npos);
+}
+
+TEST(Config, GrainSizeCurveThatDoesNotSumIsRejected) {
+    const std::string e = errorOf(R"({"grain_size": {"sieve_mm": [0.2, 0.4, 0.8], "passing_pct": [0, 50, 90]}})");
+    EXPECT_NE(e.find("grain_size.passing_pct"), std::string::npos) << e;
+    EXPECT_NE(e.find("100"), std::string::npos) << e;
+    const std::string len = errorOf(R"({"grain_size": {"sieve_mm": [0.2, 0.4], "passing_pct": [0, 50, 100]}})");
+    EXPECT_NE(len.find("3 values for 2 sieves"), std::string::npos) << len;
+}
+
+TEST(Config, MalformedJsonGivesTheLine) {
+    const std::string e = errorOf("{\n  \"material\": {\n    \"friction\": 0.3,\n  }\n}");
+    EXPECT_NE(e.find("bad.json:4:"), std::string::npos) << e;
+    EXPECT_NE(e.find("not valid JSON"), std::string::npos) << e;
+}
+
+TEST(Config, OverrideOfUnknownFieldIsRejected) {
+    const std::string e = errorOf(doc(""), {"material.stifness=3"});
+    EXPECT_NE(e.find("material.stifness"), std::string::npos) << e;
+    EXPECT_NE(errorOf(doc(""), {"novalue"}).find("path.to.field=value"), std::string::npos);
+}
+
+TEST(Config, MissingFileIsReported) {
+    try {
+        io::loadConfig("/nonexistent/config.json");
+        FAIL();
+    } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("/nonexistent/config.json"), std::string::npos);
+    }
+}
+
+}  // namespace
+}  // namespace triaxlab

@@ -1,0 +1,45 @@
+// The parallel force loop has no races: the state after many steps is bit-identical for 1
+// and 2 threads (the idea of Box2D's test_determinism.c).
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "test_support.h"
+#include "triaxlab/triaxial_test.h"
+
+namespace triaxlab {
+namespace {
+
+std::uint64_t hashState(const World& w) {
+    std::uint64_t h = 1469598103934665603ull;
+    auto mix = [&](const void* data, std::size_t bytes) {
+        const auto* b = static_cast<const unsigned char*>(data);
+        for (std::size_t i = 0; i < bytes; ++i) h = (h ^ b[i]) * 1099511628211ull;
+    };
+    const auto& p = w.particles();
+    mix(p.position.data(), p.position.size() * sizeof(Vec3));
+    mix(p.velocity.data(), p.velocity.size() * sizeof(Vec3));
+    mix(p.angularVelocity.data(), p.angularVelocity.size() * sizeof(Vec3));
+    mix(w.walls().radius.data(), w.walls().radius.size() * sizeof(double));
+    return h;
+}
+
+TEST(Determinism, OneAndTwoThreadsGiveIdenticalStates) {
+    SimulationConfig c = test::smallSpecimen();
+    c.contact.rolling = "rrlinear";   // exercise every per-pair history
+    c.protocol.consolidationFriction = 0.25;
+    c.boundary.lateral = "segmented";
+    c.boundary.platenFriction = 0.2;
+    std::uint64_t hashes[2];
+    for (int threads : {1, 2}) {
+        TriaxialTest t(c);
+        t.world().setThreads(threads);
+        t.advance(6000);
+        ASSERT_NE(t.stage(), Stage::Failed) << t.failure();
+        hashes[threads - 1] = hashState(t.world());
+    }
+    EXPECT_EQ(hashes[0], hashes[1]);
+}
+
+}  // namespace
+}  // namespace triaxlab

@@ -1,0 +1,76 @@
+// Servo-controlled walls and the volume of a segmented boundary (PHYSICS.md sections 1, 7).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "test_support.h"
+#include "triaxlab/triaxial_test.h"
+
+namespace triaxlab {
+namespace {
+
+TEST(SegmentedWall, VolumeOfALinearBulgeMatchesTheFrustum) {
+    const double r1 = 0.019, r2 = 0.021, height = 0.08;
+    for (int n : {1, 3, 11, 40}) {
+        WallSystem w;
+        w.setup(r1, 0.0, height, n);
+        for (int i = 0; i < n; ++i) w.radius[i] = r1 + (r2 - r1) * (i + 0.5) / n;   // radius at mid-height
+        const double frustum = std::numbers::pi * height / 3.0 * (r1 * r1 + r1 * r2 + r2 * r2);
+        // Midpoint rule on R(z)^2: the stack misses exactly pi H (dR)^2 / (12 n^2).
+        const double missing = std::numbers::pi * height * (r2 - r1) * (r2 - r1) / (12.0 * n * n);
+        EXPECT_NEAR(w.volume(), frustum - missing, 1e-15) << n << " segments";
+        // eps_v from the segments against the analytic one, relative to the initial cylinder.
+        const double v0 = std::numbers::pi * r1 * r1 * height;
+        const double epsSegments = (v0 - w.volume()) / v0, epsExact = (v0 - frustum) / v0;
+        EXPECT_NEAR(epsSegments, epsExact, 1.1 * missing / v0);
+        if (n == 11) EXPECT_LT(std::abs(epsSegments - epsExact), 2e-5);
+    }
+}
+
+TEST(SegmentedWall, SegmentWithoutContactMovesInwardAtTheClampSpeed) {
+    WallSystem w;
+    w.setup(0.02, 0.0, 0.08, 3);
+    w.lateralMode = WallMode::Servo;
+    w.lateralTarget = 1e5;
+    w.maxSpeed = 0.1;
+    w.segmentContacts = {0, 5, 5};
+    w.segmentStiffness = {0, 5e5, 5e5};
+    const double h = w.segmentHeight();
+    w.segmentForce = {0, 1e5 * 2 * std::numbers::pi * 0.02 * h, 2e5 * 2 * std::numbers::pi * 0.02 * h};
+    w.control(1e-6);
+    EXPECT_DOUBLE_EQ(w.radialVelocity[0], -0.1);
+    EXPECT_NEAR(w.radialVelocity[1], 0.0, 1e-12);   // on target
+    EXPECT_GT(w.radialVelocity[2], 0.0);            // overloaded: moves out
+}
+
+TEST(Servo, ConsolidationReachesAndHoldsTheConfiningStress) {
+    for (const char* lateral : {"rigid", "segmented"}) {
+        SimulationConfig c = test::smallSpecimen();
+        c.boundary.lateral = lateral;
+        c.boundary.segments = 5;
+        c.protocol.confining_kPa = {150};
+        TriaxialTest t(c);
+        t.advance(1 << 30, true);   // generation
+        ASSERT_EQ(t.stage(), Stage::Consolidation) << t.failure();
+        t.advance(1 << 30, true);   // consolidation
+        ASSERT_EQ(t.stage(), Stage::Shearing) << lateral << ": " << t.failure();
+        // Keep the servo on the consolidated specimen: stresses stay at the target.
+        World w = t.world();
+        w.walls().platenMode = WallMode::Servo;   // shearing start set the platens moving
+        double worst = 0;
+        for (int s = 0; s < 3000; ++s) {
+            w.step();
+            if (s % 100 == 99) {
+                const auto& walls = w.walls();
+                worst = std::max(worst, std::abs(walls.platenStress() / 150e3 - 1));
+                for (int i = 0; i < walls.segments(); ++i) worst = std::max(worst, std::abs(walls.segmentStress(i) / 150e3 - 1));
+            }
+        }
+        EXPECT_LT(worst, 0.05) << lateral;
+        EXPECT_GT(t.measurements().front().coordination, 4.0) << lateral;
+    }
+}
+
+}  // namespace
+}  // namespace triaxlab
