@@ -1,5 +1,6 @@
 #include "triaxlab/config.h"
 #include "triaxlab/contact_laws.h"
+#include "triaxlab/grain_size.h"
 
 #include <cmath>
 #include <string>
@@ -13,10 +14,7 @@ void validate(const SimulationConfig& c) {
     if (c.protocol.confining_kPa.empty()) throw ConfigError("protocol.confining_kPa", "needs at least one confining stress");
     for (double s : c.protocol.confining_kPa)
         if (!(s > 0)) throw ConfigError("protocol.confining_kPa", "confining stresses must be > 0 kPa");
-    const auto& g = c.grainSize;
-    if (g.sieveSize_mm.size() != g.passing_pct.size())
-        throw ConfigError("grain_size.passing_pct", "has " + std::to_string(g.passing_pct.size()) + " values for " +
-                                                        std::to_string(g.sieveSize_mm.size()) + " sieves");
+    checkGrainSizeCurve(c.grainSize);
     if (!findContactLaw(ContactRole::Normal, c.contact.normal))
         throw ConfigError("contact.normal", "unknown normal law '" + c.contact.normal + "'");
     if (!findContactLaw(ContactRole::Tangential, c.contact.tangential))

@@ -24,7 +24,7 @@ double meanCubedDiameter(double a, double b) {
     return (std::pow(b, 4) - std::pow(a, 4)) / (4.0 * (b - a));
 }
 
-GrainSizeDistribution buildDistribution(const GrainSizeConfig& config, double solidVolume) {
+void checkGrainSizeCurve(const GrainSizeConfig& config) {
     const auto& sieve = config.sieveSize_mm;
     const auto& pass = config.passing_pct;
     if (sieve.size() < 2) throw ConfigError("grain_size.sieve_mm", "needs at least 2 sieves");
@@ -40,6 +40,12 @@ GrainSizeDistribution buildDistribution(const GrainSizeConfig& config, double so
     if (std::abs(pass.back() - 100.0) > 1e-9)
         throw ConfigError("grain_size.passing_pct", "must reach 100 % at the largest sieve (it ends at " +
                                                         std::to_string(pass.back()) + " %)");
+}
+
+GrainSizeDistribution buildDistribution(const GrainSizeConfig& config, double solidVolume) {
+    const auto& sieve = config.sieveSize_mm;
+    const auto& pass = config.passing_pct;
+    checkGrainSizeCurve(config);
     std::vector<double> d, p;
     for (std::size_t k = 0; k < sieve.size(); ++k) {
         d.push_back(sieve[k] * 1e-3 * config.upscaling);

@@ -32,7 +32,7 @@ TEST(Config, ValidDocumentLoadsAndOverridesApply) {
 
 TEST(Config, OutOfRangeValueNamesLineAndField) {
     const std::string e = errorOf(doc("\"specimen\": {\n  \"porosity\": 0.95\n}"));
-    EXPECT_NE(e.find("bad.json:5:"), std::string::npos) << e;
+    EXPECT_NE(e.find("bad.json:4: specimen.porosity: 0.95 is outside"), std::string::npos) << e;
     EXPECT_NE(e.find("specimen.porosity"), std::string::npos) << e;
     EXPECT_NE(e.find("0.95"), std::string::npos) << e;
 }

@@ -45,7 +45,7 @@ TEST(Hertz, WorldAppliesEqualAndOppositeForcesAlongTheLineOfCentres) {
 TEST(Mindlin, TangentialForceGrowsElasticallyThenSlipsAtMuFn) {
     auto cfg = test::contactConfig();
     cfg.material.friction = 0.3;
-    const double r = 1e-3, overlap = 5e-6, speed = 1e-3, dt = 1e-8;
+    const double r = 1e-3, overlap = 5e-6, speed = 1e-2, dt = 1e-8;
     World w = test::twoSpheres(cfg, r, r, 2 * r - overlap);
     w.settings().friction = 0.3;
     w.settings().rolling = RollingMode::Blocked;
@@ -80,31 +80,40 @@ TEST(Mindlin, TangentialForceGrowsElasticallyThenSlipsAtMuFn) {
     EXPECT_GT(ft.y(), 0.0);
 }
 
-TEST(Collision, TwoSphereRestitutionFollowsTheViscousDamping) {
-    for (double e : {0.3, 0.6, 0.9}) {
-        auto cfg = test::contactConfig();
-        cfg.contact.restitution = e;
-        cfg.material.friction = 0.0;
-        const double r = 1e-3, v0 = 0.1;
-        World w = test::twoSpheres(cfg, r, r, 2 * r + 1e-6);
-        w.settings().friction = 0.0;
-        w.setTimeStep(w.stableTimeStep(0.05));
-        auto& p = w.particles();
-        p.velocity[0] = Vec3(v0, 0, 0);
-        p.velocity[1] = Vec3(-v0, 0, 0);
-        bool touched = false;
-        for (int s = 0; s < 200000; ++s) {
-            w.step();
-            const double gap = (p.position[1] - p.position[0]).norm() - 2 * r;
-            if (gap < 0) touched = true;
-            if (touched && gap > 1e-6) break;
-        }
-        ASSERT_TRUE(touched);
-        const double measured = (p.velocity[1].x() - p.velocity[0].x()) / (2 * v0);
-        EXPECT_NEAR(measured, e, 0.05) << "restitution " << e;
-        // Momentum is conserved through the collision.
-        EXPECT_NEAR(p.velocity[0].x() + p.velocity[1].x(), 0.0, 1e-12);
+// Head-on collision of two equal spheres; returns the measured restitution.
+double collide(double e, double v0) {
+    auto cfg = test::contactConfig();
+    cfg.contact.restitution = e;
+    cfg.material.friction = 0.0;
+    const double r = 1e-3;
+    World w = test::twoSpheres(cfg, r, r, 2 * r + 1e-6);
+    w.settings().friction = 0.0;
+    w.setTimeStep(w.stableTimeStep(0.05));
+    auto& p = w.particles();
+    p.velocity[0] = Vec3(v0, 0, 0);
+    p.velocity[1] = Vec3(-v0, 0, 0);
+    bool touched = false;
+    for (int s = 0; s < 200000; ++s) {
+        w.step();
+        const double gap = (p.position[1] - p.position[0]).norm() - 2 * r;
+        if (gap < 0) touched = true;
+        if (touched && gap > 1e-6) break;
     }
+    EXPECT_TRUE(touched);
+    EXPECT_NEAR(p.velocity[0].x() + p.velocity[1].x(), 0.0, 1e-12);   // momentum conserved
+    return (p.velocity[1].x() - p.velocity[0].x()) / (2 * v0);
+}
+
+TEST(Collision, TwoSphereRestitutionFollowsTheViscousDamping) {
+    // The Tsuji-form damping gives the target e (checked to 0.002 with tension allowed); the
+    // contact cannot pull (Fn >= 0), which ends strongly damped impacts early and raises e.
+    EXPECT_NEAR(collide(0.9, 0.1), 0.9, 0.01);
+    EXPECT_NEAR(collide(0.6, 0.1), 0.6, 0.04);
+    const double strong = collide(0.3, 0.1);
+    EXPECT_GT(strong, 0.3);
+    EXPECT_LT(strong, 0.45);
+    // Hertz stiffness with sqrt(k m*) damping: restitution independent of impact speed.
+    EXPECT_NEAR(collide(0.6, 0.02), collide(0.6, 1.0), 0.01);
 }
 
 TEST(Collision, UndampedHertzCollisionConservesEnergy) {

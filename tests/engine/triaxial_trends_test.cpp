@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <functional>
 
 #include "test_support.h"
 #include "triaxlab/io/series_runner.h"
@@ -15,14 +17,18 @@ TEST(TriaxialSeries, DenseSandContractsDilatesPeaksAndWeakensWithPressure) {
     SimulationConfig c = test::smallSpecimen();
     c.specimen.diameter_mm = 38;
     c.specimen.height_mm = 76;
-    c.grainSize.upscaling = 11;   // about 900 spheres
+    c.grainSize.upscaling = 9;   // about 900 spheres
     c.protocol.confining_kPa = {100, 400};
-    c.protocol.finalAxialStrain_pct = 8;
+    c.protocol.finalAxialStrain_pct = 10;
     io::SeriesOptions options;
     options.cores = 2;
     const io::SeriesResult r = io::runSeries(c, options);
     ASSERT_TRUE(r.ok()) << r.tests[0].failure << r.tests[1].failure;
     for (const io::TestResult& t : r.tests) {
+        const TestFeatures& f = t.features;
+        std::printf("%zd spheres, sigma3 %.0f kPa: q_peak %.1f kPa at %.2f %%, phi %.2f deg, psi %.2f deg, E50 %.1f MPa, eps_v_end %.2f %%\n",
+                    static_cast<std::ptrdiff_t>(t.particles), t.sigma3 / 1e3, f.q_peak_kPa, f.eps_a_peak_pct, f.phi_peak_deg,
+                    f.psi_max_deg, f.E50_MPa, f.eps_v_end_pct);
         double maxEv = -1, minEv = 1;
         for (const Measurement& m : t.measurements) {
             maxEv = std::max(maxEv, m.volumetricStrain);
@@ -43,6 +49,42 @@ TEST(TriaxialSeries, DenseSandContractsDilatesPeaksAndWeakensWithPressure) {
     EXPECT_GT(r.tests[0].features.psi_max_deg, r.tests[1].features.psi_max_deg);
     EXPECT_GT(r.tests[1].features.q_peak_kPa, 2.5 * r.tests[0].features.q_peak_kPa);
     EXPECT_TRUE(r.envelope.valid);
+}
+
+}  // namespace
+}  // namespace triaxlab
+
+namespace triaxlab {
+namespace {
+
+io::TestResult shearAt200(const std::function<void(SimulationConfig&)>& change) {
+    SimulationConfig c = test::smallSpecimen();
+    c.specimen.diameter_mm = 38;
+    c.specimen.height_mm = 76;
+    c.grainSize.upscaling = 11;
+    c.protocol.confining_kPa = {200};
+    c.protocol.finalAxialStrain_pct = 6;
+    change(c);
+    io::SeriesOptions options;
+    options.cores = 2;
+    io::SeriesResult r = io::runSeries(c, options);
+    EXPECT_TRUE(r.ok()) << r.tests[0].failure;
+    const TestFeatures& f = r.tests[0].features;
+    std::printf("G %.2e Pa, mu %.2f: E50 %.1f MPa, q_peak %.1f kPa, psi %.2f deg\n", c.material.shearModulus,
+                c.material.friction, f.E50_MPa, f.q_peak_kPa, f.psi_max_deg);
+    return r.tests[0];
+}
+
+// The paper's section 3.5: stiffer contacts give a stiffer specimen; more friction gives a
+// higher peak and more dilation.
+TEST(MicroMacro, ContactModulusRaisesE50AndFrictionRaisesPeakAndDilation) {
+    const auto soft = shearAt200([](SimulationConfig& c) { c.material.shearModulus = 2.5e8; });
+    const auto stiff = shearAt200([](SimulationConfig& c) { c.material.shearModulus = 1e9; });
+    EXPECT_GT(stiff.features.E50_MPa, 1.3 * soft.features.E50_MPa);
+    const auto smooth = shearAt200([](SimulationConfig& c) { c.material.friction = 0.1; });
+    const auto rough = shearAt200([](SimulationConfig& c) { c.material.friction = 0.5; });
+    EXPECT_GT(rough.features.q_peak_kPa, 1.2 * smooth.features.q_peak_kPa);
+    EXPECT_GT(rough.features.psi_max_deg, smooth.features.psi_max_deg + 2.0);
 }
 
 }  // namespace

@@ -24,7 +24,9 @@ TEST(SegmentedWall, VolumeOfALinearBulgeMatchesTheFrustum) {
         const double v0 = std::numbers::pi * r1 * r1 * height;
         const double epsSegments = (v0 - w.volume()) / v0, epsExact = (v0 - frustum) / v0;
         EXPECT_NEAR(epsSegments, epsExact, 1.1 * missing / v0);
-        if (n == 11) EXPECT_LT(std::abs(epsSegments - epsExact), 2e-5);
+        if (n == 11) {
+            EXPECT_LT(std::abs(epsSegments - epsExact), 2e-5);
+        }
     }
 }
 

@@ -18,8 +18,10 @@ struct MaterialConfig {
 };
 
 struct GrainSizeConfig {
-    std::vector<double> sieveSize_mm;   ///< sieve opening [mm], ascending
-    std::vector<double> passing_pct;    ///< mass passing [%], ascending, last = 100
+    /// sieve opening [mm], ascending; the default is the medium-sand approximation of the
+    /// paper's Figure 1 (see resources/presets/hai-duong-paper.json)
+    std::vector<double> sieveSize_mm{0.15, 0.25, 0.30, 0.425, 0.60, 0.85, 1.18, 2.00};
+    std::vector<double> passing_pct{1.0, 8.0, 13.0, 40.0, 66.0, 89.0, 97.0, 100.0};  ///< mass passing [%], last = 100
     double tailCut_pct = 10.0;          ///< tails with less than this mass fraction are cut [%]
     double upscaling = 7.5;             ///< diameter multiplier [-]
     std::string note;                   ///< where the curve comes from
@@ -90,6 +92,12 @@ class ConfigError : public std::runtime_error {
 public:
     ConfigError(std::string field, const std::string& message)
         : std::runtime_error(field.empty() ? message : field + ": " + message), m_field(std::move(field)) {}
+    /// A message that already says where (file, line, field).
+    static ConfigError located(std::string field, const std::string& fullMessage) {
+        ConfigError e("", fullMessage);
+        e.m_field = std::move(field);
+        return e;
+    }
     const std::string& field() const { return m_field; }
 private:
     std::string m_field;
@@ -154,6 +162,10 @@ void visitFields(Config& c, Visitor&& v) {
     v(FieldSpec{"output.write_vtk", "", 0, 0, "write the final particle state (.vtp)"}, c.output.writeVtk);
     v(FieldSpec{"output.threads", "-", 0, 256, "threads per test (0 = share the cores)"}, c.output.threads);
 }
+
+/// Checks the grain size curve: as many values as sieves, sieves ascending, passing not
+/// decreasing and ending at 100 %. Throws ConfigError naming grain_size.*.
+void checkGrainSizeCurve(const GrainSizeConfig& curve);
 
 /// Checks relations between fields (PSD monotone and summing to 100 %, specimen holds the
 /// largest grain...). Throws ConfigError naming the field.

@@ -135,12 +135,12 @@ SimulationConfig parseConfig(const std::string& text, const std::string& source,
     collectLeaves(doc, "", leaves);
     for (const std::string& leaf : leaves)
         if (!known.count(leaf) && leaf.rfind("_comment", 0) != 0 && leaf.find("._comment") == std::string::npos)
-            throw ConfigError(leaf, where(leaf) + leaf + ": unknown field (misspelt? see `triaxlab-cli params`)");
+            throw ConfigError::located(leaf, where(leaf) + leaf + ": unknown field (misspelt? see `triaxlab-cli params`)");
     try {
         visitFields(config, Binder{doc, known});
         validate(config);
     } catch (const ConfigError& e) {
-        throw ConfigError(e.field(), where(e.field()) + e.what());
+        throw ConfigError::located(e.field(), where(e.field()) + e.what());
     }
     return config;
 }
