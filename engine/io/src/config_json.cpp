@@ -47,7 +47,7 @@ struct Binder {
         if (!std::isfinite(v)) throw ConfigError(f.path, "must be a finite number");
         if (v < f.min || v > f.max)
             throw ConfigError(f.path, describe(v) + " is outside the range [" + describe(f.min) + ", " + describe(f.max) +
-                                          "]" + (std::string(f.unit).empty() ? "" : " " + std::string(f.unit)));
+                                          "]" + (std::string(f.unit).empty() || std::string(f.unit) == "-" ? "" : " " + std::string(f.unit)));
     }
     template <class T>
     void operator()(const FieldSpec& f, T& ref) const {
@@ -127,7 +127,10 @@ SimulationConfig parseConfig(const std::string& text, const std::string& source,
         if (!known.count(path)) throw ConfigError(path, "--set " + o + ": no such field (see `triaxlab-cli params`)");
         doc[pointerOf(path)] = parseValue(o.substr(eq + 1));
     }
+    std::set<std::string> overridden;
+    for (const std::string& o : overrides) overridden.insert(o.substr(0, o.find('=')));
     auto where = [&](const std::string& field) {
+        if (overridden.count(field)) return source + ": --set ";
         const int line = lineOfField(text, field);
         return source + (line > 0 ? ":" + std::to_string(line) : "") + ": ";
     };

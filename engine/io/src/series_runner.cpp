@@ -53,6 +53,7 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
     const int tests = static_cast<int>(pressures.size());
     const int workers = std::min(cores, tests);
     const int threadsPerTest = config.output.threads > 0 ? config.output.threads : std::max(1, cores / std::max(1, workers));
+    std::atomic<int> running{0};
     result.tests.resize(tests);
     std::atomic<int> next{0};
     if (!options.outDir.empty()) std::filesystem::create_directories(options.outDir);
@@ -67,6 +68,9 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
             return;
         }
         while (test.stage() != Stage::Finished && test.stage() != Stage::Failed) {
+            // Cores freed by finished tests go to the ones still running (results do not
+            // depend on the thread count).
+            if (config.output.threads == 0) test.world().setThreads(std::max(1, cores / std::max(1, running.load())));
             test.advance(kChunk);
             const Measurement* latest = test.measurements().empty() ? nullptr : &test.measurements().back();
             report(index, test.stage(), test.stageProgress(), latest);
@@ -101,7 +105,11 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
     std::vector<std::thread> pool;
     for (int w = 0; w < workers; ++w)
         pool.emplace_back([&] {
-            for (int i = next++; i < tests; i = next++) runOne(i);
+            for (int i = next++; i < tests; i = next++) {
+                ++running;
+                runOne(i);
+                --running;
+            }
         });
     for (auto& t : pool) t.join();
 
