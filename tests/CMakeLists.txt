@@ -3,6 +3,7 @@ add_executable(triaxlab_tests
   engine/analysis_test.cpp
   engine/config_test.cpp
   engine/contact_laws_test.cpp
+  engine/control_test.cpp
   engine/determinism_test.cpp
   engine/generator_test.cpp
   engine/walls_test.cpp

@@ -22,7 +22,14 @@ void NeighbourList::build(const ParticleStore& p, double skin, int threads) {
         hi = hi.cwiseMax(p.position[i]);
         rMax = std::max(rMax, p.radius[i]);
     }
-    const double cell = 2.0 * rMax + skin;
+    double cell = 2.0 * rMax + skin;
+    if (!(lo.allFinite() && hi.allFinite())) {   // NaN state: the integrator reports it
+        lo.setZero();
+        hi.setZero();
+    }
+    // A few spheres thrown far away must not make the grid huge: cap it at ~8 cells a sphere.
+    const double cap = 8.0 * static_cast<double>(n) + 64.0;
+    while (((hi - lo) / cell + Vec3::Ones()).prod() > cap) cell *= 2.0;
     int dims[3];
     for (int k = 0; k < 3; ++k) dims[k] = std::max(1, static_cast<int>((hi[k] - lo[k]) / cell) + 1);
     const std::int64_t cells = std::int64_t(dims[0]) * dims[1] * dims[2];

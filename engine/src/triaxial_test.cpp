@@ -200,10 +200,6 @@ void TriaxialTest::fail(const std::string& message) {
 }
 
 bool TriaxialTest::checkHealth() {
-    if (m_world.instability().detected) {
-        fail(m_world.instability().message);
-        return false;
-    }
     const auto& p = m_world.particles();
     const auto& w = m_world.walls();
     const double rWall = *std::max_element(w.radius.begin(), w.radius.end());
@@ -217,6 +213,10 @@ bool TriaxialTest::checkHealth() {
             fail(msg.str());
             return false;
         }
+    }
+    if (m_world.instability().detected) {
+        fail(m_world.instability().message);
+        return false;
     }
     if (m_stage == Stage::Shearing) {
         // Quasi-static shearing keeps grain speeds near the platen speed; kinetic energy far
@@ -247,7 +247,10 @@ std::int64_t TriaxialTest::advance(std::int64_t maxSteps, bool stopAtStageEnd) {
             default: break;
         }
         ++done;
-        if (m_world.stepCount() % kCheckInterval == 0 || m_stage == Stage::Finished) checkHealth();
+        // The integrator's flag is checked every step: a blown-up state must not reach the
+        // next neighbour search.
+        if (m_world.instability().detected || m_world.stepCount() % kCheckInterval == 0 || m_stage == Stage::Finished)
+            checkHealth();
         if (m_stopRequested.load() || (stopAtStageEnd && m_stage != startStage)) break;
     }
     return done;

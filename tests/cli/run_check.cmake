@@ -15,7 +15,6 @@ endforeach()
 file(READ ${OUT}/summary.json s)
 foreach(key tests envelope cost phi_deg c_kPa particles steps wall_s particle_steps_per_s sigma3_kPa q_peak_kPa
         eps_a_peak_pct E50_MPa poisson psi_max_deg phi_peak_deg q_res_kPa eps_v_end_pct inertial_number_max)
-  string(JSON n ERROR_VARIABLE e LENGTH "${s}" tests)
   if(NOT s MATCHES "\"${key}\"")
     message(FATAL_ERROR "summary.json lacks ${key}")
   endif()
