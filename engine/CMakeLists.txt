@@ -4,6 +4,7 @@ add_library(triaxlab_engine
   src/config.cpp
   src/contact_laws.cpp
   src/grain_size.cpp
+  src/local_strain.cpp
   src/generator.cpp
   src/neighbour_list.cpp
   src/walls.cpp

@@ -6,6 +6,7 @@ add_executable(triaxlab_tests
   engine/control_test.cpp
   engine/determinism_test.cpp
   engine/generator_test.cpp
+  engine/local_strain_test.cpp
   engine/walls_test.cpp
   engine/triaxial_trends_test.cpp
 )

@@ -377,6 +377,22 @@ void World::integrate() {
     }
 }
 
+std::vector<double> World::contactForcePerParticle() const {
+    std::vector<double> f(m_particles.size(), 0.0);
+    const auto& start = m_neighbours.start();
+    const auto& second = m_neighbours.second();
+    if (m_pairForce.size() == second.size()) {
+        for (std::size_t i = 0; i + 1 < start.size(); ++i)
+            for (std::int64_t k = start[i]; k < start[i + 1]; ++k) {
+                const double m = m_pairForce[k].norm();
+                f[i] += m;
+                f[second[k]] += m;
+            }
+    }
+    for (std::size_t i = 0; i < f.size() && i < m_wallForce.size(); ++i) f[i] += m_wallForce[i];
+    return f;
+}
+
 double World::contactForceSum() const {
     // Serial, in pair order: the same sum for any thread count.
     double sum = 0;

@@ -3,6 +3,7 @@
 // isotropic consolidation, drained shearing. The owner drives it a chunk of steps at a time,
 // so it can be paused, stepped, reset and queried between steps (the GUI's engine thread and
 // the CLI both do this), and it publishes read-only snapshots.
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -46,6 +47,10 @@ struct Snapshot {
     std::vector<Vec3> position, velocity, rotation;
     std::vector<double> radius;
     std::vector<Vec3> displacement;   ///< since the start of shearing (zero before) [m]
+    std::vector<double> contactForce; ///< sum of |f| of the contacts on each sphere [N]
+    /// Touching pairs (force chains): sphere indices and |f| [N].
+    std::vector<std::array<std::int32_t, 2>> contactPairs;
+    std::vector<double> contactPairForce;
     WallSystem walls;
     Measurement latest;
 };

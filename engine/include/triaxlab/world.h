@@ -79,6 +79,8 @@ public:
     /// Average stress of the particles, (1/V) sum over contacts f (x) l, walls included,
     /// compression positive: xx yy zz xy xz yz [Pa].
     void particleStress(double out[6]) const;
+    /// Sum of |f| of the contacts (spheres and walls) on each sphere at the last step [N].
+    std::vector<double> contactForcePerParticle() const;
     /// Verlet skin [m].
     double skin() const { return m_skin; }
     void setSkin(double skin) { m_skin = skin; }

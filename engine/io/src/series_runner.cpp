@@ -96,7 +96,7 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
             const std::string stem = options.outDir + "/" + testStem(r.sigma3);
             writeMeasurementsCsv(stem + ".csv", r.measurements);
             if (config.output.writeVtk) {
-                writeParticlesVtp(stem + "_particles.vtp", *test.snapshot(), contactForcePerParticle(test.world()));
+                writeParticlesVtp(stem + "_particles.vtp", *test.snapshot());
                 writeWallsVtp(stem + "_walls.vtp", test.world().walls(), test.world().walls().radius.front());
             }
         }

@@ -23,23 +23,8 @@ void scalarArray(std::ostream& out, const char* name, const std::vector<double>&
 
 }  // namespace
 
-std::vector<double> contactForcePerParticle(const World& world) {
-    const auto& nl = world.neighbours();
-    std::vector<double> f(world.particles().size(), 0.0);
-    const auto& forces = world.pairForces();
-    if (forces.size() != nl.pairCount()) return f;
-    for (std::size_t i = 0; i + 1 < nl.start().size(); ++i)
-        for (std::int64_t k = nl.start()[i]; k < nl.start()[i + 1]; ++k) {
-            const double m = forces[k].norm();
-            f[i] += m;
-            f[nl.second()[k]] += m;
-        }
-    const auto& wall = world.wallForceMagnitude();
-    for (std::size_t i = 0; i < f.size() && i < wall.size(); ++i) f[i] += wall[i];
-    return f;
-}
-
-void writeParticlesVtp(const std::string& path, const Snapshot& s, const std::vector<double>& contactForce) {
+void writeParticlesVtp(const std::string& path, const Snapshot& s) {
+    const std::vector<double>& contactForce = s.contactForce;
     std::ofstream out(path);
     if (!out) throw std::runtime_error(path + ": cannot write");
     const std::size_t n = s.position.size();

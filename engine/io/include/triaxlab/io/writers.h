@@ -15,12 +15,9 @@ void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement
 
 /// Spheres as points with radius, velocity, displacement, rotation (vector and angle) and the
 /// magnitude of the contact forces on each sphere. Binary-free ASCII XML.
-void writeParticlesVtp(const std::string& path, const Snapshot& snapshot, const std::vector<double>& contactForce);
+void writeParticlesVtp(const std::string& path, const Snapshot& snapshot);
 
 /// Platens as discs and each lateral segment as an open cylinder band at its radius.
 void writeWallsVtp(const std::string& path, const WallSystem& walls, double platenRadius);
-
-/// Sum of |f| of the contacts on each sphere at the last step [N].
-std::vector<double> contactForcePerParticle(const World& world);
 
 }  // namespace triaxlab::io
