@@ -6,11 +6,6 @@
 
 namespace triaxlab {
 
-int WallSystem::segmentAt(double z) const {
-    const int i = static_cast<int>(std::floor((z - bottom) / segmentHeight()));
-    return std::clamp(i, 0, segments() - 1);
-}
-
 double WallSystem::volume() const {
     double v = 0;
     for (double r : radius) v += std::numbers::pi * r * r;

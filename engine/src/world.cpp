@@ -167,7 +167,7 @@ void World::contactKernel(const Normal& law) {
     const double dt = m_dt, mu = m_settings.friction, muR = m_settings.rollingFriction;
     const double viscous = m_settings.viscousFactor;
     std::int64_t contacts = 0;
-#pragma omp parallel for schedule(dynamic, 128) num_threads(m_threads) reduction(+ : contacts)
+#pragma omp parallel for schedule(static, 256) num_threads(m_threads) reduction(+ : contacts)
     for (std::int64_t i = 0; i < n; ++i) {
         const Vec3 xi = p.position[i];
         const Vec3 vi = p.velocity[i];
@@ -237,15 +237,14 @@ void World::contactKernel(const Normal& law) {
     m_particleContacts = contacts;
 }
 
-void World::wallContacts(std::int64_t i, Vec3& force, Vec3& torque) {
+template <class WallLaw>
+void World::wallContacts(const WallLaw& law, std::int64_t i, Vec3& force, Vec3& torque) {
     const auto& p = m_particles;
     const Vec3& x = p.position[i];
     const double r = p.radius[i];
     double wallTotal = 0;
     m_bottomF[i] = m_topF[i] = m_bottomK[i] = m_topK[i] = m_lateralF[i] = m_lateralK[i] = 0;
-    auto normalOf = [&](double overlap, double rStar) {
-        return std::visit([&](const auto& law) { return law.compute(overlap, rStar); }, m_wallLaw);
-    };
+    auto normalOf = [&](double overlap, double rStar) { return law.compute(overlap, rStar); };
     // Platens: normal +z (bottom) or -z (top); optional friction with a per-particle spring.
     auto platen = [&](double overlap, double sign, double wallVelocity, Vec3& shear, double& outF, double& outK) {
         if (overlap <= 0) {
@@ -275,9 +274,15 @@ void World::wallContacts(std::int64_t i, Vec3& force, Vec3& torque) {
     // Lateral segment holding the sphere's centre; frictionless (Table 3 of the paper).
     const int s = m_walls.segmentAt(x.z());
     m_segmentOf[i] = s;
-    const double rho = std::hypot(x.x(), x.y());
-    const double overlap = rho + r - m_walls.radius[s];
-    if (overlap > 0 && rho > 0) {
+    const double rho2 = x.x() * x.x() + x.y() * x.y();
+    const double reach = m_walls.radius[s] - r;
+    if (reach < 0 || rho2 > reach * reach) {
+        const double rho = std::sqrt(rho2);
+        const double overlap = rho + r - m_walls.radius[s];
+        if (!(overlap > 0 && rho > 0)) {
+            m_wallForce[i] = wallTotal;
+            return;
+        }
         const NormalResponse resp = normalOf(overlap, r);
         force -= resp.force / rho * Vec3(x.x(), x.y(), 0);
         m_lateralF[i] = resp.force;
@@ -288,6 +293,11 @@ void World::wallContacts(std::int64_t i, Vec3& force, Vec3& torque) {
 }
 
 void World::assembleForces() {
+    std::visit([&](const auto& law) { assembleForces(law); }, m_wallLaw);
+}
+
+template <class WallLaw>
+void World::assembleForces(const WallLaw& law) {
     auto& p = m_particles;
     const auto& start = m_neighbours.start();
     const auto& rstart = m_neighbours.reverseStart();
@@ -305,7 +315,7 @@ void World::assembleForces() {
             f -= m_pairForce[k];
             t += m_pairTorqueJ[k];
         }
-        wallContacts(i, f, t);
+        wallContacts(law, i, f, t);
         p.force[i] = f;
         p.torque[i] = t;
     }
@@ -362,8 +372,8 @@ void World::integrate() {
         maxDisp2 = std::max(maxDisp2, (p.position[i] - m_positionAtBuild[i]).squaredNorm());
         // An explicit step that moves a sphere by a tenth of its radius has lost accuracy;
         // NaN fails the comparison too.
-        const double step = p.velocity[i].norm() * dt;
-        if (!(step < 0.1 * p.radius[i])) ++unstable;
+        const double step2 = p.velocity[i].squaredNorm() * dt * dt;
+        if (!(step2 < 0.01 * p.radius[i] * p.radius[i])) ++unstable;
     }
     m_maxDisplacement2 = maxDisp2;
     if (unstable > 0 && !m_instability.detected) {

@@ -33,7 +33,12 @@ struct WallSystem {
     double height() const { return top - bottom; }
     double segmentHeight() const { return height() / segments(); }
     /// Segment holding height z (clamped to the ends).
-    int segmentAt(double z) const;
+    int segmentAt(double z) const {
+        const int n = segments();
+        if (n == 1) return 0;
+        const int i = static_cast<int>((z - bottom) * n / (top - bottom));
+        return i < 0 ? 0 : (i >= n ? n - 1 : i);
+    }
     /// V = sum pi R_i^2 h_i [m^3]
     double volume() const;
     /// Mean cross-section V / H: the platen area [m^2].

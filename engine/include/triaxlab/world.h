@@ -93,7 +93,10 @@ private:
     void controlWalls();
     template <class Normal, bool Friction, bool Spring>
     void contactKernel(const Normal& law);
-    void wallContacts(std::int64_t i, Vec3& force, Vec3& torque);
+    template <class WallLaw>
+    void assembleForces(const WallLaw& law);
+    template <class WallLaw>
+    void wallContacts(const WallLaw& law, std::int64_t i, Vec3& force, Vec3& torque);
 
     ParticleStore m_particles;
     WallSystem m_walls;
