@@ -25,4 +25,20 @@ int benchCommand(const BenchOptions& options);
 /// inertial number each confining stress will see.
 int checkCommand(const std::string& config, const std::vector<std::string>& overrides);
 
+struct SnapshotOptions {
+    std::string input;               ///< config (.json) or state (.vtp)
+    std::string out = "snapshot.png";
+    std::string colorBy = "radius";
+    std::string view = "iso";
+    std::string size = "800x600";
+    std::vector<std::string> overrides;
+    double strain_pct = 0;           ///< config input: shear to this axial strain first [%]
+    bool halfCut = false;
+    double cutAngle_deg = 0;
+    bool forceChains = false;
+    double exaggeration = 1;
+};
+/// Only in builds with rendering (TRIAXLAB_BUILD_RENDER).
+int snapshotCommand(const SnapshotOptions& options);
+
 }  // namespace triaxlab::cli

@@ -32,12 +32,34 @@ int main(int argc, char** argv) {
     checkCmd->add_option("config", checkConfig, "JSON configuration")->required()->check(CLI::ExistingFile);
     checkCmd->add_option("--set", checkOverrides, "Override a field: path.to.field=value (repeatable)");
 
+    SnapshotOptions snap;
+    auto* snapCmd = app.add_subcommand("snapshot", "Render the 3D scene to PNG, headless (OSMesa, no display)");
+    snapCmd->add_option("input", snap.input, "Config (.json) or state (*_particles.vtp of a run)")->required()->check(CLI::ExistingFile);
+    snapCmd->add_option("--out", snap.out, "PNG file")->capture_default_str();
+    snapCmd->add_option("--color-by", snap.colorBy, "radius, displacement, rotation, velocity, contact_force, shear_strain")->capture_default_str();
+    snapCmd->add_option("--view", snap.view, "front, top, iso")->capture_default_str();
+    snapCmd->add_option("--size", snap.size, "WIDTHxHEIGHT")->capture_default_str();
+    snapCmd->add_option("--set", snap.overrides, "Override a config field (config input)");
+    snapCmd->add_option("--strain", snap.strain_pct, "Config input: consolidate and shear to this axial strain first [%]");
+    snapCmd->add_flag("--half-cut", snap.halfCut, "Remove the front half to see inside");
+    snapCmd->add_option("--cut-angle", snap.cutAngle_deg, "Orientation of the cut plane about the axis [deg]");
+    snapCmd->add_flag("--force-chains", snap.forceChains, "Draw contact force chains");
+    snapCmd->add_option("--exaggerate", snap.exaggeration, "Exaggeration of the wall bulging [-]");
+
     auto* paramsCmd = app.add_subcommand("params", "List every configuration field with unit, range and default");
 
     CLI11_PARSE(app, argc, argv);
     try {
         if (*runCmd) return runCommand(run);
         if (*benchCmd) return benchCommand(bench);
+        if (*snapCmd) {
+#ifdef TRIAXLAB_HAVE_RENDER
+            return snapshotCommand(snap);
+#else
+            std::cerr << "error: this triaxlab-cli was built without rendering (configure with -DTRIAXLAB_BUILD_RENDER=ON)\n";
+            return 2;
+#endif
+        }
         if (*checkCmd) return checkCommand(checkConfig, checkOverrides);
         if (*paramsCmd) {
             std::cout << triaxlab::io::describeFields();

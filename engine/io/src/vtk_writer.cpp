@@ -30,6 +30,13 @@ void writeParticlesVtp(const std::string& path, const Snapshot& s) {
     const std::size_t n = s.position.size();
     out << std::setprecision(9);
     out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
+        << "<FieldData>\n";
+    // The walls travel with the particles so that a state file can be drawn on its own.
+    out << "<DataArray type=\"Float64\" Name=\"platen_z\" NumberOfTuples=\"2\" format=\"ascii\">\n"
+        << s.walls.bottom << ' ' << s.walls.top << "\n</DataArray>\n";
+    out << "<DataArray type=\"Float64\" Name=\"segment_radius\" NumberOfTuples=\"" << s.walls.radius.size() << "\" format=\"ascii\">\n";
+    for (double r : s.walls.radius) out << r << ' ';
+    out << "\n</DataArray>\n</FieldData>\n"
         << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n << "\">\n<PointData Scalars=\"radius\">\n";
     scalarArray(out, "radius", s.radius);
     std::vector<double> diameter(n), angle(n), speed(n);

@@ -1,0 +1,184 @@
+#include "engine_controller.h"
+
+#include <chrono>
+
+namespace triaxlab::gui {
+namespace {
+constexpr std::int64_t kChunkSteps = 200;   // between command checks; a few ms for 3,000 spheres
+constexpr double kChunkSeconds = 0.03;      // and at least this often, for 30 Hz publications
+}
+
+EngineController::EngineController(QObject* parent) : QObject(parent) {
+    m_latest = std::make_shared<Publication>();
+}
+
+EngineController::~EngineController() = default;
+
+std::shared_ptr<const Publication> EngineController::latest() const {
+    std::lock_guard lock(m_publishMutex);
+    return m_latest;
+}
+
+void EngineController::interrupt() {
+    m_interrupt.store(true);
+    std::lock_guard lock(m_publishMutex);   // tests are only touched on the engine thread
+}
+
+void EngineController::setConfig(const SimulationConfig& config) {
+    m_config = config;
+    m_haveConfig = true;
+    reset();
+}
+
+bool EngineController::ensureTests() {
+    if (!m_haveConfig) return false;
+    if (!m_prototype) {
+        try {
+            m_prototype = std::make_unique<TriaxialTest>(m_config);
+            m_prototype->world().setThreads(2);
+        } catch (const std::exception& e) {
+            m_message = e.what();
+            emit failed(QString::fromStdString(m_message));
+            return false;
+        }
+    }
+    return true;
+}
+
+void EngineController::reset() {
+    if (m_timer) m_timer->stop();
+    m_goal = Goal::None;
+    m_prototype.reset();
+    m_tests.clear();
+    m_current = 0;
+    m_message.clear();
+    ensureTests();
+    publish();
+}
+
+void EngineController::start(Goal goal) {
+    if (!ensureTests()) return;
+    m_goal = goal;
+    if (!m_timer) {
+        m_timer = new QTimer(this);   // created on the engine thread
+        m_timer->setInterval(0);
+        connect(m_timer, &QTimer::timeout, this, &EngineController::tick);
+    }
+    m_timer->start();
+    publish();
+}
+
+void EngineController::generate() { start(Goal::EndOfGeneration); }
+void EngineController::consolidate() { start(Goal::EndOfConsolidation); }
+void EngineController::shear() { start(Goal::EndOfTest); }
+void EngineController::runSeries() { start(Goal::EndOfSeries); }
+void EngineController::resume() { start(m_goal == Goal::None ? Goal::EndOfSeries : m_goal); }
+
+void EngineController::pause() {
+    if (m_timer) m_timer->stop();
+    publish();
+}
+
+void EngineController::shutdown() {
+    if (m_timer) m_timer->stop();
+    m_goal = Goal::None;
+    m_tests.clear();
+    m_prototype.reset();
+}
+
+void EngineController::stepOnce() {
+    if (m_timer) m_timer->stop();
+    if (!ensureTests()) return;
+    TriaxialTest* t = m_tests.empty() ? m_prototype.get() : m_tests[m_current].get();
+    t->advance(1);
+    if (m_tests.empty() && t->stage() != Stage::Generation) {
+        // Generation ended: the tests start from here.
+        for (double s : m_config.protocol.confining_kPa)
+            m_tests.push_back(std::make_unique<TriaxialTest>(m_prototype->withConfiningStress(1e3 * s)));
+    }
+    publish();
+}
+
+void EngineController::tick() {
+    using Clock = std::chrono::steady_clock;
+    m_interrupt.store(false);
+    const auto t0 = Clock::now();
+    std::int64_t steps = 0;
+    while (std::chrono::duration<double>(Clock::now() - t0).count() < kChunkSeconds && !m_interrupt.load()) {
+        if (m_tests.empty()) {
+            steps += m_prototype->advance(kChunkSteps, true);
+            if (m_prototype->stage() == Stage::Failed) {
+                m_message = m_prototype->failure();
+                m_goal = Goal::None;
+                break;
+            }
+            if (m_prototype->stage() != Stage::Generation) {
+                for (double s : m_config.protocol.confining_kPa)
+                    m_tests.push_back(std::make_unique<TriaxialTest>(m_prototype->withConfiningStress(1e3 * s)));
+                if (m_goal == Goal::EndOfGeneration) { m_goal = Goal::None; break; }
+            }
+            continue;
+        }
+        TriaxialTest& t = *m_tests[m_current];
+        const Stage before = t.stage();
+        steps += t.advance(kChunkSteps, true);
+        if (t.stage() == Stage::Failed) {
+            m_message = "sigma3 " + std::to_string(static_cast<int>(t.confiningStress() / 1e3)) + " kPa: " + t.failure();
+            m_goal = Goal::None;
+            break;
+        }
+        if (before == Stage::Consolidation && t.stage() != before && m_goal == Goal::EndOfConsolidation) { m_goal = Goal::None; break; }
+        if (t.stage() == Stage::Finished) {
+            if (m_goal == Goal::EndOfSeries && m_current + 1 < static_cast<int>(m_tests.size())) {
+                ++m_current;
+            } else {
+                m_goal = Goal::None;
+                break;
+            }
+        }
+    }
+    const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (secs > 0 && steps > 0 && m_prototype)
+        m_rate = 0.7 * m_rate + 0.3 * double(steps) * double(m_prototype->world().particles().size()) / secs;
+    if (m_goal == Goal::None && m_timer) m_timer->stop();
+    if (!m_message.empty() && m_goal == Goal::None) emit failed(QString::fromStdString(m_message));
+    publish();
+}
+
+void EngineController::publish() {
+    auto p = std::make_shared<Publication>();
+    p->serial = ++m_serial;
+    p->confining_kPa = m_config.protocol.confining_kPa;
+    p->message = m_message;
+    p->running = m_timer && m_timer->isActive();
+    p->particleStepsPerSecond = m_rate;
+    const TriaxialTest* t = m_tests.empty() ? m_prototype.get() : m_tests[m_current].get();
+    if (t) {
+        p->snapshot = t->snapshot();
+        p->stage = t->stage();
+        p->stageProgress = t->stageProgress();
+        p->step = t->world().stepCount();
+        p->time = t->world().time();
+        p->currentTest = m_tests.empty() ? -1 : m_current;
+        if (p->stage == Stage::Shearing && m_rate > 0 && p->stageProgress > 0) {
+            // Remaining strain over the strain rate gives the remaining steps.
+            const double left = (1 - p->stageProgress) * t->config().protocol.finalAxialStrain_pct / 100.0 /
+                                t->config().protocol.strainRate / t->world().timeStep();
+            p->secondsLeft = left * double(t->world().particles().size()) / m_rate;
+        }
+    }
+    {
+        std::lock_guard lock(m_publishMutex);
+        // Curves: share the previous copy when a test's row count did not change.
+        for (std::size_t i = 0; i < m_tests.size(); ++i) {
+            const auto& rows = m_tests[i]->measurements();
+            if (m_latest && i < m_latest->curves.size() && m_latest->curves[i] && m_latest->curves[i]->size() == rows.size())
+                p->curves.push_back(m_latest->curves[i]);
+            else
+                p->curves.push_back(std::make_shared<const std::vector<Measurement>>(rows));
+        }
+        m_latest = p;
+    }
+}
+
+}  // namespace triaxlab::gui

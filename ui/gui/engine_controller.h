@@ -1,0 +1,82 @@
+#pragma once
+// The engine thread. It owns the tests outright; the UI sends commands (queued slots, drained
+// between chunks of steps) and reads immutable publications (latest()) on its own timer, so
+// neither side ever waits for the other.
+#include <QObject>
+#include <QTimer>
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "triaxlab/triaxial_test.h"
+
+namespace triaxlab::gui {
+
+/// What the engine thread last published. Everything behind shared_ptr<const>: never changed.
+struct Publication {
+    std::shared_ptr<const Snapshot> snapshot;
+    /// Shearing curves of each test of the series so far (index = confining stress index).
+    std::vector<std::shared_ptr<const std::vector<Measurement>>> curves;
+    std::vector<double> confining_kPa;
+    int currentTest = -1;
+    Stage stage = Stage::Generation;
+    double stageProgress = 0;
+    std::int64_t step = 0;
+    double time = 0;                 ///< [s]
+    double particleStepsPerSecond = 0;
+    double secondsLeft = -1;         ///< estimate for the current stage, -1 = unknown
+    bool running = false;
+    std::string message;             ///< failure or information
+    std::uint64_t serial = 0;        ///< grows with each publication
+};
+
+class EngineController : public QObject {
+    Q_OBJECT
+public:
+    explicit EngineController(QObject* parent = nullptr);
+    ~EngineController() override;
+    /// Any thread.
+    std::shared_ptr<const Publication> latest() const;
+    /// Any thread: makes a running chunk return at once (used before quitting).
+    void interrupt();
+
+public slots:
+    void setConfig(const triaxlab::SimulationConfig& config);
+    void generate();        ///< run to the end of generation
+    void consolidate();     ///< run to the end of consolidation
+    void shear();           ///< run the current test to its end
+    void runSeries();       ///< every confining stress, one after another
+    void pause();
+    void resume();
+    void stepOnce();
+    void reset();
+    void shutdown();        ///< stop and release (engine thread)
+
+signals:
+    void failed(QString message);
+
+private:
+    enum class Goal { None, EndOfGeneration, EndOfConsolidation, EndOfTest, EndOfSeries };
+    void tick();
+    void start(Goal goal);
+    void publish();
+    bool ensureTests();
+
+    SimulationConfig m_config;
+    bool m_haveConfig = false;
+    std::unique_ptr<TriaxialTest> m_prototype;       // the generated specimen
+    std::vector<std::unique_ptr<TriaxialTest>> m_tests;
+    int m_current = 0;
+    Goal m_goal = Goal::None;
+    QTimer* m_timer = nullptr;
+    std::atomic<bool> m_interrupt{false};
+    mutable std::mutex m_publishMutex;
+    std::shared_ptr<const Publication> m_latest;
+    std::uint64_t m_serial = 0;
+    double m_rate = 0;
+    std::string m_message;
+};
+
+}  // namespace triaxlab::gui
