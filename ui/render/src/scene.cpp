@@ -61,9 +61,10 @@ Scene::Scene() : m(std::make_unique<Impl>()) {
     m->chains->GetProperty()->SetColor(0.1, 0.1, 0.1);
     m->bar->SetLookupTable(m->lut);
     m->bar->SetNumberOfLabels(5);
-    m->bar->SetWidth(0.08);
-    m->bar->SetHeight(0.6);
-    m->bar->SetPosition(0.9, 0.2);
+    m->bar->SetOrientationToHorizontal();
+    m->bar->SetWidth(0.5);
+    m->bar->SetHeight(0.1);
+    m->bar->SetPosition(0.25, 0.02);
     m->bar->GetTitleTextProperty()->SetColor(0.1, 0.1, 0.1);
     m->bar->GetLabelTextProperty()->SetColor(0.1, 0.1, 0.1);
     m->bar->UnconstrainedFontSizeOn();
@@ -124,7 +125,7 @@ void Scene::show(const Snapshot& snapshot, const SceneOptions& options) {
 void Scene::setCamera(CameraView view) {
     vtkCamera* cam = m->renderer->GetActiveCamera();
     const double zc = 0.5 * m->height;
-    const double d = 3.2 * std::max(m->height, 2 * m->radius);
+    const double d = 2.3 * std::max(m->height, 2 * m->radius);
     cam->SetFocalPoint(0, 0, zc);
     switch (view) {
         case CameraView::Front: cam->SetPosition(0, -d, zc); cam->SetViewUp(0, 0, 1); break;
