@@ -11,3 +11,8 @@ if(TRIAXLAB_BUILD_RENDER)
   target_link_libraries(triaxlab-cli PRIVATE -Wl,--no-as-needed ${OSMESA_LIBRARY} -Wl,--as-needed
                         triaxlab_render VTK::IOXML VTK::IOImage ${CMAKE_DL_LIBS})
 endif()
+
+if(TRIAXLAB_BUILD_GUI)
+  add_executable(triaxlab gui/main.cpp)
+  target_link_libraries(triaxlab PRIVATE triaxlab_gui triaxlab_warnings)
+endif()

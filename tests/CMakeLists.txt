@@ -24,3 +24,28 @@ add_test(NAME cli_bad_config_exits_2
 add_test(NAME cli_presets_load
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESETS=${PROJECT_SOURCE_DIR}/resources/presets
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/presets_check.cmake)
+
+if(TRIAXLAB_BUILD_RENDER)
+  add_executable(triaxlab_render_tests ui/render_adapter_test.cpp)
+  target_link_libraries(triaxlab_render_tests PRIVATE triaxlab_render GTest::gtest GTest::gtest_main triaxlab_warnings)
+  gtest_discover_tests(triaxlab_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  add_executable(image_compare ui/image_compare.cpp)
+  target_link_libraries(image_compare PRIVATE VTK::IOImage VTK::CommonCore)
+  add_test(NAME headless_snapshot_matches_reference
+    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DCOMPARE=$<TARGET_FILE:image_compare>
+            -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
+            -DREFERENCE=${CMAKE_CURRENT_SOURCE_DIR}/ui/reference/snapshot_small.png
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/snapshot_small.png -P ${CMAKE_CURRENT_SOURCE_DIR}/ui/snapshot_check.cmake)
+endif()
+
+if(TRIAXLAB_BUILD_GUI)
+  set(CMAKE_AUTOMOC ON)
+  add_executable(triaxlab_gui_tests ui/gui_test.cpp)
+  target_compile_definitions(triaxlab_gui_tests PRIVATE
+    TRIAXLAB_PRESET="${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json"
+    TRIAXLAB_SCREENSHOT="${CMAKE_CURRENT_BINARY_DIR}/gui_window.png")
+  target_link_libraries(triaxlab_gui_tests PRIVATE triaxlab_gui Qt5::Test)
+  # Needs an X server: scripts/test.sh runs CTest under xvfb-run.
+  add_test(NAME gui_runs_a_small_specimen COMMAND triaxlab_gui_tests)
+  set_tests_properties(gui_runs_a_small_specimen PROPERTIES TIMEOUT 600)
+endif()

@@ -80,3 +80,5 @@ private:
 };
 
 }  // namespace triaxlab::gui
+
+Q_DECLARE_METATYPE(triaxlab::SimulationConfig)

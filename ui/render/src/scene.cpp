@@ -53,6 +53,7 @@ Scene::Scene() : m(std::make_unique<Impl>()) {
     m->walls->GetProperty()->SetOpacity(0.18);
     m->walls->GetProperty()->EdgeVisibilityOn();
     m->walls->GetProperty()->SetEdgeColor(0.4, 0.45, 0.55);
+    m->tubes->SetInputData(vtkNew<vtkPolyData>());   // empty until chains are asked for
     m->tubes->SetVaryRadiusToVaryRadiusByAbsoluteScalar();
     m->tubes->SetNumberOfSides(6);
     m->chainMapper->SetInputConnection(m->tubes->GetOutputPort());

@@ -1,0 +1,266 @@
+#include "main_window.h"
+
+#include <QAction>
+#include <QCheckBox>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDir>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QSplitter>
+#include <QStatusBar>
+#include <QToolBar>
+#include <QVBoxLayout>
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkNew.h>
+#include <vtkRenderer.h>
+
+#include <chrono>
+#include <fstream>
+
+#include "plot_panel.h"
+#include "setup_panel.h"
+#include "triaxlab/io/config_json.h"
+
+#ifndef TRIAXLAB_RESOURCE_DIR
+#define TRIAXLAB_RESOURCE_DIR "resources"
+#endif
+
+namespace triaxlab::gui {
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+    qRegisterMetaType<triaxlab::SimulationConfig>("triaxlab::SimulationConfig");
+    setWindowTitle("triaxlab");
+    m_engine = new EngineController;
+    m_engine->moveToThread(&m_thread);
+    connect(&m_thread, &QThread::finished, m_engine, &QObject::deleteLater);
+    connect(m_engine, &EngineController::failed, this, [this](const QString& message) {
+        statusBar()->showMessage("stopped: " + message, 20000);
+    });
+    m_thread.start();
+
+    m_setup = new SetupPanel;
+    auto* dock = new QDockWidget("Specimen set-up", this);
+    dock->setObjectName("setupDock");
+    dock->setWidget(m_setup);
+    m_setup->setMinimumWidth(400);
+    addDockWidget(Qt::LeftDockWidgetArea, dock);
+    connect(m_setup, &SetupPanel::applied, this, &MainWindow::applyConfig);
+
+    m_plots = new PlotPanel;
+    auto* split = new QSplitter(Qt::Horizontal);
+    split->addWidget(buildViewPanel());
+    split->addWidget(m_plots);
+    m_plots->setMinimumWidth(560);
+    split->setStretchFactor(0, 3);
+    split->setStretchFactor(1, 2);
+    setCentralWidget(split);
+
+    m_status = new QLabel("no specimen");
+    m_progress = new QProgressBar;
+    m_progress->setRange(0, 1000);
+    m_progress->setMaximumWidth(220);
+    statusBar()->addPermanentWidget(m_status, 1);
+    statusBar()->addPermanentWidget(m_progress);
+    buildMenus();
+
+    connect(&m_poll, &QTimer::timeout, this, &MainWindow::poll);
+    m_poll.start(33);
+    resize(1500, 900);
+}
+
+MainWindow::~MainWindow() {
+    m_poll.stop();
+    if (m_thread.isRunning()) {
+        m_engine->interrupt();
+        QMetaObject::invokeMethod(m_engine, "shutdown", Qt::BlockingQueuedConnection);
+        m_thread.quit();
+        m_thread.wait();
+    }
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+    // Stop the engine cleanly: interrupt the running chunk, release the tests on their thread.
+    m_poll.stop();
+    m_engine->interrupt();
+    QMetaObject::invokeMethod(m_engine, "shutdown", Qt::BlockingQueuedConnection);
+    m_thread.quit();
+    m_thread.wait();
+    event->accept();
+}
+
+QWidget* MainWindow::buildViewPanel() {
+    auto* panel = new QWidget;
+    auto* layout = new QVBoxLayout(panel);
+    layout->setContentsMargins(0, 0, 0, 0);
+    auto* bar = new QHBoxLayout;
+    m_colorBox = new QComboBox;
+    m_colorBox->setObjectName("colorField");
+    for (render::ColorField f : render::allColorFields())
+        m_colorBox->addItem(QString::fromStdString(render::colorFieldTitle(f)), QString::fromUtf8(render::colorFieldName(f).data()));
+    connect(m_colorBox, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int) {
+        m_options.color = *render::colorFieldFromName(m_colorBox->currentData().toString().toStdString());
+        redraw();
+    });
+    auto* cut = new QCheckBox("half cut");
+    auto* angle = new QDoubleSpinBox;
+    angle->setRange(-180, 180);
+    angle->setSuffix(" deg");
+    auto* bulge = new QDoubleSpinBox;
+    bulge->setRange(1, 100);
+    bulge->setValue(1);
+    bulge->setPrefix("bulge x");
+    auto* chains = new QCheckBox("force chains");
+    connect(cut, &QCheckBox::toggled, this, [this](bool on) { m_options.halfCut = on; redraw(); });
+    connect(angle, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this](double a) { m_options.cutAngle_deg = a; redraw(); });
+    connect(bulge, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this](double b) { m_options.bulgeExaggeration = b; redraw(); });
+    connect(chains, &QCheckBox::toggled, this, [this](bool on) { m_options.showForceChains = on; redraw(); });
+    bar->addWidget(new QLabel("colour"));
+    bar->addWidget(m_colorBox, 1);
+    bar->addWidget(cut);
+    bar->addWidget(angle);
+    bar->addWidget(bulge);
+    bar->addWidget(chains);
+    layout->addLayout(bar);
+    m_view = new QVTKOpenGLNativeWidget;
+    vtkNew<vtkGenericOpenGLRenderWindow> window;
+    window->SetMultiSamples(0);   // RENDERING.md: black grabs and 3x slower with multisampling
+    m_view->setRenderWindow(window);
+    m_view->renderWindow()->AddRenderer(m_scene.renderer());
+    m_view->setMinimumSize(400, 400);
+    layout->addWidget(m_view, 1);
+    return panel;
+}
+
+void MainWindow::buildMenus() {
+    QMenu* file = menuBar()->addMenu("&File");
+    file->addAction("&Open config...", this, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, "Open config", TRIAXLAB_RESOURCE_DIR "/presets", "JSON (*.json)");
+        if (!path.isEmpty()) loadConfigFile(path);
+    });
+    file->addAction("&Save config...", this, &MainWindow::saveConfig);
+    QMenu* presets = file->addMenu("&Presets");
+    const QDir dir(TRIAXLAB_RESOURCE_DIR "/presets");
+    for (const QFileInfo& f : dir.entryInfoList({"*.json"}, QDir::Files, QDir::Name))
+        presets->addAction(f.baseName(), this, [this, path = f.absoluteFilePath()] { loadConfigFile(path); });
+    file->addAction("&Export plots (PNG, SVG, CSV)...", this, &MainWindow::exportPlots);
+    file->addAction("Save window &screenshot...", this, [this] {
+        const QString path = QFileDialog::getSaveFileName(this, "Screenshot", "triaxlab.png", "PNG (*.png)");
+        if (!path.isEmpty()) grab().save(path);
+    });
+    file->addSeparator();
+    file->addAction("&Quit", this, &QWidget::close, QKeySequence::Quit);
+
+    QToolBar* run = addToolBar("Run");
+    run->setObjectName("runToolbar");
+    auto command = [this](const char* slot) { return [this, slot] { QMetaObject::invokeMethod(m_engine, slot, Qt::QueuedConnection); }; };
+    QMenu* runMenu = menuBar()->addMenu("&Run");
+    const struct { const char* label; const char* slot; } actions[] = {
+        {"Generate", "generate"}, {"Consolidate", "consolidate"}, {"Shear", "shear"}, {"Run series", "runSeries"},
+        {"Pause", "pause"}, {"Resume", "resume"}, {"Step", "stepOnce"}, {"Reset", "reset"}};
+    for (const auto& a : actions) {
+        QAction* act = runMenu->addAction(a.label, this, command(a.slot));
+        act->setObjectName(QString("action_") + a.slot);
+        run->addAction(act);
+    }
+    QMenu* view = menuBar()->addMenu("&View");
+    view->addAction("Front", this, [this] { m_scene.setCamera(render::CameraView::Front); m_view->renderWindow()->Render(); });
+    view->addAction("Top", this, [this] { m_scene.setCamera(render::CameraView::Top); m_view->renderWindow()->Render(); });
+    view->addAction("Iso", this, [this] { m_scene.setCamera(render::CameraView::Iso); m_view->renderWindow()->Render(); });
+    view->addAction("Reset camera", this, [this] { m_scene.resetCamera(); m_view->renderWindow()->Render(); });
+}
+
+void MainWindow::loadConfigFile(const QString& path) {
+    try {
+        applyConfig(io::loadConfig(path.toStdString()));
+        setWindowTitle("triaxlab - " + QFileInfo(path).fileName());
+    } catch (const std::exception& e) {
+        QMessageBox::warning(this, "Cannot open the config", QString::fromStdString(e.what()));
+    }
+}
+
+void MainWindow::applyConfig(const SimulationConfig& config) {
+    m_config = config;
+    m_setup->setConfig(config);
+    m_plots->clear();
+    m_shown.reset();
+    QMetaObject::invokeMethod(m_engine, "setConfig", Qt::QueuedConnection, Q_ARG(triaxlab::SimulationConfig, config));
+}
+
+void MainWindow::setColorField(const QString& name) {
+    const int i = m_colorBox->findData(name);
+    if (i >= 0) m_colorBox->setCurrentIndex(i);
+}
+
+void MainWindow::saveConfig() {
+    SimulationConfig c;
+    if (!m_setup->config(c)) {
+        QMessageBox::warning(this, "Invalid set-up", m_setup->lastError());
+        return;
+    }
+    const QString path = QFileDialog::getSaveFileName(this, "Save config", QString::fromStdString(c.name) + ".json", "JSON (*.json)");
+    if (path.isEmpty()) return;
+    std::ofstream out(path.toStdString());
+    out << io::toJson(c).dump(2) << "\n";
+}
+
+void MainWindow::exportPlots() {
+    const QString dir = QFileDialog::getExistingDirectory(this, "Export plots to");
+    if (dir.isEmpty()) return;
+    const QStringList files = m_plots->exportAll(dir + "/" + QString::fromStdString(m_config.name));
+    statusBar()->showMessage(QString("wrote %1 files to %2").arg(files.size()).arg(dir), 10000);
+}
+
+QImage MainWindow::grabView() { return m_view->grabFramebuffer(); }
+
+void MainWindow::redraw() {
+    if (!m_shown) return;
+    m_scene.show(*m_shown, m_options);
+    m_view->renderWindow()->Render();
+    ++m_frames;
+}
+
+void MainWindow::poll() {
+    const auto p = m_engine->latest();
+    if (!p || (m_last && p->serial == m_last->serial)) return;
+    m_last = p;
+    // New pictures of a running engine at most every 100 ms: software rendering shares the
+    // two cores with the engine. Camera interaction renders at its own pace.
+    const auto now = std::chrono::steady_clock::now();
+    if (p->snapshot && p->snapshot != m_shown && (!p->running || now - m_lastDraw > std::chrono::milliseconds(100))) {
+        m_shown = p->snapshot;
+        m_lastDraw = now;
+        redraw();
+    }
+    m_plots->setCurves(p->curves, p->confining_kPa);
+    updateStatus(*p);
+}
+
+void MainWindow::updateStatus(const Publication& p) {
+    QString test = p.currentTest >= 0 && p.currentTest < int(p.confining_kPa.size())
+                       ? QString("sigma3 %1 kPa").arg(p.confining_kPa[p.currentTest]) : QString("specimen");
+    const double eps = p.snapshot ? 100 * p.snapshot->latest.axialStrain : 0;
+    const double inertial = p.snapshot ? p.snapshot->latest.inertialNumber : 0;
+    QString left = p.secondsLeft >= 0 ? QString(", %1 s left").arg(p.secondsLeft, 0, 'f', 0) : QString();
+    m_status->setText(QString("%1 | %2%3 | step %4 | t %5 ms | eps_a %6 % | %7 M particle-steps/s | I %8%9%10")
+                          .arg(test, stageName(p.stage), p.running ? "" : " (paused)")
+                          .arg(p.step)
+                          .arg(1e3 * p.time, 0, 'f', 2)
+                          .arg(eps, 0, 'f', 2)
+                          .arg(p.particleStepsPerSecond / 1e6, 0, 'f', 2)
+                          .arg(inertial, 0, 'e', 1)
+                          .arg(left)
+                          .arg(p.message.empty() ? QString() : " | " + QString::fromStdString(p.message)));
+    m_progress->setValue(static_cast<int>(1000 * p.stageProgress));
+    m_progress->setFormat(QString("%1 %p%").arg(stageName(p.stage)));
+}
+
+}  // namespace triaxlab::gui

@@ -1,0 +1,220 @@
+#include "plot_panel.h"
+
+#include <QFile>
+#include <QGridLayout>
+#include <QMenu>
+#include <QPainter>
+#include <QSvgGenerator>
+#include <QTextStream>
+#include <QtCharts/QChart>
+#include <QtCharts/QChartView>
+#include <QtCharts/QLineSeries>
+#include <QtCharts/QValueAxis>
+
+#include <cmath>
+#include <numbers>
+
+#include "triaxlab/analysis.h"
+
+using namespace QtCharts;
+
+namespace triaxlab::gui {
+
+struct PlotPanel::Plot {
+    QString key;
+    QChartView* view = nullptr;
+    QValueAxis* x = nullptr;
+    QValueAxis* y = nullptr;
+    std::vector<QLineSeries*> series;
+};
+
+namespace {
+const QColor kColors[] = {QColor(0x1f77b4), QColor(0xd62728), QColor(0x2ca02c), QColor(0x9467bd),
+                          QColor(0xff7f0e), QColor(0x8c564b), QColor(0x17becf)};
+
+void fitAxes(QValueAxis* x, QValueAxis* y, const std::vector<QLineSeries*>& series, bool equal = false) {
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (auto* s : series)
+        for (const QPointF& p : s->pointsVector()) {
+            x0 = std::min(x0, p.x()); x1 = std::max(x1, p.x());
+            y0 = std::min(y0, p.y()); y1 = std::max(y1, p.y());
+        }
+    if (x0 > x1) return;
+    if (equal) { x0 = std::min(x0, 0.0); y0 = 0; y1 = std::max(y1, 0.5 * (x1 - x0)); }
+    const double px = 0.05 * std::max(1e-9, x1 - x0), py = 0.05 * std::max(1e-9, y1 - y0);
+    x->setRange(x0 - px, x1 + px);
+    y->setRange(y0 - py, y1 + py);
+}
+}  // namespace
+
+PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
+    auto* grid = new QGridLayout(this);
+    const struct { const char* key; const char* title; const char* x; const char* y; } specs[] = {
+        {"q_eps_a", "Deviatoric stress", "axial strain eps_a [%]", "q [kPa]"},
+        {"eps_v_eps_a", "Volumetric strain (compression +)", "axial strain eps_a [%]", "eps_v [%]"},
+        {"stress_path", "Stress path", "p [kPa]", "q [kPa]"},
+        {"mohr", "Mohr circles at peak, failure envelope", "normal stress [kPa]", "shear stress [kPa]"},
+    };
+    int k = 0;
+    for (const auto& s : specs) {
+        auto plot = std::make_unique<Plot>();
+        plot->key = s.key;
+        auto* chart = new QChart;
+        chart->setTitle(s.title);
+        chart->legend()->setAlignment(Qt::AlignBottom);
+        plot->x = new QValueAxis;
+        plot->x->setTitleText(s.x);
+        plot->x->setLabelFormat("%.3g");
+        plot->y = new QValueAxis;
+        plot->y->setTitleText(s.y);
+        plot->y->setLabelFormat("%.3g");
+        chart->addAxis(plot->x, Qt::AlignBottom);
+        chart->addAxis(plot->y, Qt::AlignLeft);
+        plot->view = new QChartView(chart);
+        plot->view->setObjectName(QString("plot_") + s.key);
+        plot->view->setRenderHint(QPainter::Antialiasing);
+        plot->view->setRubberBand(QChartView::RectangleRubberBand);
+        plot->view->setContextMenuPolicy(Qt::CustomContextMenu);
+        Plot* raw = plot.get();
+        connect(plot->view, &QWidget::customContextMenuRequested, this, [this, raw](const QPoint& at) {
+            QMenu menu;
+            menu.addAction("Reset zoom", [raw] { fitAxes(raw->x, raw->y, raw->series, raw->key == "mohr"); });
+            menu.exec(raw->view->mapToGlobal(at));
+        });
+        grid->addWidget(plot->view, k / 2, k % 2);
+        m_plots.push_back(std::move(plot));
+        ++k;
+    }
+}
+
+PlotPanel::~PlotPanel() = default;
+
+void PlotPanel::clear() {
+    for (auto& p : m_plots) {
+        p->view->chart()->removeAllSeries();
+        p->series.clear();
+    }
+    m_curves.clear();
+}
+
+int PlotPanel::pointCount() const {
+    int n = 0;
+    for (auto* s : m_plots[0]->series) n += s->count();
+    return n;
+}
+
+void PlotPanel::setCurves(const std::vector<std::shared_ptr<const std::vector<Measurement>>>& curves,
+                          const std::vector<double>& confining) {
+    if (curves == m_curves && confining == m_confining) return;
+    m_confining = confining;
+    auto ensure = [&](Plot& plot, std::size_t count, bool named) {
+        while (plot.series.size() < count) {
+            auto* s = new QLineSeries;
+            const std::size_t i = plot.series.size();
+            s->setColor(kColors[i % std::size(kColors)]);
+            if (named && i < confining.size()) s->setName(QString("sigma3 %1 kPa").arg(confining[i]));
+            plot.view->chart()->addSeries(s);
+            s->attachAxis(plot.x);
+            s->attachAxis(plot.y);
+            plot.series.push_back(s);
+        }
+    };
+    std::vector<FailurePoint> failure;
+    for (std::size_t i = 0; i < curves.size(); ++i) {
+        const bool changed = i >= m_curves.size() || m_curves[i] != curves[i];
+        if (!changed || !curves[i]) continue;
+        QVector<QPointF> a, b, c;
+        for (const Measurement& m : *curves[i]) {
+            a.append({100 * m.axialStrain, m.q / 1e3});
+            b.append({100 * m.axialStrain, 100 * m.volumetricStrain});
+            c.append({m.p / 1e3, m.q / 1e3});
+        }
+        for (int k = 0; k < 3; ++k) ensure(*m_plots[k], curves.size(), true);
+        m_plots[0]->series[i]->replace(a);
+        m_plots[1]->series[i]->replace(b);
+        m_plots[2]->series[i]->replace(c);
+    }
+    // Mohr circles of tests past their peak, and the envelope through them.
+    Plot& mohr = *m_plots[3];
+    mohr.view->chart()->removeAllSeries();
+    mohr.series.clear();
+    for (std::size_t i = 0; i < curves.size(); ++i) {
+        if (!curves[i] || curves[i]->size() < 3) continue;
+        TestCurve tc;
+        for (const Measurement& m : *curves[i]) {
+            tc.axialStrain.push_back(m.axialStrain);
+            tc.volumetricStrain.push_back(m.volumetricStrain);
+            tc.deviatoricStress.push_back(m.q);
+            tc.confiningStress.push_back(m.sigma3);
+        }
+        try {
+            const TestFeatures f = deriveFeatures(tc);
+            if (!f.hasPeak) continue;
+            const FailurePoint fp{1e3 * f.sigma3_kPa, 1e3 * (f.q_peak_kPa + f.sigma3_kPa)};
+            failure.push_back(fp);
+            const MohrCircle circle = mohrCircle(fp);
+            auto* s = new QLineSeries;
+            s->setName(QString("sigma3 %1 kPa").arg(i < confining.size() ? confining[i] : 0));
+            s->setColor(kColors[i % std::size(kColors)]);
+            for (int k = 0; k <= 90; ++k) {
+                const double a = std::numbers::pi * k / 90;
+                s->append((circle.centre + circle.radius * std::cos(a)) / 1e3, circle.radius * std::sin(a) / 1e3);
+            }
+            mohr.view->chart()->addSeries(s);
+            s->attachAxis(mohr.x);
+            s->attachAxis(mohr.y);
+            mohr.series.push_back(s);
+        } catch (const std::exception&) {
+        }
+    }
+    if (!failure.empty()) {
+        const FailureEnvelope e = fitFailureEnvelope(failure);
+        if (e.valid) {
+            double sMax = 0;
+            for (const auto& fp : failure) sMax = std::max(sMax, fp.sigma1);
+            auto* line = new QLineSeries;
+            line->setName(QString("envelope phi %1 deg, c %2 kPa").arg(e.phi_deg, 0, 'f', 1).arg(e.c_kPa, 0, 'f', 1));
+            line->setColor(Qt::black);
+            const double t = std::tan(e.phi_deg * std::numbers::pi / 180);
+            line->append(0, e.c_kPa);
+            line->append(sMax / 1e3, e.c_kPa + t * sMax / 1e3);
+            mohr.view->chart()->addSeries(line);
+            line->attachAxis(mohr.x);
+            line->attachAxis(mohr.y);
+            mohr.series.push_back(line);
+        }
+    }
+    m_curves = curves;
+    for (std::size_t k = 0; k < m_plots.size(); ++k) fitAxes(m_plots[k]->x, m_plots[k]->y, m_plots[k]->series, k == 3);
+}
+
+void PlotPanel::exportPlot(const Plot& plot, const QString& stem) {
+    plot.view->grab().save(stem + ".png");
+    QSvgGenerator svg;
+    svg.setFileName(stem + ".svg");
+    svg.setSize(plot.view->size());
+    svg.setViewBox(QRect(QPoint(0, 0), plot.view->size()));
+    svg.setTitle(plot.view->chart()->title());
+    QPainter painter(&svg);
+    plot.view->render(&painter);
+    painter.end();
+    QFile csv(stem + ".csv");
+    if (csv.open(QIODevice::WriteOnly | QIODevice::Text)) {
+        QTextStream out(&csv);
+        out << "series," << plot.x->titleText() << "," << plot.y->titleText() << "\n";
+        for (auto* s : plot.series)
+            for (const QPointF& p : s->pointsVector()) out << '"' << s->name() << "\"," << p.x() << "," << p.y() << "\n";
+    }
+}
+
+QStringList PlotPanel::exportAll(const QString& stem) {
+    QStringList files;
+    for (const auto& p : m_plots) {
+        const QString s = stem + "_" + p->key;
+        exportPlot(*p, s);
+        files << s + ".png" << s + ".svg" << s + ".csv";
+    }
+    return files;
+}
+
+}  // namespace triaxlab::gui
