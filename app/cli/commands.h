@@ -1,6 +1,10 @@
 #pragma once
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
+
+namespace triaxlab { struct Snapshot; }
 
 namespace triaxlab::cli {
 
@@ -10,6 +14,8 @@ struct RunOptions {
     std::vector<std::string> overrides;
     int cores = 0;
     bool quiet = false;
+    std::int64_t snapshotEvery = 0;   ///< steps between PNG frames (0 = none)
+    std::string colorBy = "displacement";
 };
 int runCommand(const RunOptions& options);
 
@@ -40,5 +46,8 @@ struct SnapshotOptions {
 };
 /// Only in builds with rendering (TRIAXLAB_BUILD_RENDER).
 int snapshotCommand(const SnapshotOptions& options);
+/// Only with rendering: a frame writer for `run --snapshot-every`, PNGs under outDir/frames_<s3>kPa/.
+std::function<void(int, const Snapshot&, std::int64_t)> makeFrameWriter(const std::string& outDir,
+    const std::vector<double>& confining_kPa, const std::string& colorBy);
 
 }  // namespace triaxlab::cli

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
     runCmd->add_option("--set", run.overrides, "Override a field: path.to.field=value (repeatable)");
     runCmd->add_option("--cores", run.cores, "Cores to use (0 = all)")->capture_default_str();
     runCmd->add_flag("--quiet", run.quiet, "No progress bars");
+    runCmd->add_option("--snapshot-every", run.snapshotEvery, "Write a PNG frame every N steps (headless rendering)");
+    runCmd->add_option("--color-by", run.colorBy, "Colour field of the frames")->capture_default_str();
 
     BenchOptions bench;
     auto* benchCmd = app.add_subcommand("bench", "Time the step loop on dense packings");

@@ -21,6 +21,14 @@ int runCommand(const RunOptions& options) {
     series.progress = [&](int test, Stage stage, double fraction, const Measurement* latest) {
         progress.update(test, stage, fraction, latest);
     };
+    if (options.snapshotEvery > 0) {
+#ifdef TRIAXLAB_HAVE_RENDER
+        series.frameEvery = options.snapshotEvery;
+        series.frame = makeFrameWriter(options.outDir, config.protocol.confining_kPa, options.colorBy);
+#else
+        throw ConfigError("--snapshot-every", "this triaxlab-cli was built without rendering (-DTRIAXLAB_BUILD_RENDER=ON)");
+#endif
+    }
     const io::SeriesResult result = io::runSeries(config, series);
     progress.finish();
 

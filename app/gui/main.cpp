@@ -1,5 +1,10 @@
 // triaxlab: the desktop lab. Usage: triaxlab [CONFIG] [--run]
 #include <QApplication>
+#include <QElapsedTimer>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <memory>
 #include <QCommandLineParser>
 #include <QSurfaceFormat>
 #include <QTimer>
@@ -21,6 +26,10 @@ int main(int argc, char** argv) {
     QCommandLineOption after("after", "seconds before the screenshot (default 20)", "SECONDS", "20");
     parser.addOption(shot);
     parser.addOption(after);
+    QCommandLineOption fps("measure-fps", "print the 3D view's frames per second on a packing of N spheres, then quit", "N");
+    QCommandLineOption engine("measure-engine", "run the config's series and print the engine's speed with the view drawing and without, SECONDS each, then quit", "SECONDS");
+    parser.addOption(fps);
+    parser.addOption(engine);
     parser.process(app);
     triaxlab::gui::MainWindow window;
     window.show();
@@ -28,6 +37,62 @@ int main(int argc, char** argv) {
     if (!args.isEmpty()) window.loadConfigFile(args.front());
     if (parser.isSet(run))
         QTimer::singleShot(0, &window, [&] { QMetaObject::invokeMethod(window.engine(), "runSeries", Qt::QueuedConnection); });
+    if (parser.isSet(fps)) {
+        QTimer::singleShot(500, &window, [&] {
+            triaxlab::SimulationConfig c;
+            c.grainSize.sieveSize_mm = {2.0, 3.0};
+            c.grainSize.passing_pct = {0.0, 100.0};
+            c.grainSize.tailCut_pct = 0;
+            c.grainSize.upscaling = 1;
+            c.specimen.porosity = 0.40;
+            const double n = parser.value(fps).toDouble(), meanVolume = 3.14159265 / 6 * 16.25e-9;
+            const double diameter = std::cbrt(2.0 * n * meanVolume / (1 - 0.40) / 3.14159265);
+            c.specimen.diameter_mm = 1e3 * diameter;
+            c.specimen.height_mm = 2e3 * diameter;
+            triaxlab::TriaxialTest test(c);
+            test.world().particles().setRadiusScale(1.0);
+            const auto snapshot = test.snapshot();
+            const double rate = window.measureFrameRate(*snapshot, 60);
+            std::printf("view: %zu spheres, %dx%d, %.1f frames per second\n", snapshot->position.size(),
+                        window.grabView().width(), window.grabView().height(), rate);
+            std::fflush(stdout);
+            window.close();
+        });
+    }
+    if (parser.isSet(engine)) {
+        const int ms = static_cast<int>(1000 * parser.value(engine).toDouble());
+        auto* timer = new QTimer(&window);
+        auto phase = std::make_shared<int>(0);
+        auto sum = std::make_shared<std::array<double, 2>>(std::array<double, 2>{0, 0});
+        auto count = std::make_shared<std::array<int, 2>>(std::array<int, 2>{0, 0});
+        auto started = std::make_shared<QElapsedTimer>();
+        // Sample the engine's rate during shearing: drawing on, then off.
+        QObject::connect(timer, &QTimer::timeout, &window, [&, timer, phase, sum, count, started, ms] {
+            const auto p = window.lastPublication();
+            if (!p || p->stage != triaxlab::Stage::Shearing) return;
+            if (!started->isValid()) started->start();
+            if (*phase < 2 && started->elapsed() > ms / 4) {   // skip the first quarter
+                (*sum)[*phase] += p->particleStepsPerSecond;
+                ++(*count)[*phase];
+            }
+            if (started->elapsed() > ms) {
+                if (*phase == 0) {
+                    *phase = 1;
+                    window.setViewUpdates(false);
+                    started->restart();
+                } else {
+                    timer->stop();
+                    const double on = (*sum)[0] / std::max(1, (*count)[0]), off = (*sum)[1] / std::max(1, (*count)[1]);
+                    std::printf("engine: %.2f M particle-steps/s with the view drawing (%d frames), %.2f M without: %.1f %% slower\n",
+                                on / 1e6, window.framesDrawn(), off / 1e6, 100 * (1 - on / off));
+                    std::fflush(stdout);
+                    window.close();
+                }
+            }
+        });
+        timer->start(100);
+        QTimer::singleShot(0, &window, [&] { QMetaObject::invokeMethod(window.engine(), "runSeries", Qt::QueuedConnection); });
+    }
     if (parser.isSet(shot)) {
         QTimer::singleShot(static_cast<int>(1000 * parser.value(after).toDouble()), &window, [&] {
             window.grab().save(parser.value(shot));

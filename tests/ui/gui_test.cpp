@@ -46,7 +46,23 @@ private slots:
         qInfo("colour switch changed %ld of %d sampled pixels", changed, before.width() * before.height() / 4);
         QVERIFY(changed > before.width() * before.height() / 4 / 50);
         QVERIFY(window.grab().save(TRIAXLAB_SCREENSHOT));
+        QVERIFY(window.replayFrameCount() > 0);
+        window.replayFrame(0);   // replay the first stored frame, then back to live
+        window.replayFrame(window.replayFrameCount());
+
+        // Save the run, reopen it in a second window: curves and frames come back.
+        const QString dir = QString(TRIAXLAB_SCREENSHOT) + ".run";
+        window.saveRunTo(dir);
+        const int points = window.plots()->pointCount();
         window.close();   // stops the engine thread cleanly
+        MainWindow reopened;
+        reopened.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&reopened));
+        reopened.openRun(dir);
+        QCOMPARE(reopened.plots()->pointCount(), points);
+        QVERIFY(reopened.replayFrameCount() > 0);
+        const QImage first = reopened.grabView();
+        QVERIFY(!first.isNull());
     }
 
     void badConfigIsMarkedNotRun() {

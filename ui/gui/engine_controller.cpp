@@ -6,6 +6,7 @@ namespace triaxlab::gui {
 namespace {
 constexpr std::int64_t kChunkSteps = 200;   // between command checks; a few ms for 3,000 spheres
 constexpr double kChunkSeconds = 0.03;      // and at least this often, for 30 Hz publications
+constexpr std::size_t kRowsPerFrame = 10;   // a replay frame every 10 output rows (0.5 % strain)
 }
 
 EngineController::EngineController(QObject* parent) : QObject(parent) {
@@ -50,6 +51,7 @@ void EngineController::reset() {
     m_goal = Goal::None;
     m_prototype.reset();
     m_tests.clear();
+    m_frames.clear();
     m_current = 0;
     m_message.clear();
     ensureTests();
@@ -145,13 +147,26 @@ void EngineController::tick() {
     publish();
 }
 
+void EngineController::keepFrames() {
+    m_frames.resize(m_tests.size());
+    for (std::size_t i = 0; i < m_tests.size(); ++i) {
+        const TriaxialTest& t = *m_tests[i];
+        const std::size_t rows = t.measurements().size();
+        const std::size_t wanted = rows == 0 ? 0 : 1 + (rows - 1) / kRowsPerFrame + (t.stage() == Stage::Finished ? 1 : 0);
+        if (m_frames[i].size() < wanted && (static_cast<int>(i) == m_current || t.stage() == Stage::Finished))
+            m_frames[i].push_back(t.snapshot());
+    }
+}
+
 void EngineController::publish() {
+    keepFrames();
     auto p = std::make_shared<Publication>();
     p->serial = ++m_serial;
     p->confining_kPa = m_config.protocol.confining_kPa;
     p->message = m_message;
     p->running = m_timer && m_timer->isActive();
     p->particleStepsPerSecond = m_rate;
+    p->frames = m_frames;
     const TriaxialTest* t = m_tests.empty() ? m_prototype.get() : m_tests[m_current].get();
     if (t) {
         p->snapshot = t->snapshot();

@@ -20,6 +20,8 @@ struct Publication {
     /// Shearing curves of each test of the series so far (index = confining stress index).
     std::vector<std::shared_ptr<const std::vector<Measurement>>> curves;
     std::vector<double> confining_kPa;
+    /// Stored pictures of each test for replay: one every few output rows during shearing.
+    std::vector<std::vector<std::shared_ptr<const Snapshot>>> frames;
     int currentTest = -1;
     Stage stage = Stage::Generation;
     double stageProgress = 0;
@@ -68,6 +70,8 @@ private:
     bool m_haveConfig = false;
     std::unique_ptr<TriaxialTest> m_prototype;       // the generated specimen
     std::vector<std::unique_ptr<TriaxialTest>> m_tests;
+    std::vector<std::vector<std::shared_ptr<const Snapshot>>> m_frames;
+    void keepFrames();
     int m_current = 0;
     Goal m_goal = Goal::None;
     QTimer* m_timer = nullptr;

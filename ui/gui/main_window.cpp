@@ -14,21 +14,28 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressBar>
+#include <QSlider>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QToolBar>
 #include <QVBoxLayout>
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkCamera.h>
 #include <vtkNew.h>
 #include <vtkRenderer.h>
 
 #include <chrono>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "plot_panel.h"
 #include "setup_panel.h"
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/writers.h"
+#include "triaxlab/render/state_io.h"
 
 #ifndef TRIAXLAB_RESOURCE_DIR
 #define TRIAXLAB_RESOURCE_DIR "resources"
@@ -137,6 +144,17 @@ QWidget* MainWindow::buildViewPanel() {
     m_view->renderWindow()->AddRenderer(m_scene.renderer());
     m_view->setMinimumSize(400, 400);
     layout->addWidget(m_view, 1);
+    auto* replay = new QHBoxLayout;
+    m_replay = new QSlider(Qt::Horizontal);
+    m_replay->setObjectName("replaySlider");
+    m_replay->setRange(0, 0);
+    m_replayLabel = new QLabel("live");
+    m_replayLabel->setMinimumWidth(260);
+    replay->addWidget(new QLabel("replay"));
+    replay->addWidget(m_replay, 1);
+    replay->addWidget(m_replayLabel);
+    layout->addLayout(replay);
+    connect(m_replay, &QSlider::valueChanged, this, [this](int v) { showFrame(v); });
     return panel;
 }
 
@@ -147,6 +165,16 @@ void MainWindow::buildMenus() {
         if (!path.isEmpty()) loadConfigFile(path);
     });
     file->addAction("&Save config...", this, &MainWindow::saveConfig);
+    file->addAction("Save &run...", this, &MainWindow::saveRun);
+    file->addAction("Open r&un...", this, [this] {
+        const QString dir = QFileDialog::getExistingDirectory(this, "Open a saved run");
+        if (dir.isEmpty()) return;
+        try {
+            openRun(dir);
+        } catch (const std::exception& e) {
+            QMessageBox::warning(this, "Cannot open the run", QString::fromStdString(e.what()));
+        }
+    });
     QMenu* presets = file->addMenu("&Presets");
     const QDir dir(TRIAXLAB_RESOURCE_DIR "/presets");
     for (const QFileInfo& f : dir.entryInfoList({"*.json"}, QDir::Files, QDir::Name))
@@ -188,11 +216,115 @@ void MainWindow::loadConfigFile(const QString& path) {
 }
 
 void MainWindow::applyConfig(const SimulationConfig& config) {
+    m_openedFrames.clear();
+    m_openedCurves.clear();
+    m_replaying = false;
     m_config = config;
     m_setup->setConfig(config);
     m_plots->clear();
     m_shown.reset();
     QMetaObject::invokeMethod(m_engine, "setConfig", Qt::QueuedConnection, Q_ARG(triaxlab::SimulationConfig, config));
+}
+
+std::vector<std::shared_ptr<const Snapshot>> MainWindow::allFrames() const {
+    std::vector<std::shared_ptr<const Snapshot>> all;
+    const auto& source = !m_openedFrames.empty() ? m_openedFrames
+                         : (m_last ? m_last->frames : std::vector<std::vector<std::shared_ptr<const Snapshot>>>{});
+    for (const auto& test : source) all.insert(all.end(), test.begin(), test.end());
+    return all;
+}
+
+void MainWindow::updateReplay() {
+    const int n = static_cast<int>(allFrames().size());
+    const bool atEnd = m_replay->value() >= m_replay->maximum();
+    m_replay->blockSignals(true);
+    m_replay->setRange(0, n);   // n = live
+    if (atEnd && m_openedFrames.empty()) m_replay->setValue(n);
+    m_replay->blockSignals(false);
+}
+
+void MainWindow::showFrame(int index) {
+    const auto frames = allFrames();
+    if (index >= static_cast<int>(frames.size())) {
+        m_replaying = false;
+        m_replayLabel->setText(m_openedFrames.empty() ? "live" : "end");
+        if (m_last && m_last->snapshot && m_openedFrames.empty()) m_shown = m_last->snapshot;
+        else if (!frames.empty()) m_shown = frames.back();
+    } else {
+        m_replaying = true;
+        m_shown = frames[index];
+        m_replayLabel->setText(QString("frame %1/%2: eps_a %3 %, sigma3 %4 kPa")
+                                   .arg(index + 1).arg(frames.size())
+                                   .arg(100 * m_shown->latest.axialStrain, 0, 'f', 2)
+                                   .arg(m_shown->latest.sigma3 / 1e3, 0, 'f', 0));
+    }
+    redraw();
+}
+
+void MainWindow::saveRun() {
+    const QString dir = QFileDialog::getExistingDirectory(this, "Save the run into");
+    if (dir.isEmpty()) return;
+    try {
+        saveRunTo(dir);
+        statusBar()->showMessage("run saved to " + dir, 10000);
+    } catch (const std::exception& e) {
+        QMessageBox::warning(this, "Cannot save the run", QString::fromStdString(e.what()));
+    }
+}
+
+void MainWindow::saveRunTo(const QString& dirName) {
+    const std::string dir = dirName.toStdString();
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir + "/config.json") << io::toJson(m_config).dump(2) << "\n";
+    const auto p = m_engine->latest();
+    for (std::size_t i = 0; i < p->confining_kPa.size(); ++i) {
+        const std::string stem = dir + "/test_" + std::to_string(std::llround(p->confining_kPa[i])) + "kPa";
+        if (i < p->curves.size() && p->curves[i]) io::writeMeasurementsCsv(stem + ".csv", *p->curves[i]);
+        if (i >= p->frames.size() || p->frames[i].empty()) continue;
+        std::filesystem::create_directories(stem + "_frames");
+        for (std::size_t k = 0; k < p->frames[i].size(); ++k) {
+            char name[32];
+            std::snprintf(name, sizeof name, "/frame_%04zu.vtp", k);
+            io::writeParticlesVtp(stem + "_frames" + name, *p->frames[i][k]);
+        }
+    }
+}
+
+void MainWindow::openRun(const QString& dirName) {
+    const std::string dir = dirName.toStdString();
+    const SimulationConfig config = io::loadConfig(dir + "/config.json");
+    std::vector<std::shared_ptr<const std::vector<Measurement>>> curves;
+    std::vector<std::vector<std::shared_ptr<const Snapshot>>> frames;
+    for (double s : config.protocol.confining_kPa) {
+        const std::string stem = dir + "/test_" + std::to_string(std::llround(s)) + "kPa";
+        curves.push_back(std::filesystem::exists(stem + ".csv")
+                             ? std::make_shared<const std::vector<Measurement>>(io::readMeasurementsCsv(stem + ".csv"))
+                             : std::make_shared<const std::vector<Measurement>>());
+        std::vector<std::string> files;
+        if (std::filesystem::is_directory(stem + "_frames"))
+            for (const auto& e : std::filesystem::directory_iterator(stem + "_frames"))
+                if (e.path().extension() == ".vtp") files.push_back(e.path().string());
+        std::sort(files.begin(), files.end());
+        std::vector<std::shared_ptr<const Snapshot>> test;
+        for (const auto& f : files) {
+            auto snap = std::make_shared<Snapshot>(render::readSnapshotVtp(f));
+            if (snap->latest.sigma3 == 0) snap->latest.sigma3 = 1e3 * s;
+            test.push_back(snap);
+        }
+        frames.push_back(std::move(test));
+    }
+    // Stop the engine's own specimen from drawing over the opened run.
+    QMetaObject::invokeMethod(m_engine, "pause", Qt::QueuedConnection);
+    m_config = config;
+    m_setup->setConfig(config);
+    m_openedCurves = curves;
+    m_openedFrames = frames;
+    m_plots->clear();
+    m_plots->setCurves(curves, config.protocol.confining_kPa);
+    setWindowTitle("triaxlab - run " + QFileInfo(dirName).fileName());
+    updateReplay();
+    m_replay->setValue(0);
+    showFrame(0);
 }
 
 void MainWindow::setColorField(const QString& name) {
@@ -219,6 +351,19 @@ void MainWindow::exportPlots() {
     statusBar()->showMessage(QString("wrote %1 files to %2").arg(files.size()).arg(dir), 10000);
 }
 
+double MainWindow::measureFrameRate(const Snapshot& snapshot, int frames) {
+    m_scene.show(snapshot, m_options);
+    m_view->renderWindow()->Render();   // first frame builds the buffers
+    vtkCamera* camera = m_scene.renderer()->GetActiveCamera();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < frames; ++k) {
+        camera->Azimuth(360.0 / frames);
+        m_view->renderWindow()->Render();
+    }
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return frames / s;
+}
+
 QImage MainWindow::grabView() { return m_view->grabFramebuffer(); }
 
 void MainWindow::redraw() {
@@ -235,13 +380,14 @@ void MainWindow::poll() {
     // New pictures of a running engine at most every 100 ms: software rendering shares the
     // two cores with the engine. Camera interaction renders at its own pace.
     const auto now = std::chrono::steady_clock::now();
-    if (p->snapshot && p->snapshot != m_shown && (!p->running || now - m_lastDraw > std::chrono::milliseconds(100))) {
+    if (m_viewUpdates && !m_replaying && m_openedFrames.empty() && p->snapshot && p->snapshot != m_shown && (!p->running || now - m_lastDraw > std::chrono::milliseconds(100))) {
         m_shown = p->snapshot;
         m_lastDraw = now;
         redraw();
     }
-    m_plots->setCurves(p->curves, p->confining_kPa);
+    if (m_openedCurves.empty()) m_plots->setCurves(p->curves, p->confining_kPa);
     updateStatus(*p);
+    updateReplay();
 }
 
 void MainWindow::updateStatus(const Publication& p) {

@@ -17,6 +17,7 @@ class QProgressBar;
 class QComboBox;
 class QCheckBox;
 class QDoubleSpinBox;
+class QSlider;
 
 namespace triaxlab::gui {
 
@@ -30,6 +31,13 @@ public:
     ~MainWindow() override;
 
     void loadConfigFile(const QString& path);
+    /// Opens a saved run folder (config, curves, frames); throws std::runtime_error.
+    void openRun(const QString& dir);
+    /// Writes the current run to a folder: config.json, test_<s3>kPa.csv, frames_<s3>kPa/*.vtp.
+    void saveRunTo(const QString& dir);
+    /// Frames available for replay, and the replay slider (tests).
+    int replayFrameCount() const { return static_cast<int>(allFrames().size()); }
+    void replayFrame(int index) { showFrame(index); }
     /// New specimen from this configuration (shown in the set-up panel too).
     void applyConfig(const SimulationConfig& config);
     EngineController* engine() { return m_engine; }
@@ -41,6 +49,10 @@ public:
     /// Frames drawn by the 3D view since start.
     int framesDrawn() const { return m_frames; }
     std::shared_ptr<const Publication> lastPublication() const { return m_last; }
+    /// Turns drawing of new engine snapshots on or off (for measuring the engine's speed).
+    void setViewUpdates(bool on) { m_viewUpdates = on; }
+    /// Draws `snapshot` `frames` times while orbiting the camera; returns frames per second.
+    double measureFrameRate(const Snapshot& snapshot, int frames);
 
 protected:
     void closeEvent(QCloseEvent* event) override;
@@ -51,6 +63,10 @@ private:
     void poll();
     void redraw();
     void saveConfig();
+    void saveRun();
+    void updateReplay();
+    void showFrame(int index);
+    std::vector<std::shared_ptr<const Snapshot>> allFrames() const;
     void exportPlots();
     void updateStatus(const Publication& p);
 
@@ -69,6 +85,13 @@ private:
     QProgressBar* m_progress = nullptr;
     SimulationConfig m_config;
     int m_frames = 0;
+    QSlider* m_replay = nullptr;
+    QLabel* m_replayLabel = nullptr;
+    bool m_replaying = false;
+    // A run opened from disk (no engine behind it).
+    std::vector<std::vector<std::shared_ptr<const Snapshot>>> m_openedFrames;
+    std::vector<std::shared_ptr<const std::vector<Measurement>>> m_openedCurves;
+    bool m_viewUpdates = true;
     std::chrono::steady_clock::time_point m_lastDraw{};
 };
 

@@ -1,68 +1,17 @@
 // `snapshot`: renders the lab's scene to PNG with no display, from a config (the specimen as
 // generated, or sheared to a strain) or from a state file (a run's *_particles.vtp).
-#include <vtkDataArray.h>
-#include <vtkFieldData.h>
-#include <vtkNew.h>
-#include <vtkPointData.h>
-#include <vtkPolyData.h>
-#include <vtkXMLPolyDataReader.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
 #include "../commands.h"
 #include "offscreen_renderer.h"
+#include "triaxlab/render/state_io.h"
 #include "triaxlab/io/config_json.h"
 
 namespace triaxlab::cli {
-namespace {
-
-Snapshot readState(const std::string& path) {
-    vtkNew<vtkXMLPolyDataReader> reader;
-    if (!reader->CanReadFile(path.c_str())) throw std::runtime_error(path + ": not a VTK PolyData (.vtp) file");
-    reader->SetFileName(path.c_str());
-    reader->Update();
-    vtkPolyData* poly = reader->GetOutput();
-    Snapshot s;
-    const vtkIdType n = poly->GetNumberOfPoints();
-    auto* pd = poly->GetPointData();
-    auto need = [&](const char* name, int components) {
-        vtkDataArray* a = pd->GetArray(name);
-        if (!a || a->GetNumberOfComponents() != components || a->GetNumberOfTuples() != n)
-            throw std::runtime_error(path + ": point array '" + name + "' missing or malformed (write it with triaxlab-cli run)");
-        return a;
-    };
-    vtkDataArray* radius = need("radius", 1);
-    vtkDataArray* velocity = need("velocity", 3);
-    vtkDataArray* displacement = need("displacement", 3);
-    vtkDataArray* rotation = need("rotation", 3);
-    vtkDataArray* force = pd->GetArray("contact_force");
-    for (vtkIdType i = 0; i < n; ++i) {
-        double x[3];
-        poly->GetPoint(i, x);
-        s.position.emplace_back(x[0], x[1], x[2]);
-        s.radius.push_back(radius->GetTuple1(i));
-        const double* v = velocity->GetTuple3(i);
-        s.velocity.emplace_back(v[0], v[1], v[2]);
-        const double* d = displacement->GetTuple3(i);
-        s.displacement.emplace_back(d[0], d[1], d[2]);
-        const double* r = rotation->GetTuple3(i);
-        s.rotation.emplace_back(r[0], r[1], r[2]);
-        s.contactForce.push_back(force ? force->GetTuple1(i) : 0.0);
-    }
-    vtkFieldData* fd = poly->GetFieldData();
-    vtkDataArray* platens = fd ? fd->GetArray("platen_z") : nullptr;
-    vtkDataArray* segments = fd ? fd->GetArray("segment_radius") : nullptr;
-    if (!platens || !segments || platens->GetNumberOfTuples() != 2 || segments->GetNumberOfTuples() < 1)
-        throw std::runtime_error(path + ": field data 'platen_z' / 'segment_radius' missing (write it with triaxlab-cli run)");
-    s.walls.setup(segments->GetTuple1(0), platens->GetTuple1(0), platens->GetTuple1(1), static_cast<int>(segments->GetNumberOfTuples()));
-    for (vtkIdType k = 0; k < segments->GetNumberOfTuples(); ++k) s.walls.radius[k] = segments->GetTuple1(k);
-    s.stage = Stage::Finished;
-    return s;
-}
-
-}  // namespace
 
 int snapshotCommand(const SnapshotOptions& o) {
     const auto color = render::colorFieldFromName(o.colorBy);
@@ -74,7 +23,7 @@ int snapshotCommand(const SnapshotOptions& o) {
         throw ConfigError("--size", "'" + o.size + "' is not WIDTHxHEIGHT (16..8192)");
     std::shared_ptr<const Snapshot> snapshot;
     if (std::filesystem::path(o.input).extension() == ".vtp") {
-        snapshot = std::make_shared<Snapshot>(readState(o.input));
+        snapshot = std::make_shared<Snapshot>(render::readSnapshotVtp(o.input));
     } else {
         const SimulationConfig config = io::loadConfig(o.input, o.overrides);
         TriaxialTest test(config);
@@ -98,6 +47,25 @@ int snapshotCommand(const SnapshotOptions& o) {
     std::printf("wrote %s (%dx%d, %zu spheres, colour by %s)\n", o.out.c_str(), width, height, snapshot->position.size(),
                 o.colorBy.c_str());
     return 0;
+}
+
+std::function<void(int, const Snapshot&, std::int64_t)> makeFrameWriter(const std::string& outDir,
+    const std::vector<double>& confining_kPa, const std::string& colorBy) {
+    const auto color = render::colorFieldFromName(colorBy);
+    if (!color) throw ConfigError("--color-by", "'" + colorBy + "' is not a colour field");
+    // One renderer for all tests; render() serialises the worker threads.
+    auto renderer = std::make_shared<OffscreenRenderer>(800, 600);
+    for (double s : confining_kPa)
+        std::filesystem::create_directories(outDir + "/frames_" + std::to_string(std::llround(s)) + "kPa");
+    return [=](int test, const Snapshot& snapshot, std::int64_t frame) {
+        render::SceneOptions options;
+        options.color = *color;
+        options.halfCut = true;
+        char name[64];
+        std::snprintf(name, sizeof name, "/frame_%06lld.png", static_cast<long long>(frame));
+        renderer->render(snapshot, options, render::CameraView::Front,
+                         outDir + "/frames_" + std::to_string(std::llround(confining_kPa[test])) + "kPa" + name);
+    };
 }
 
 }  // namespace triaxlab::cli

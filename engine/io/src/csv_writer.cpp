@@ -1,5 +1,6 @@
 #include <fstream>
 #include <iomanip>
+#include <sstream>
 #include <stdexcept>
 
 #include "triaxlab/io/writers.h"
@@ -25,6 +26,53 @@ void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement
         out << "\n";
     }
     if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+std::vector<Measurement> readMeasurementsCsv(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot open");
+    std::string line;
+    if (!std::getline(in, line)) throw std::runtime_error(path + ":1: empty file");
+    std::vector<std::string> header;
+    {
+        std::stringstream ss(line);
+        for (std::string h; std::getline(ss, h, ',');) header.push_back(h);
+    }
+    auto column = [&](const std::string& name) {
+        for (std::size_t k = 0; k < header.size(); ++k)
+            if (header[k] == name) return static_cast<int>(k);
+        throw std::runtime_error(path + ":1: no column '" + name + "'");
+    };
+    const int ea = column("eps_a_pct"), q = column("q_kPa"), ev = column("eps_v_pct"), pp = column("p_kPa"),
+              s1 = column("sigma1_kPa"), s3 = column("sigma3_kPa"), t = column("time_s"), st = column("step");
+    std::vector<Measurement> rows;
+    for (int number = 2; std::getline(in, line); ++number) {
+        if (line.empty()) continue;
+        std::vector<double> v;
+        std::stringstream ss(line);
+        for (std::string cell; std::getline(ss, cell, ',');) {
+            try {
+                v.push_back(std::stod(cell));
+            } catch (const std::exception&) {
+                throw std::runtime_error(path + ":" + std::to_string(number) + ": column " + header.at(std::min(v.size(), header.size() - 1)) +
+                                         ": '" + cell + "' is not a number");
+            }
+        }
+        if (v.size() != header.size())
+            throw std::runtime_error(path + ":" + std::to_string(number) + ": " + std::to_string(v.size()) + " values for " +
+                                     std::to_string(header.size()) + " columns");
+        Measurement m;
+        m.axialStrain = v[ea] / 100;
+        m.q = 1e3 * v[q];
+        m.volumetricStrain = v[ev] / 100;
+        m.p = 1e3 * v[pp];
+        m.sigma1 = 1e3 * v[s1];
+        m.sigma3 = 1e3 * v[s3];
+        m.time = v[t];
+        m.step = static_cast<std::int64_t>(v[st]);
+        rows.push_back(m);
+    }
+    return rows;
 }
 
 }  // namespace triaxlab::io

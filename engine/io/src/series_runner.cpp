@@ -62,6 +62,7 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
         const auto start = Clock::now();
         TriaxialTest test = prototype.withConfiningStress(1e3 * pressures[index]);
         test.world().setThreads(threadsPerTest);
+        std::int64_t frame = 0, nextFrame = test.world().stepCount();
         if (prototype.stage() == Stage::Failed) {
             result.tests[index].stage = Stage::Failed;
             result.tests[index].failure = prototype.failure();
@@ -71,7 +72,12 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
             // Cores freed by finished tests go to the ones still running (results do not
             // depend on the thread count).
             if (config.output.threads == 0) test.world().setThreads(std::max(1, cores / std::max(1, running.load())));
-            test.advance(kChunk);
+            const std::int64_t chunk = options.frameEvery > 0 ? std::min(kChunk, options.frameEvery) : kChunk;
+            test.advance(chunk);
+            if (options.frameEvery > 0 && options.frame && test.world().stepCount() >= nextFrame) {
+                options.frame(index, *test.snapshot(), frame++);
+                nextFrame += options.frameEvery;
+            }
             const Measurement* latest = test.measurements().empty() ? nullptr : &test.measurements().back();
             report(index, test.stage(), test.stageProgress(), latest);
         }

@@ -36,7 +36,10 @@ void writeParticlesVtp(const std::string& path, const Snapshot& s) {
         << s.walls.bottom << ' ' << s.walls.top << "\n</DataArray>\n";
     out << "<DataArray type=\"Float64\" Name=\"segment_radius\" NumberOfTuples=\"" << s.walls.radius.size() << "\" format=\"ascii\">\n";
     for (double r : s.walls.radius) out << r << ' ';
-    out << "\n</DataArray>\n</FieldData>\n"
+    out << "\n</DataArray>\n";
+    out << "<DataArray type=\"Float64\" Name=\"state\" NumberOfTuples=\"4\" format=\"ascii\">\n"
+        << s.latest.axialStrain << ' ' << s.latest.volumetricStrain << ' ' << s.latest.q << ' ' << s.latest.sigma3
+        << "\n</DataArray>\n</FieldData>\n"
         << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n << "\">\n<PointData Scalars=\"radius\">\n";
     scalarArray(out, "radius", s.radius);
     std::vector<double> diameter(n), angle(n), speed(n);

@@ -41,10 +41,15 @@ struct SeriesResult {
 /// Progress of one test: index (-1 = the shared generation), stage, fraction of the stage.
 using ProgressCallback = std::function<void(int test, Stage stage, double fraction, const Measurement* latest)>;
 
+/// Called from the test's worker thread with a fresh snapshot every `frameEvery` steps.
+using FrameCallback = std::function<void(int test, const Snapshot& snapshot, std::int64_t frame)>;
+
 struct SeriesOptions {
     std::string outDir;                  ///< empty: write nothing
     int cores = 0;                       ///< 0 = hardware concurrency
     ProgressCallback progress;
+    std::int64_t frameEvery = 0;         ///< steps between frames (0 = none)
+    FrameCallback frame;
 };
 
 SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& options);

@@ -13,6 +13,10 @@ namespace triaxlab::io {
 /// lateral stress of each segment. Throws std::runtime_error if the file cannot be written.
 void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement>& rows);
 
+/// Reads a CSV written by writeMeasurementsCsv back (the columns it needs by name). Throws
+/// std::runtime_error naming the file, the line and the column.
+std::vector<Measurement> readMeasurementsCsv(const std::string& path);
+
 /// Spheres as points with radius, velocity, displacement, rotation (vector and angle) and the
 /// magnitude of the contact forces on each sphere. Binary-free ASCII XML.
 void writeParticlesVtp(const std::string& path, const Snapshot& snapshot);
