@@ -26,6 +26,7 @@
 #include <vtkRenderer.h>
 
 #include <chrono>
+#include <thread>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -42,6 +43,12 @@
 #endif
 
 namespace triaxlab::gui {
+
+namespace {
+// Live frames while the engine runs: one frame's drawing time is at most this share of the
+// interval between frames (0.2 measured 'engine under 10 % slower' on 2 cores, README).
+constexpr double kViewBudget = 0.2;
+}
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     qRegisterMetaType<triaxlab::SimulationConfig>("triaxlab::SimulationConfig");
@@ -377,13 +384,17 @@ void MainWindow::poll() {
     const auto p = m_engine->latest();
     if (!p || (m_last && p->serial == m_last->serial)) return;
     m_last = p;
-    // New pictures of a running engine at most every 100 ms: software rendering shares the
-    // two cores with the engine. Camera interaction renders at its own pace.
+    // Software rendering shares the two cores with the engine: while it runs, a new picture
+    // comes only after kViewBudget of the interval has been spent drawing the last one.
+    // Paused, every change is drawn; camera interaction renders at its own pace.
     const auto now = std::chrono::steady_clock::now();
-    if (m_viewUpdates && !m_replaying && m_openedFrames.empty() && p->snapshot && p->snapshot != m_shown && (!p->running || now - m_lastDraw > std::chrono::milliseconds(100))) {
+    const auto wait = std::chrono::duration<double>(m_lastDrawCost / kViewBudget);
+    if (m_viewUpdates && !m_replaying && m_openedFrames.empty() && p->snapshot && p->snapshot != m_shown &&
+        (!p->running || now - m_lastDraw > wait)) {
         m_shown = p->snapshot;
         m_lastDraw = now;
         redraw();
+        m_lastDrawCost = std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
     }
     if (m_openedCurves.empty()) m_plots->setCurves(p->curves, p->confining_kPa);
     updateStatus(*p);

@@ -93,6 +93,7 @@ private:
     std::vector<std::shared_ptr<const std::vector<Measurement>>> m_openedCurves;
     bool m_viewUpdates = true;
     std::chrono::steady_clock::time_point m_lastDraw{};
+    double m_lastDrawCost = 0.05;   ///< wall seconds of the last live frame
 };
 
 }  // namespace triaxlab::gui

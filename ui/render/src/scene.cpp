@@ -78,6 +78,7 @@ Scene::Scene() : m(std::make_unique<Impl>()) {
     m->renderer->SetBackground(1.0, 1.0, 1.0);
     m->renderer->SetBackground2(0.82, 0.86, 0.92);
     m->renderer->GradientBackgroundOn();
+    m->renderer->UseDepthPeelingOff();   // plain alpha blending for the translucent walls
 }
 
 Scene::~Scene() = default;
