@@ -49,3 +49,8 @@ if(TRIAXLAB_BUILD_GUI)
   add_test(NAME gui_runs_a_small_specimen COMMAND triaxlab_gui_tests)
   set_tests_properties(gui_runs_a_small_specimen PROPERTIES TIMEOUT 600)
 endif()
+if(TRIAXLAB_BUILD_RENDER)
+  add_test(NAME run_snapshot_every_writes_frames
+    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/frames_run -P ${CMAKE_CURRENT_SOURCE_DIR}/ui/frames_check.cmake)
+endif()

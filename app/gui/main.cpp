@@ -29,12 +29,15 @@ int main(int argc, char** argv) {
     QCommandLineOption fps("measure-fps", "print the 3D view's frames per second on a packing of N spheres, then quit", "N");
     QCommandLineOption engine("measure-engine", "run the config's series and print the engine's speed with the view drawing and without, SECONDS each, then quit", "SECONDS");
     parser.addOption(fps);
+    QCommandLineOption colorBy("color-by", "colour field of the 3D view", "FIELD", "radius");
+    parser.addOption(colorBy);
     parser.addOption(engine);
     parser.process(app);
     triaxlab::gui::MainWindow window;
     window.show();
     const QStringList args = parser.positionalArguments();
     if (!args.isEmpty()) window.loadConfigFile(args.front());
+    window.setColorField(parser.value(colorBy));
     if (parser.isSet(run))
         QTimer::singleShot(0, &window, [&] { QMetaObject::invokeMethod(window.engine(), "runSeries", Qt::QueuedConnection); });
     if (parser.isSet(fps)) {

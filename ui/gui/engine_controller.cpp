@@ -1,6 +1,8 @@
 #include "engine_controller.h"
 
 #include <chrono>
+#include <cstdlib>
+#include <thread>
 
 namespace triaxlab::gui {
 namespace {
@@ -36,7 +38,11 @@ bool EngineController::ensureTests() {
     if (!m_prototype) {
         try {
             m_prototype = std::make_unique<TriaxialTest>(m_config);
-            m_prototype->world().setThreads(2);
+            // TRIAXLAB_ENGINE_THREADS overrides the core count (1 for a thread-sanitizer run:
+            // libgomp is not instrumented and its barriers look like races).
+            const char* env = std::getenv("TRIAXLAB_ENGINE_THREADS");
+            const int threads = env ? std::atoi(env) : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+            m_prototype->world().setThreads(std::max(1, threads));
         } catch (const std::exception& e) {
             m_message = e.what();
             emit failed(QString::fromStdString(m_message));
