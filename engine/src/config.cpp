@@ -2,7 +2,10 @@
 #include "triaxlab/contact_laws.h"
 #include "triaxlab/grain_size.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 #include <string>
 
 
@@ -15,6 +18,27 @@ void validate(const SimulationConfig& c) {
     for (double s : c.protocol.confining_kPa)
         if (!(s > 0)) throw ConfigError("protocol.confining_kPa", "confining stresses must be > 0 kPa");
     checkGrainSizeCurve(c.grainSize);
+    {
+        // The curve must give spheres that fit: the same classes the generator will use.
+        const double r = 0.5e-3 * c.specimen.diameter_mm, h = 1e-3 * c.specimen.height_mm;
+        const GrainSizeDistribution d = buildDistribution(c.grainSize, (1.0 - c.specimen.porosity) * 3.141592653589793 * r * r * h);
+        std::int64_t count = 0;
+        for (const SizeClass& k : d.classes) count += k.count;
+        if (count == 0) throw ConfigError("grain_size.upscaling", "gives no sphere in this specimen: the grains are too large");
+        if (d.diameter.back() >= std::min(2 * r, h))
+            throw ConfigError("grain_size.upscaling", "makes the largest grain (" + std::to_string(1e3 * d.diameter.back()) +
+                                                          " mm) as large as the specimen");
+        if (count > 20000000) throw ConfigError("grain_size.upscaling", "gives " + std::to_string(count) + " spheres: more than 20 million");
+    }
+    {
+        // Output files are named by the rounded confining stress: two must not share a name.
+        std::vector<long long> names;
+        for (double s : c.protocol.confining_kPa) names.push_back(std::llround(s));
+        std::sort(names.begin(), names.end());
+        if (std::adjacent_find(names.begin(), names.end()) != names.end())
+            throw ConfigError("protocol.confining_kPa", "two confining stresses round to the same kPa (" +
+                                                            std::to_string(*std::adjacent_find(names.begin(), names.end())) + ")");
+    }
     if (!findContactLaw(ContactRole::Normal, c.contact.normal))
         throw ConfigError("contact.normal", "unknown normal law '" + c.contact.normal + "'");
     if (!findContactLaw(ContactRole::Tangential, c.contact.tangential))

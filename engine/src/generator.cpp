@@ -19,15 +19,15 @@ void placeSpheres(ParticleStore& particles, const GrainSizeDistribution& dist, d
         std::uniform_real_distribution<double> size(c.minDiameter, c.maxDiameter);
         for (std::int64_t k = 0; k < c.count; ++k) radii.push_back(0.5 * size(rng));
     }
-    if (radii.empty()) throw std::runtime_error("the grain size curve gives no particle for this specimen");
+    if (radii.empty()) throw ConfigError("grain_size.upscaling", "the grain size curve gives no particle for this specimen (grains too large?)");
     double volume = 0;
     for (double r : radii) volume += 4.0 / 3.0 * std::numbers::pi * r * r * r;
     const double fix = std::cbrt(solidVolume / volume);  // exact solid volume, hence porosity
     for (double& r : radii) r *= fix;
     std::sort(radii.begin(), radii.end(), std::greater<>());
     if (2.0 * radii.front() >= std::min(2.0 * radius, height))
-        throw std::runtime_error("the largest grain (" + std::to_string(2e3 * radii.front()) +
-                                 " mm) does not fit in the specimen");
+        throw ConfigError("grain_size.upscaling", "the largest grain (" + std::to_string(2e3 * radii.front()) +
+                                                      " mm) does not fit in the specimen; lower the upscaling or enlarge the specimen");
 
     // Random sequential addition on a hash grid of cells as wide as the largest shrunk sphere.
     const double cell = 2.0 * radii.front() * scale;
@@ -63,8 +63,8 @@ void placeSpheres(ParticleStore& particles, const GrainSizeDistribution& dist, d
             }
         }
         if (!ok)
-            throw std::runtime_error("could not place sphere " + std::to_string(placed.size() + 1) + " of " +
-                                     std::to_string(radii.size()) + ": lower protocol.initial_scale");
+            throw ConfigError("protocol.initial_scale", "could not place sphere " + std::to_string(placed.size() + 1) + " of " +
+                                                            std::to_string(radii.size()) + " at random: lower the initial scale");
     }
     // Store spheres in grid order so that neighbours sit close in memory: the force loop
     // then reads cached data (random order costs about half the speed at 20,000 spheres).

@@ -23,7 +23,6 @@ const char* stageName(Stage stage) {
 namespace {
 constexpr int kCheckInterval = 100;        // steps between health and convergence checks
 constexpr int kConvergedChecks = 3;        // consecutive converged checks that end consolidation
-constexpr int kGrowthRebuildInterval = 25; // growing radii eat the Verlet skin
 }  // namespace
 
 TriaxialTest::TriaxialTest(const SimulationConfig& config)
@@ -72,8 +71,11 @@ void TriaxialTest::reset() {
     m_measurements.clear();
     m_referencePosition.clear();
     m_consolidationSteps = 0;
+    m_consolidatedChecks = 0;
     m_maxInertial = 0;
+    m_height0 = m_volume0 = m_platenSpeed = m_nextOutput = m_consolidatedPorosity = 0;
     m_snapshot.reset();
+    m_world.setRadiiChanging(true);
     auto& s = m_world.settings();
     s.friction = 0.0;   // grains grow frictionless (paper, section 3.1)
     s.rolling = RollingMode::Free;
@@ -104,7 +106,6 @@ void TriaxialTest::stepGeneration() {
     if (m_stageSteps < ramp) {
         const double t = double(m_stageSteps + 1) / ramp;
         m_world.particles().setRadiusScale(from + (to - from) * t);
-        if (m_stageSteps % kGrowthRebuildInterval == 0) m_world.invalidateNeighbours(false);
     }
     m_world.step();
     if (++m_stageSteps >= pr.relaxSteps) {
@@ -115,6 +116,7 @@ void TriaxialTest::stepGeneration() {
 
 void TriaxialTest::beginConsolidation() {
     m_stage = Stage::Consolidation;
+    m_world.setRadiiChanging(false);
     m_stageSteps = 0;
     m_consolidatedChecks = 0;
     m_world.particles().setRadiusScale(1.0);

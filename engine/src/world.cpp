@@ -125,12 +125,18 @@ void World::updateNeighbours() {
         for (double r : m_particles.radius) rMin = std::min(rMin, r);
         m_skin = 0.4 * rMin;
     }
-    // Verlet criterion: rebuild when some sphere may have moved half the skin.
-    if (!m_needRebuild && 4.0 * m_maxDisplacement2 < m_skin * m_skin && m_positionAtBuild.size() == n) return;
+    // Verlet criterion: rebuild when two spheres may have closed the skin: each moved up to
+    // the largest displacement and grew up to the largest radius increase since the build.
+    double growth = 0;
+    if (m_radiiChanging && m_radiusAtBuild.size() == n)
+        for (std::size_t i = 0; i < n; ++i) growth = std::max(growth, m_particles.radius[i] - m_radiusAtBuild[i]);
+    const double reach = std::sqrt(m_maxDisplacement2) + growth;
+    if (!m_needRebuild && 2.0 * reach < m_skin && m_positionAtBuild.size() == n) return;
     if (m_dropHistory) m_neighbours.clearHistory();
     m_neighbours.build(m_particles, m_skin, m_threads);
     if (m_dropHistory) m_neighbours.clearHistory();
     m_positionAtBuild = m_particles.position;
+    m_radiusAtBuild = m_particles.radius;
     m_maxDisplacement2 = 0;
     m_needRebuild = m_dropHistory = false;
     const std::size_t pairs = m_neighbours.pairCount();

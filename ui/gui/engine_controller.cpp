@@ -22,10 +22,7 @@ std::shared_ptr<const Publication> EngineController::latest() const {
     return m_latest;
 }
 
-void EngineController::interrupt() {
-    m_interrupt.store(true);
-    std::lock_guard lock(m_publishMutex);   // tests are only touched on the engine thread
-}
+void EngineController::interrupt() { m_interrupt.store(true); }
 
 void EngineController::setConfig(const SimulationConfig& config) {
     m_config = config;
@@ -65,6 +62,7 @@ void EngineController::reset() {
 }
 
 void EngineController::start(Goal goal) {
+    m_message.clear();
     if (!ensureTests()) return;
     m_goal = goal;
     if (!m_timer) {
@@ -132,6 +130,11 @@ void EngineController::tick() {
         steps += t.advance(kChunkSteps, true);
         if (t.stage() == Stage::Failed) {
             m_message = "sigma3 " + std::to_string(static_cast<int>(t.confiningStress() / 1e3)) + " kPa: " + t.failure();
+            // A series goes on with the next confining stress, as the CLI does.
+            if (m_goal == Goal::EndOfSeries && m_current + 1 < static_cast<int>(m_tests.size())) {
+                ++m_current;
+                continue;
+            }
             m_goal = Goal::None;
             break;
         }

@@ -81,6 +81,9 @@ public:
     void particleStress(double out[6]) const;
     /// Sum of |f| of the contacts (spheres and walls) on each sphere at the last step [N].
     std::vector<double> contactForcePerParticle() const;
+    /// While radii change (generation), the Verlet check also counts their growth since the
+    /// last rebuild.
+    void setRadiiChanging(bool changing) { m_radiiChanging = changing; }
     /// Verlet skin [m].
     double skin() const { return m_skin; }
     void setSkin(double skin) { m_skin = skin; }
@@ -113,6 +116,7 @@ private:
     int m_threads = 1;
     bool m_needRebuild = true;
     bool m_dropHistory = true;
+    bool m_radiiChanging = false;
     std::vector<Vec3> m_positionAtBuild;
     std::vector<double> m_radiusAtBuild;
     double m_maxDisplacement2 = 0;

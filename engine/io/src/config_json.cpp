@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <fstream>
 #include <iomanip>
@@ -71,7 +72,11 @@ struct Binder {
             ref.clear();
             for (std::size_t k = 0; k < v.size(); ++k) {
                 if (!v[k].is_number()) throw ConfigError(f.path, "entry " + std::to_string(k) + " is not a number: " + v[k].dump());
-                checkRange(f, v[k].get<double>());
+                try {
+                    checkRange(f, v[k].get<double>());
+                } catch (const ConfigError& e) {
+                    throw ConfigError(f.path, "entry " + std::to_string(k) + ": " + std::string(e.what()).substr(std::strlen(f.path) + 2));
+                }
                 ref.push_back(v[k].get<double>());
             }
         } else if constexpr (std::is_integral_v<T>) {
@@ -125,7 +130,11 @@ SimulationConfig parseConfig(const std::string& text, const std::string& source,
         if (eq == std::string::npos || eq == 0) throw ConfigError("", "--set " + o + ": expected path.to.field=value");
         const std::string path = o.substr(0, eq);
         if (!known.count(path)) throw ConfigError(path, "--set " + o + ": no such field (see `triaxlab-cli params`)");
-        doc[pointerOf(path)] = parseValue(o.substr(eq + 1));
+        try {
+            doc[pointerOf(path)] = parseValue(o.substr(eq + 1));
+        } catch (const json::exception&) {
+            throw ConfigError(path, source + ": --set " + o + ": the document holds a value where this field's section should be");
+        }
     }
     std::set<std::string> overridden;
     for (const std::string& o : overrides) overridden.insert(o.substr(0, o.find('=')));

@@ -63,6 +63,7 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
         TriaxialTest test = prototype.withConfiningStress(1e3 * pressures[index]);
         test.world().setThreads(threadsPerTest);
         std::int64_t frame = 0, nextFrame = test.world().stepCount();
+        result.tests[index].sigma3 = 1e3 * pressures[index];
         if (prototype.stage() == Stage::Failed) {
             result.tests[index].stage = Stage::Failed;
             result.tests[index].failure = prototype.failure();
