@@ -146,8 +146,12 @@ void World::updateNeighbours() {
     if (m_platenShearBottom.size() != n) {
         m_platenShearBottom.assign(n, Vec3::Zero());
         m_platenShearTop.assign(n, Vec3::Zero());
-        for (auto* v : {&m_wallForce, &m_bottomF, &m_topF, &m_bottomK, &m_topK, &m_lateralF, &m_lateralK}) v->assign(n, 0.0);
-        m_segmentOf.assign(n, 0);
+        for (auto* v : {&m_wallForce, &m_bottomF, &m_topF, &m_bottomK, &m_topK}) v->assign(n, 0.0);
+        m_lateralF.assign(n * kSegmentSlots, 0.0);
+        m_lateralK.assign(n * kSegmentSlots, 0.0);
+        m_lateralArm.assign(n * kSegmentSlots, 0.0);
+        m_lateralNormal.assign(n * kSegmentSlots, Vec3::Zero());
+        m_segmentOf.assign(n * kSegmentSlots, -1);
     }
     ++m_profile.rebuilds;
 }
@@ -249,7 +253,7 @@ void World::wallContacts(const WallLaw& law, std::int64_t i, Vec3& force, Vec3& 
     const Vec3& x = p.position[i];
     const double r = p.radius[i];
     double wallTotal = 0;
-    m_bottomF[i] = m_topF[i] = m_bottomK[i] = m_topK[i] = m_lateralF[i] = m_lateralK[i] = 0;
+    m_bottomF[i] = m_topF[i] = m_bottomK[i] = m_topK[i] = 0;
     auto normalOf = [&](double overlap, double rStar) { return law.compute(overlap, rStar); };
     // Platens: normal +z (bottom) or -z (top); optional friction with a per-particle spring.
     auto platen = [&](double overlap, double sign, double wallVelocity, Vec3& shear, double& outF, double& outK) {
@@ -277,24 +281,49 @@ void World::wallContacts(const WallLaw& law, std::int64_t i, Vec3& force, Vec3& 
     };
     platen(m_walls.bottom + r - x.z(), 1.0, m_walls.bottomVelocity, m_platenShearBottom[i], m_bottomF[i], m_bottomK[i]);
     platen(x.z() + r - m_walls.top, -1.0, m_walls.topVelocity, m_platenShearTop[i], m_topF[i], m_topK[i]);
-    // Lateral segment holding the sphere's centre; frictionless (Table 3 of the paper).
-    const int s = m_walls.segmentAt(x.z());
-    m_segmentOf[i] = s;
+    // Lateral segments: each is a thin cylindrical band [z0, z1] at radius R_s, frictionless
+    // (Table 3 of the paper). A sphere touches every band its vertical extent reaches, at the
+    // closest point of the band: radially inside [z0, z1], on the band's rim outside it. The
+    // rims keep the force continuous when a sphere crosses from a wider band into a narrower.
     const double rho2 = x.x() * x.x() + x.y() * x.y();
-    const double reach = m_walls.radius[s] - r;
-    if (reach < 0 || rho2 > reach * reach) {
-        const double rho = std::sqrt(rho2);
-        const double overlap = rho + r - m_walls.radius[s];
-        if (!(overlap > 0 && rho > 0)) {
-            m_wallForce[i] = wallTotal;
-            return;
+    const double rho = std::sqrt(rho2);
+    const int nSeg = m_walls.segments();
+    const double h = m_walls.segmentHeight();
+    const int first = m_walls.segmentAt(x.z() - r), last = m_walls.segmentAt(x.z() + r);
+    int slot = 0;
+    for (int seg = first; seg <= last && slot < kSegmentSlots; ++seg) {
+        const double R = m_walls.radius[seg];
+        if (rho + r <= R) continue;   // cheap reject: not even radially in reach
+        const double z0 = nSeg == 1 ? -1e300 : m_walls.bottom + seg * h;
+        const double z1 = nSeg == 1 ? 1e300 : z0 + h;
+        const double zc = std::clamp(x.z(), z0, z1);
+        const double dr = R - rho, dz = x.z() - zc;   // from the closest band point to the centre (rho, z)
+        double overlap, nr, nz;
+        if (dz == 0) {
+            overlap = r - dr;                          // rho + r - R
+            nr = -1.0;
+            nz = 0.0;
+        } else {
+            if (dr <= 0) continue;                     // outside a narrower band's rim: another band holds it
+            const double d = std::hypot(dr, dz);
+            overlap = r - d;
+            nr = -dr / d;
+            nz = dz / d;
         }
+        if (overlap <= 0 || rho <= 0) continue;
         const NormalResponse resp = normalOf(overlap, r);
-        force -= resp.force / rho * Vec3(x.x(), x.y(), 0);
-        m_lateralF[i] = resp.force;
-        m_lateralK[i] = resp.stiffness;
+        const Vec3 er(x.x() / rho, x.y() / rho, 0);
+        const Vec3 nrm = nr * er + Vec3(0, 0, nz);     // from the wall into the sphere
+        force += resp.force * nrm;
+        const std::size_t k = static_cast<std::size_t>(i) * kSegmentSlots + slot++;
+        m_segmentOf[k] = seg;
+        m_lateralF[k] = resp.force;
+        m_lateralK[k] = resp.stiffness;
+        m_lateralArm[k] = r - overlap;
+        m_lateralNormal[k] = nrm;
         wallTotal += resp.force;
     }
+    for (; slot < kSegmentSlots; ++slot) m_segmentOf[static_cast<std::size_t>(i) * kSegmentSlots + slot] = -1;
     m_wallForce[i] = wallTotal;
 }
 
@@ -335,10 +364,14 @@ void World::assembleForces(const WallLaw& law) {
     for (std::int64_t i = 0; i < n; ++i) {
         if (m_bottomF[i] > 0) { w.bottomForce += m_bottomF[i]; w.bottomStiffness += m_bottomK[i]; ++w.bottomContacts; }
         if (m_topF[i] > 0) { w.topForce += m_topF[i]; w.topStiffness += m_topK[i]; ++w.topContacts; }
-        if (m_lateralF[i] > 0) {
-            const int s = m_segmentOf[i];
-            w.segmentForce[s] += m_lateralF[i];
-            w.segmentStiffness[s] += m_lateralK[i];
+        for (int slot = 0; slot < kSegmentSlots; ++slot) {
+            const std::size_t k = static_cast<std::size_t>(i) * kSegmentSlots + slot;
+            const int s = m_segmentOf[k];
+            if (s < 0) break;
+            // The segment's servo sees the radial part of the contact force.
+            const double radial = -m_lateralF[k] * m_lateralNormal[k].head<2>().norm();
+            w.segmentForce[s] -= radial;
+            w.segmentStiffness[s] += m_lateralK[k];
             ++w.segmentContacts[s];
         }
     }
@@ -430,12 +463,12 @@ void World::particleStress(double out[6]) const {
         for (std::size_t i = 0; i < p.size(); ++i) {
             const Vec3& x = p.position[i];
             sigma(2, 2) += m_bottomF[i] * (x.z() - m_walls.bottom) + m_topF[i] * (m_walls.top - x.z());
-            const double rho = std::hypot(x.x(), x.y());
-            if (m_lateralF[i] > 0 && rho > 0) {
-                // Force -F e_r at the contact point, branch from the contact to the centre.
-                const double arm = m_walls.radius[m_segmentOf[i]] - rho;
-                const Vec3 er(x.x() / rho, x.y() / rho, 0);
-                sigma += m_lateralF[i] * arm * er * er.transpose();
+            for (int slot = 0; slot < kSegmentSlots; ++slot) {
+                const std::size_t k = i * kSegmentSlots + slot;
+                if (m_segmentOf[k] < 0) break;
+                // Force F n at the contact point, branch (r - overlap) n from it to the centre.
+                const Vec3& nrm = m_lateralNormal[k];
+                sigma += m_lateralF[k] * m_lateralArm[k] * nrm * nrm.transpose();
             }
         }
     }

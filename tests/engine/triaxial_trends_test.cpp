@@ -94,3 +94,31 @@ TEST(MicroMacro, ContactModulusRaisesE50AndFrictionRaisesPeakAndDilation) {
 
 }  // namespace
 }  // namespace triaxlab
+
+namespace triaxlab {
+namespace {
+
+// The paper's multi-wall boundary on a coarse specimen (bands about 1.5 grains high): the
+// servo segments consolidate, hold sigma3 each, and the test runs to its end.
+TEST(TriaxialSeries, ElevenServoSegmentsRunToTheEnd) {
+    SimulationConfig c = test::smallSpecimen();
+    c.specimen.diameter_mm = 38;
+    c.specimen.height_mm = 80;
+    c.grainSize.upscaling = 10;
+    c.boundary.lateral = "segmented";
+    c.boundary.segments = 11;
+    c.protocol.confining_kPa = {100};
+    c.protocol.finalAxialStrain_pct = 6;
+    io::SeriesOptions options;
+    options.cores = 2;
+    const io::SeriesResult r = io::runSeries(c, options);
+    ASSERT_TRUE(r.ok()) << r.tests[0].failure;
+    const Measurement& end = r.tests[0].measurements.back();
+    ASSERT_EQ(end.segmentSigma3.size(), 11u);
+    for (double s : end.segmentSigma3) EXPECT_NEAR(s / 100e3, 1.0, 0.25);
+    EXPECT_NEAR(end.sigma3 / 100e3, 1.0, 0.03);
+    EXPECT_LT(end.volumetricStrain, 0.0);   // dense: dilates
+}
+
+}  // namespace
+}  // namespace triaxlab

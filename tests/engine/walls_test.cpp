@@ -76,3 +76,34 @@ TEST(Servo, ConsolidationReachesAndHoldsTheConfiningStress) {
 
 }  // namespace
 }  // namespace triaxlab
+
+namespace triaxlab {
+namespace {
+
+// A sphere sliding up from a wide band into a narrower one meets the narrow band's rim first:
+// the wall force grows continuously instead of jumping when its centre crosses the boundary.
+TEST(SegmentedWall, ForceIsContinuousAcrossABandBoundary) {
+    SimulationConfig c = test::contactConfig();
+    World w(c);
+    w.particles().add(Vec3(0.0178, 0, 0.02), 0.002);
+    w.walls().setup(0.02, 0.0, 0.04, 2);   // boundary at z = 0.02
+    w.walls().radius = {0.0200, 0.0195};
+    w.setTimeStep(1e-9);
+    double previous = -1, largestJump = 0, atTop = 0;
+    for (int k = 0; k <= 400; ++k) {
+        const double z = 0.0170 + 1e-5 * k;   // 3 mm below to 1 mm above the boundary
+        w.particles().position[0] = Vec3(0.0178, 0, z);
+        w.particles().velocity[0].setZero();
+        w.step();
+        const double f = w.particles().force[0].norm();
+        if (previous >= 0) largestJump = std::max(largestJump, std::abs(f - previous));
+        previous = f;
+        atTop = f;
+    }
+    // Deep in the narrow band: overlap rho + r - R = 0.3 mm on the linear 1e5 N/m wall.
+    EXPECT_NEAR(atTop, 1e5 * 0.0003, 1e-6);
+    EXPECT_LT(largestJump, 0.05 * atTop);   // no step in the force over a 10 um move
+}
+
+}  // namespace
+}  // namespace triaxlab

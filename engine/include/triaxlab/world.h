@@ -125,7 +125,11 @@ private:
     // Per-particle wall outputs, reduced serially so sums do not depend on the thread count.
     std::vector<Vec3> m_platenShearBottom, m_platenShearTop;
     std::vector<double> m_wallForce;
-    std::vector<double> m_bottomF, m_topF, m_bottomK, m_topK, m_lateralF, m_lateralK;
+    std::vector<double> m_bottomF, m_topF, m_bottomK, m_topK;
+    // Up to kSegmentSlots lateral contacts per sphere (a sphere spans at most a few bands).
+    static constexpr int kSegmentSlots = 3;
+    std::vector<double> m_lateralF, m_lateralK, m_lateralArm;
+    std::vector<Vec3> m_lateralNormal;
     std::vector<std::int32_t> m_segmentOf;
     std::int64_t m_particleContacts = 0;
 };
