@@ -7,10 +7,12 @@ add_executable(triaxlab_tests
   engine/determinism_test.cpp
   engine/generator_test.cpp
   engine/local_strain_test.cpp
+  engine/measurements_test.cpp
   engine/walls_test.cpp
   engine/triaxial_trends_test.cpp
 )
 target_link_libraries(triaxlab_tests PRIVATE triaxlab_io GTest::gtest GTest::gtest_main triaxlab_warnings)
+target_compile_definitions(triaxlab_tests PRIVATE TRIAXLAB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 include(GoogleTest)
 gtest_discover_tests(triaxlab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 

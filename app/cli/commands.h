@@ -27,6 +27,9 @@ struct BenchOptions {
 };
 int benchCommand(const BenchOptions& options);
 
+/// Reads measured tests and prints sigma3, points and the derived features of each.
+int measuredCommand(const std::vector<std::string>& files);
+
 /// Validates a config, places the spheres and prints particle count, d50, time step and the
 /// inertial number each confining stress will see.
 int checkCommand(const std::string& config, const std::vector<std::string>& overrides);

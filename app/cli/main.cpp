@@ -48,6 +48,10 @@ int main(int argc, char** argv) {
     snapCmd->add_flag("--force-chains", snap.forceChains, "Draw contact force chains");
     snapCmd->add_option("--exaggerate", snap.exaggeration, "Exaggeration of the wall bulging [-]");
 
+    std::vector<std::string> measuredFiles;
+    auto* measuredCmd = app.add_subcommand("measured", "Read laboratory tests (lab CSV or Karlsruhe .dat) and print their features");
+    measuredCmd->add_option("files", measuredFiles, "Measurement files")->required()->check(CLI::ExistingFile);
+
     auto* paramsCmd = app.add_subcommand("params", "List every configuration field with unit, range and default");
 
     CLI11_PARSE(app, argc, argv);
@@ -62,6 +66,7 @@ int main(int argc, char** argv) {
             return 2;
 #endif
         }
+        if (*measuredCmd) return measuredCommand(measuredFiles);
         if (*checkCmd) return checkCommand(checkConfig, checkOverrides);
         if (*paramsCmd) {
             std::cout << triaxlab::io::describeFields();

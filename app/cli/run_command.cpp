@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "progress.h"
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/measurements.h"
 #include "triaxlab/io/series_runner.h"
 
 namespace triaxlab::cli {
@@ -57,6 +58,24 @@ int runCommand(const RunOptions& options) {
                     result.envelope.c_kPa, result.envelope.r2);
     if (!options.outDir.empty()) std::printf("results in %s/ (summary.json, test_*.csv, *_particles.vtp)\n", options.outDir.c_str());
     return failures == 0 ? 0 : 1;
+}
+
+int measuredCommand(const std::vector<std::string>& files) {
+    std::vector<io::MeasuredTest> set;
+    try {
+        set = io::readMeasurementSet(files);
+    } catch (const std::runtime_error& e) {
+        throw ConfigError("", e.what());   // bad input: exit code 2
+    }
+    std::printf("%-10s %9s %6s %8s %10s %8s %9s %8s %9s %9s %10s %10s\n", "test", "sigma3kPa", "e0", "points", "q_peakkPa",
+                "eps_pk%", "E50MPa", "nu", "psi_deg", "phi_deg", "q_reskPa", "eps_v_end%");
+    for (const auto& t : set) {
+        const TestFeatures f = deriveFeatures(t.curve());
+        std::printf("%-10s %9.1f %6.3f %8zu %10.1f %8.2f %9.1f %8.3f %9.2f %9.2f %10.1f %10.2f\n", t.name.c_str(), t.sigma3_kPa,
+                    t.e0, t.axialStrain.size(), f.q_peak_kPa, f.eps_a_peak_pct, f.E50_MPa, f.poisson, f.psi_max_deg,
+                    f.phi_peak_deg, f.q_res_kPa, f.eps_v_end_pct);
+    }
+    return 0;
 }
 
 int checkCommand(const std::string& path, const std::vector<std::string>& overrides) {

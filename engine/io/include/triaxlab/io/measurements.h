@@ -1,0 +1,40 @@
+#pragma once
+// Laboratory drained triaxial tests read from disk: the lab's own CSV format and the
+// Karlsruhe fine sand .dat files (with their tests.csv). Compression positive, strains as
+// fractions, stresses in Pa. Bad files give std::runtime_error naming file, line and column.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "triaxlab/analysis.h"
+
+namespace triaxlab::io {
+
+struct MeasuredTest {
+    std::string name;                      ///< from metadata, else the file name
+    std::string source;                    ///< path of the file
+    double sigma3_kPa = 0;                 ///< confining stress [kPa]
+    double e0 = -1;                        ///< initial void ratio, -1 when unknown
+    std::vector<double> axialStrain;       ///< eps_a [-]
+    std::vector<double> deviatoricStress;  ///< q [Pa]
+    std::vector<double> volumetricStrain;  ///< eps_v [-], < 0 dilation
+    std::map<std::string, std::string> metadata;
+    /// As an analysis curve (sigma3 constant).
+    TestCurve curve() const;
+};
+
+/// The lab's CSV: comment lines `# key: value` (sigma3_kPa required, e0, name optional), then
+/// a header naming columns with units, at least eps_a_pct, q_kPa, eps_v_pct, then numbers.
+MeasuredTest readMeasuredCsv(const std::string& path);
+
+/// A Karlsruhe TMD*.dat file; metadata (sigma3 = initial radial stress, e0) from `testsCsv`
+/// (default: tests.csv beside the file).
+MeasuredTest readKarlsruheDat(const std::string& path, const std::string& testsCsv = "");
+
+/// Reads each file by its kind (.dat: Karlsruhe, otherwise the lab's CSV).
+std::vector<MeasuredTest> readMeasurementSet(const std::vector<std::string>& paths);
+
+/// Writes the lab's CSV format (used by `synth` and to convert other formats).
+void writeMeasuredCsv(const std::string& path, const MeasuredTest& test);
+
+}  // namespace triaxlab::io

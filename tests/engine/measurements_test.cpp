@@ -1,0 +1,91 @@
+// Laboratory measurement files: the Karlsruhe data set and the lab's CSV, with errors that
+// name file, line and column.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "triaxlab/io/measurements.h"
+
+namespace triaxlab {
+namespace {
+
+std::string tempFile(const std::string& name, const std::string& text) {
+    const std::string path = (std::filesystem::temp_directory_path() / name).string();
+    std::ofstream(path) << text;
+    return path;
+}
+
+std::string errorOf(const std::string& path) {
+    try {
+        io::readMeasuredCsv(path);
+    } catch (const std::runtime_error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(Measurements, KarlsruheDenseTestReadsWithItsMetadata) {
+    const std::string dat = std::string(TRIAXLAB_SHARED_DATA) + "/karlsruhe-fine-sand/TMD18.dat";
+    if (!std::filesystem::exists(dat)) GTEST_SKIP() << "shared data not beside the checkout: " << dat;
+    const io::MeasuredTest t = io::readKarlsruheDat(dat);
+    EXPECT_EQ(t.name, "TMD18");
+    EXPECT_DOUBLE_EQ(t.sigma3_kPa, 200.3);   // tests.csv: sigma_r0
+    EXPECT_DOUBLE_EQ(t.e0, 0.7483);
+    EXPECT_GT(t.axialStrain.size(), 400u);
+    const TestFeatures f = deriveFeatures(t.curve());
+    EXPECT_TRUE(f.hasPeak);                    // dense: peak then softening
+    EXPECT_LT(f.eps_v_end_pct, -5.0);          // and strong dilation
+    EXPECT_GT(f.phi_peak_deg, 38.0);
+    EXPECT_LT(f.phi_peak_deg, 42.0);
+}
+
+TEST(Measurements, LabCsvRoundTrip) {
+    io::MeasuredTest t;
+    t.name = "synthetic";
+    t.sigma3_kPa = 150;
+    t.e0 = 0.7;
+    for (int k = 0; k <= 20; ++k) {
+        t.axialStrain.push_back(0.005 * k);
+        t.deviatoricStress.push_back(1e3 * (300.0 * k / (2.0 + k)));
+        t.volumetricStrain.push_back(0.002 * k - 0.0004 * k * k);
+    }
+    const std::string path = (std::filesystem::temp_directory_path() / "triaxlab_roundtrip.csv").string();
+    io::writeMeasuredCsv(path, t);
+    const io::MeasuredTest back = io::readMeasuredCsv(path);
+    EXPECT_EQ(back.name, "synthetic");
+    EXPECT_DOUBLE_EQ(back.sigma3_kPa, 150);
+    ASSERT_EQ(back.axialStrain.size(), t.axialStrain.size());
+    for (std::size_t k = 0; k < t.axialStrain.size(); ++k) {
+        EXPECT_NEAR(back.deviatoricStress[k], t.deviatoricStress[k], 1e-3);
+        EXPECT_NEAR(back.volumetricStrain[k], t.volumetricStrain[k], 1e-10);
+    }
+}
+
+TEST(Measurements, BadFilesNameFileLineAndColumn) {
+    const std::string head = "# sigma3_kPa: 100\n";
+    const std::string missing = tempFile("m1.csv", head + "eps_a_pct,q_kPa\n0,0\n1,10\n2,20\n");
+    EXPECT_NE(errorOf(missing).find("m1.csv:2: no column 'eps_v_pct'"), std::string::npos) << errorOf(missing);
+    const std::string unit = tempFile("m2.csv", head + "eps_a_pct,q_Pa,eps_v_pct\n0,0,0\n1,10,0\n2,20,0\n");
+    EXPECT_NE(errorOf(unit).find("'q_Pa' has the wrong unit"), std::string::npos) << errorOf(unit);
+    const std::string text = tempFile("m3.csv", head + "eps_a_pct,q_kPa,eps_v_pct\n0,0,0\n1,abc,0\n2,20,0\n");
+    EXPECT_NE(errorOf(text).find("m3.csv:4: column q_kPa: 'abc' is not a number"), std::string::npos) << errorOf(text);
+    const std::string sign = tempFile("m4.csv", head + "eps_a_pct,q_kPa,eps_v_pct\n0,0,0\n-1,-100,0\n-2,-200,0\n");
+    EXPECT_NE(errorOf(sign).find("compression positive"), std::string::npos) << errorOf(sign);
+    const std::string noSigma = tempFile("m5.csv", "eps_a_pct,q_kPa,eps_v_pct\n0,0,0\n1,10,0\n2,20,0\n");
+    EXPECT_NE(errorOf(noSigma).find("sigma3_kPa"), std::string::npos) << errorOf(noSigma);
+    const std::string unload = tempFile("m6.csv", head + "eps_a_pct,q_kPa,eps_v_pct\n0,0,0\n2,100,0\n1,20,0\n3,120,0\n");
+    EXPECT_NE(errorOf(unload).find("m6.csv:5: eps_a falls"), std::string::npos) << errorOf(unload);
+    const std::string ragged = tempFile("m7.csv", head + "eps_a_pct,q_kPa,eps_v_pct\n0,0,0\n1,10\n2,20,0\n");
+    EXPECT_NE(errorOf(ragged).find("m7.csv:4: 2 values for 3 columns"), std::string::npos) << errorOf(ragged);
+}
+
+TEST(Measurements, SmallStrainJitterIsDroppedAndCounted) {
+    const std::string path = tempFile("m8.csv", "# sigma3_kPa: 100\neps_a_pct,q_kPa,eps_v_pct\n0,0,0\n1,100,0\n2,150,0\n1.95,149,0\n3,160,0\n");
+    const io::MeasuredTest t = io::readMeasuredCsv(path);
+    EXPECT_EQ(t.axialStrain.size(), 4u);
+    EXPECT_EQ(t.metadata.at("dropped_rows"), "1");
+}
+
+}  // namespace
+}  // namespace triaxlab
