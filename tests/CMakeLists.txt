@@ -56,3 +56,6 @@ if(TRIAXLAB_BUILD_RENDER)
     COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/frames_run -P ${CMAKE_CURRENT_SOURCE_DIR}/ui/frames_check.cmake)
 endif()
+add_test(NAME cli_synth_writes_a_readable_measurement_set
+  COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/synth -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/synth_check.cmake)

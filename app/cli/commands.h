@@ -27,6 +27,18 @@ struct BenchOptions {
 };
 int benchCommand(const BenchOptions& options);
 
+struct SynthOptions {
+    std::string config;
+    std::string outDir = "synthetic";
+    std::vector<std::string> overrides;
+    double noise_pct = 0;     ///< Gaussian noise, % of each curve's largest magnitude
+    std::int64_t seed = 7;
+    int cores = 0;
+};
+/// Runs the config's series and writes it as a measurement set (lab CSV, one file per
+/// confining stress) with noise; the files name no effect or parameter.
+int synthCommand(const SynthOptions& options);
+
 /// Reads measured tests and prints sigma3, points and the derived features of each.
 int measuredCommand(const std::vector<std::string>& files);
 

@@ -48,6 +48,15 @@ int main(int argc, char** argv) {
     snapCmd->add_flag("--force-chains", snap.forceChains, "Draw contact force chains");
     snapCmd->add_option("--exaggerate", snap.exaggeration, "Exaggeration of the wall bulging [-]");
 
+    SynthOptions synth;
+    auto* synthCmd = app.add_subcommand("synth", "Write a synthetic measurement set (lab CSV) from a simulation, with noise");
+    synthCmd->add_option("config", synth.config, "JSON configuration")->required()->check(CLI::ExistingFile);
+    synthCmd->add_option("--noise", synth.noise_pct, "Noise, % of each curve's largest value")->required()->check(CLI::Range(0.0, 100.0));
+    synthCmd->add_option("--out", synth.outDir, "Output folder")->capture_default_str();
+    synthCmd->add_option("--set", synth.overrides, "Override a field: path.to.field=value (repeatable)");
+    synthCmd->add_option("--seed", synth.seed, "Seed of the noise")->capture_default_str();
+    synthCmd->add_option("--cores", synth.cores, "Cores to use (0 = all)");
+
     std::vector<std::string> measuredFiles;
     auto* measuredCmd = app.add_subcommand("measured", "Read laboratory tests (lab CSV or Karlsruhe .dat) and print their features");
     measuredCmd->add_option("files", measuredFiles, "Measurement files")->required()->check(CLI::ExistingFile);
@@ -66,6 +75,7 @@ int main(int argc, char** argv) {
             return 2;
 #endif
         }
+        if (*synthCmd) return synthCommand(synth);
         if (*measuredCmd) return measuredCommand(measuredFiles);
         if (*checkCmd) return checkCommand(checkConfig, checkOverrides);
         if (*paramsCmd) {

@@ -1,0 +1,26 @@
+# synth writes a measurement set that the measured reader takes back, naming no effect.
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${CLI} synth ${PRESET} --noise 2 --out ${OUT}
+                --set grain_size.upscaling=12 --set protocol.confining_kPa=[100,200] --set protocol.final_axial_strain_pct=3
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "synth failed (${rc}): ${out} ${err}")
+endif()
+foreach(f test_100kPa.csv test_200kPa.csv)
+  if(NOT EXISTS ${OUT}/${f})
+    message(FATAL_ERROR "missing ${f}")
+  endif()
+  file(READ ${OUT}/${f} text)
+  foreach(word hertz mindlin blocked friction shear_modulus rolling upscaling)
+    string(FIND "${text}" "${word}" at)
+    if(NOT at EQUAL -1)
+      message(FATAL_ERROR "${f} names '${word}'")
+    endif()
+  endforeach()
+endforeach()
+execute_process(COMMAND ${CLI} measured ${OUT}/test_100kPa.csv ${OUT}/test_200kPa.csv
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "measured cannot read the synthetic set (${rc}): ${err}")
+endif()
+message(STATUS "${out}")
