@@ -20,6 +20,7 @@ add_library(triaxlab_io
   io/src/config_json.cpp
   io/src/csv_writer.cpp
   io/src/vtk_writer.cpp
+  io/src/compare.cpp
   io/src/measurements.cpp
   io/src/series_runner.cpp
 )

@@ -59,3 +59,6 @@ endif()
 add_test(NAME cli_synth_writes_a_readable_measurement_set
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/synth -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/synth_check.cmake)
+add_test(NAME cli_compare_finds_the_error_it_should
+  COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_check.cmake)

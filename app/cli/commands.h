@@ -39,6 +39,16 @@ struct SynthOptions {
 /// confining stress) with noise; the files name no effect or parameter.
 int synthCommand(const SynthOptions& options);
 
+struct CompareOptions {
+    std::string config;
+    std::vector<std::string> measured;
+    std::string json;
+    std::vector<std::string> overrides;
+    int cores = 0;
+};
+/// Runs the model at the measured confining stresses and compares (io/compare.h).
+int compareCommand(const CompareOptions& options);
+
 /// Reads measured tests and prints sigma3, points and the derived features of each.
 int measuredCommand(const std::vector<std::string>& files);
 

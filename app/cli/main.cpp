@@ -57,6 +57,14 @@ int main(int argc, char** argv) {
     synthCmd->add_option("--seed", synth.seed, "Seed of the noise")->capture_default_str();
     synthCmd->add_option("--cores", synth.cores, "Cores to use (0 = all)");
 
+    CompareOptions compare;
+    auto* compareCmd = app.add_subcommand("compare", "Run the model at the measured confining stresses and compare the curves");
+    compareCmd->add_option("config", compare.config, "JSON configuration")->required()->check(CLI::ExistingFile);
+    compareCmd->add_option("--measured", compare.measured, "Measurement files (lab CSV or Karlsruhe .dat)")->required()->check(CLI::ExistingFile);
+    compareCmd->add_option("--json", compare.json, "Write the comparison as JSON")->required();
+    compareCmd->add_option("--set", compare.overrides, "Override a field: path.to.field=value (repeatable)");
+    compareCmd->add_option("--cores", compare.cores, "Cores to use (0 = all)");
+
     std::vector<std::string> measuredFiles;
     auto* measuredCmd = app.add_subcommand("measured", "Read laboratory tests (lab CSV or Karlsruhe .dat) and print their features");
     measuredCmd->add_option("files", measuredFiles, "Measurement files")->required()->check(CLI::ExistingFile);
@@ -75,6 +83,7 @@ int main(int argc, char** argv) {
             return 2;
 #endif
         }
+        if (*compareCmd) return compareCommand(compare);
         if (*synthCmd) return synthCommand(synth);
         if (*measuredCmd) return measuredCommand(measuredFiles);
         if (*checkCmd) return checkCommand(checkConfig, checkOverrides);

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <cstdio>
 #include <iostream>
@@ -9,6 +10,7 @@
 #include "commands.h"
 #include "progress.h"
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/compare.h"
 #include "triaxlab/io/measurements.h"
 #include "triaxlab/io/series_runner.h"
 
@@ -61,6 +63,46 @@ int runCommand(const RunOptions& options) {
                     result.envelope.c_kPa, result.envelope.r2);
     if (!options.outDir.empty()) std::printf("results in %s/ (summary.json, test_*.csv, *_particles.vtp)\n", options.outDir.c_str());
     return failures == 0 ? 0 : 1;
+}
+
+int compareCommand(const CompareOptions& o) {
+    std::vector<io::MeasuredTest> set;
+    try {
+        set = io::readMeasurementSet(o.measured);
+    } catch (const std::runtime_error& e) {
+        throw ConfigError("", e.what());
+    }
+    SimulationConfig config = io::loadConfig(o.config, o.overrides);
+    config.protocol.confining_kPa.clear();
+    for (const auto& m : set) config.protocol.confining_kPa.push_back(m.sigma3_kPa);
+    validate(config);   // e.g. two measured tests at the same pressure
+    io::SeriesOptions series;
+    series.cores = o.cores;
+    const io::SeriesResult result = io::runSeries(config, series);
+    std::vector<io::TestComparison> tests;
+    for (std::size_t i = 0; i < set.size(); ++i) {
+        const auto& t = result.tests[i];
+        if (t.stage != Stage::Finished) throw std::runtime_error("the model failed at " + std::to_string(t.sigma3 / 1e3) + " kPa: " + t.failure);
+        TestCurve curve;
+        for (const auto& m : t.measurements) {
+            curve.axialStrain.push_back(m.axialStrain);
+            curve.volumetricStrain.push_back(m.volumetricStrain);
+            curve.deviatoricStress.push_back(m.q);
+            curve.confiningStress.push_back(m.sigma3);
+        }
+        tests.push_back(io::compareTest(curve, set[i]));
+    }
+    std::ofstream(o.json) << io::comparisonJson(tests).dump(2) << "\n";
+    std::printf("error %.3f (mean of (error_q + error_ev) / 2)\n", io::overallError(tests));
+    for (std::size_t i = 0; i < tests.size(); ++i) {
+        const auto& c = tests[i];
+        std::printf("%s, sigma3 %.0f kPa: error_q %.3f, error_ev %.3f; q_peak %.0f vs %.0f kPa, phi %.1f vs %.1f deg, psi %.1f vs %.1f deg\n",
+                    set[i].name.c_str(), c.sigma3_kPa, c.errorQ, c.errorEv, c.model.q_peak_kPa, c.measured.q_peak_kPa,
+                    c.model.phi_peak_deg, c.measured.phi_peak_deg, c.model.psi_max_deg, c.measured.psi_max_deg);
+        for (const auto& f : c.fails) std::printf("    fails: %s\n", f.text.c_str());
+    }
+    std::printf("comparison in %s\n", o.json.c_str());
+    return 0;
 }
 
 int synthCommand(const SynthOptions& o) {

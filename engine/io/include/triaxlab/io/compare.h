@@ -1,0 +1,47 @@
+#pragma once
+// Model against measurement: both curves resampled on a common axial-strain grid, normalised
+// errors per curve and per test, features side by side, and where the model fails.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "triaxlab/analysis.h"
+#include "triaxlab/io/measurements.h"
+
+namespace triaxlab::io {
+
+/// A strain range or a feature where the model misses the measurement beyond tolerance.
+struct Failure {
+    std::string what;        ///< "q", "eps_v" or a feature name ("q_peak_kPa", ...)
+    double from_pct = 0;     ///< axial strain range [%] (features: the whole test)
+    double to_pct = 0;
+    double relative = 0;     ///< signed error, model - measured, relative [-]
+    std::string text;        ///< "q 28 % low over eps_a 2.0-10.0 %"
+};
+
+struct TestComparison {
+    double sigma3_kPa = 0;
+    double errorQ = 0;       ///< RMS(q_model - q_meas) / max|q_meas| on the grid [-]
+    double errorEv = 0;      ///< RMS(ev_model - ev_meas) / max(max|ev_meas|, 0.5 %) [-]
+    TestFeatures model, measured;
+    std::vector<Failure> fails;
+};
+
+struct ComparisonOptions {
+    int gridPoints = 100;
+    double curveTolerance = 0.10;     ///< residual beyond this share of the curve's scale fails
+    double featureTolerance = 0.15;   ///< relative feature error beyond this fails
+};
+
+/// Compares one model curve with one measured test on eps_a in [0, min of both ends].
+TestComparison compareTest(const TestCurve& model, const MeasuredTest& measured, const ComparisonOptions& options = {});
+
+/// The scalar error: mean over tests of (errorQ + errorEv) / 2.
+double overallError(const std::vector<TestComparison>& tests);
+
+nlohmann::json comparisonJson(const std::vector<TestComparison>& tests);
+
+/// Linear interpolation of y(x) at x0 (x non-decreasing; clamped at the ends).
+double interpolate(const std::vector<double>& x, const std::vector<double>& y, double x0);
+
+}  // namespace triaxlab::io

@@ -1,0 +1,144 @@
+#include "triaxlab/io/compare.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace triaxlab::io {
+
+double interpolate(const std::vector<double>& x, const std::vector<double>& y, double x0) {
+    if (x.empty()) return 0;
+    if (x0 <= x.front()) return y.front();
+    if (x0 >= x.back()) return y.back();
+    const auto it = std::upper_bound(x.begin(), x.end(), x0);
+    const std::size_t k = static_cast<std::size_t>(it - x.begin());
+    const double t = x[k] > x[k - 1] ? (x0 - x[k - 1]) / (x[k] - x[k - 1]) : 0.0;
+    return y[k - 1] + t * (y[k] - y[k - 1]);
+}
+
+namespace {
+
+std::string percentText(double relative) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.0f %% %s", std::abs(100 * relative), relative < 0 ? "low" : "high");
+    return buf;
+}
+
+// Contiguous grid ranges where |residual| exceeds tolerance * scale, with their mean error.
+void curveFailures(const char* what, const std::vector<double>& grid, const std::vector<double>& model,
+                   const std::vector<double>& measured, double scale, double tolerance, std::vector<Failure>& out) {
+    std::size_t k = 0;
+    while (k < grid.size()) {
+        if (std::abs(model[k] - measured[k]) <= tolerance * scale) { ++k; continue; }
+        const double sign = model[k] > measured[k] ? 1 : -1;
+        std::size_t e = k;
+        double sum = 0;
+        while (e < grid.size() && std::abs(model[e] - measured[e]) > tolerance * scale && (model[e] > measured[e] ? 1 : -1) == sign) {
+            sum += (model[e] - measured[e]) / scale;
+            ++e;
+        }
+        if (e - k >= 3) {   // a few grid points: not a single noisy point
+            Failure f{what, 100 * grid[k], 100 * grid[e - 1], sum / double(e - k), ""};
+            char buf[160];
+            // Compression positive: eps_v above the measurement means less dilation.
+            const char* meaning = std::string(what) == "eps_v" ? (sign > 0 ? " (model dilates less)" : " (model dilates more)") : "";
+            std::snprintf(buf, sizeof buf, "%s %s over eps_a %.1f-%.1f %%%s", what, percentText(f.relative).c_str(), f.from_pct,
+                          f.to_pct, meaning);
+            f.text = buf;
+            out.push_back(f);
+        }
+        k = e;
+    }
+}
+
+}  // namespace
+
+TestComparison compareTest(const TestCurve& model, const MeasuredTest& measured, const ComparisonOptions& o) {
+    TestComparison c;
+    c.sigma3_kPa = measured.sigma3_kPa;
+    const double end = std::min(model.axialStrain.back(), measured.axialStrain.back());
+    std::vector<double> grid, qm, qx, vm, vx;
+    for (int k = 0; k < o.gridPoints; ++k) {
+        const double e = end * k / (o.gridPoints - 1);
+        grid.push_back(e);
+        qm.push_back(interpolate(model.axialStrain, model.deviatoricStress, e));
+        qx.push_back(interpolate(measured.axialStrain, measured.deviatoricStress, e));
+        vm.push_back(interpolate(model.axialStrain, model.volumetricStrain, e));
+        vx.push_back(interpolate(measured.axialStrain, measured.volumetricStrain, e));
+    }
+    double qScale = 0, vScale = 0.005, sq = 0, sv = 0;
+    for (std::size_t k = 0; k < grid.size(); ++k) {
+        qScale = std::max(qScale, std::abs(qx[k]));
+        vScale = std::max(vScale, std::abs(vx[k]));
+    }
+    for (std::size_t k = 0; k < grid.size(); ++k) {
+        sq += (qm[k] - qx[k]) * (qm[k] - qx[k]);
+        sv += (vm[k] - vx[k]) * (vm[k] - vx[k]);
+    }
+    c.errorQ = std::sqrt(sq / grid.size()) / qScale;
+    c.errorEv = std::sqrt(sv / grid.size()) / vScale;
+    // Features of both, over the same strain range.
+    auto cut = [end](const TestCurve& in) {
+        TestCurve t;
+        for (std::size_t k = 0; k < in.axialStrain.size() && in.axialStrain[k] <= end; ++k) {
+            t.axialStrain.push_back(in.axialStrain[k]);
+            t.volumetricStrain.push_back(in.volumetricStrain[k]);
+            t.deviatoricStress.push_back(in.deviatoricStress[k]);
+            t.confiningStress.push_back(in.confiningStress[k]);
+        }
+        return t;
+    };
+    c.model = deriveFeatures(cut(model));
+    c.measured = deriveFeatures(cut(measured.curve()));
+    curveFailures("q", grid, qm, qx, qScale, o.curveTolerance, c.fails);
+    curveFailures("eps_v", grid, vm, vx, vScale, o.curveTolerance, c.fails);
+    const struct { const char* name; double m, x; } features[] = {
+        {"q_peak_kPa", c.model.q_peak_kPa, c.measured.q_peak_kPa}, {"E50_MPa", c.model.E50_MPa, c.measured.E50_MPa},
+        {"psi_max_deg", c.model.psi_max_deg, c.measured.psi_max_deg}, {"phi_peak_deg", c.model.phi_peak_deg, c.measured.phi_peak_deg},
+        {"eps_v_end_pct", c.model.eps_v_end_pct, c.measured.eps_v_end_pct}, {"q_res_kPa", c.model.q_res_kPa, c.measured.q_res_kPa}};
+    for (const auto& f : features) {
+        if (std::abs(f.x) < 1e-9) continue;
+        const double rel = (f.m - f.x) / std::abs(f.x);
+        if (std::abs(rel) > o.featureTolerance)
+            c.fails.push_back({f.name, 0, 100 * end, rel, std::string(f.name) + " " + percentText(rel)});
+    }
+    return c;
+}
+
+double overallError(const std::vector<TestComparison>& tests) {
+    if (tests.empty()) return 0;
+    double s = 0;
+    for (const auto& t : tests) s += 0.5 * (t.errorQ + t.errorEv);
+    return s / double(tests.size());
+}
+
+nlohmann::json comparisonJson(const std::vector<TestComparison>& tests) {
+    using nlohmann::json;
+    auto features = [](const TestFeatures& f) {
+        return json{{"q_peak_kPa", f.q_peak_kPa}, {"eps_a_peak_pct", f.eps_a_peak_pct}, {"E50_MPa", f.E50_MPa},
+                    {"poisson", f.poisson}, {"psi_max_deg", f.psi_max_deg}, {"phi_peak_deg", f.phi_peak_deg},
+                    {"q_res_kPa", f.q_res_kPa}, {"eps_v_end_pct", f.eps_v_end_pct}};
+    };
+    json list = json::array();
+    std::vector<FailurePoint> model, measured;
+    for (const auto& t : tests) {
+        json fails = json::array();
+        for (const auto& f : t.fails)
+            fails.push_back({{"what", f.what}, {"eps_a_from_pct", f.from_pct}, {"eps_a_to_pct", f.to_pct},
+                             {"relative", f.relative}, {"text", f.text}});
+        list.push_back({{"sigma3_kPa", t.sigma3_kPa}, {"error_q", t.errorQ}, {"error_ev", t.errorEv},
+                        {"features", {{"model", features(t.model)}, {"measured", features(t.measured)}}}, {"fails", fails}});
+        model.push_back({1e3 * t.sigma3_kPa, 1e3 * (t.model.q_peak_kPa + t.sigma3_kPa)});
+        measured.push_back({1e3 * t.sigma3_kPa, 1e3 * (t.measured.q_peak_kPa + t.sigma3_kPa)});
+    }
+    const FailureEnvelope em = fitFailureEnvelope(model), ex = fitFailureEnvelope(measured);
+    return json{{"error", overallError(tests)},
+                {"error_definition", "mean over tests of (error_q + error_ev) / 2; error_q = RMS(q_model - q_meas) / max|q_meas|, "
+                                     "error_ev = RMS(ev_model - ev_meas) / max(max|ev_meas|, 0.5 %), on 100 points of eps_a from 0 "
+                                     "to the shorter curve's end"},
+                {"tests", list},
+                {"envelope", {{"model", {{"phi_deg", em.phi_deg}, {"c_kPa", em.c_kPa}}}, {"measured", {{"phi_deg", ex.phi_deg}, {"c_kPa", ex.c_kPa}}}}}};
+}
+
+}  // namespace triaxlab::io
