@@ -141,15 +141,15 @@ void TriaxialTest::stepConsolidation() {
     double worst = std::max(std::abs(w.bottomForce / area - m_confining), std::abs(w.topForce / area - m_confining));
     for (int i = 0; i < w.segments(); ++i) worst = std::max(worst, std::abs(w.segmentStress(i) - m_confining));
     worst /= m_confining;
-    const Measurement m = measure();
-    const bool converged = worst < m_config.protocol.stressTolerance && m.unbalanced < m_config.protocol.unbalancedTolerance;
+    const double unbalanced = unbalancedRatio();
+    const bool converged = worst < m_config.protocol.stressTolerance && unbalanced < m_config.protocol.unbalancedTolerance;
     m_consolidatedChecks = converged ? m_consolidatedChecks + 1 : 0;
     if (m_consolidatedChecks >= kConvergedChecks) {
         beginShearing();
     } else if (m_stageSteps >= m_config.protocol.consolidationMaxSteps) {
         std::ostringstream msg;
         msg << "isotropic consolidation to " << m_confining / 1e3 << " kPa did not converge in " << m_stageSteps
-            << " steps (stress error " << worst * 100 << " %, unbalanced force ratio " << m.unbalanced
+            << " steps (stress error " << worst * 100 << " %, unbalanced force ratio " << unbalanced
             << "); raise protocol.consolidation_max_steps or the tolerances";
         fail(msg.str());
     }
@@ -226,7 +226,7 @@ bool TriaxialTest::checkHealth() {
         double mass = 0;
         for (double m : p.mass) mass += m;
         const double vRef = std::max(100.0 * m_platenSpeed, 0.05);
-        const double ke = measure().kineticEnergy;
+        const double ke = kineticEnergy();
         if (ke > 0.5 * mass * vRef * vRef) {
             std::ostringstream msg;
             msg << "kinetic energy exploded to " << ke << " J at step " << m_world.stepCount();
@@ -268,6 +268,31 @@ double TriaxialTest::stageProgress() const {
     }
 }
 
+double TriaxialTest::kineticEnergy() const {
+    const auto& p = m_world.particles();
+    double ke = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        ke += 0.5 * p.mass[i] * p.velocity[i].squaredNorm() + 0.5 * p.inertia[i] * p.angularVelocity[i].squaredNorm();
+    return ke;
+}
+
+double TriaxialTest::unbalancedRatio() const {
+    const auto& p = m_world.particles();
+    const auto& wall = m_world.wallForceMagnitude();
+    double net = 0, wallForce = 0;
+    std::int64_t wallContacts = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        net += p.force[i].norm();
+        if (wall.size() == p.size() && wall[i] > 0) {
+            wallForce += wall[i];
+            ++wallContacts;
+        }
+    }
+    const double contacts = static_cast<double>(m_world.particleContacts() + wallContacts);
+    const double meanContact = contacts > 0 ? (m_world.contactForceSum() + wallForce) / contacts : 0.0;
+    return meanContact > 0 ? (net / static_cast<double>(p.size())) / meanContact : 1.0;
+}
+
 Measurement TriaxialTest::measure() const {
     Measurement m;
     const auto& p = m_world.particles();
@@ -283,20 +308,8 @@ Measurement TriaxialTest::measure() const {
     m.p = (m.sigma1 + 2.0 * m.sigma3) / 3.0;
     const double n = static_cast<double>(p.size());
     m.coordination = 2.0 * static_cast<double>(m_world.particleContacts()) / n;
-    double net = 0, ke = 0, wallForce = 0;
-    std::int64_t wallContacts = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        net += p.force[i].norm();
-        ke += 0.5 * p.mass[i] * p.velocity[i].squaredNorm() + 0.5 * p.inertia[i] * p.angularVelocity[i].squaredNorm();
-        if (m_world.wallForceMagnitude().size() == p.size() && m_world.wallForceMagnitude()[i] > 0) {
-            wallForce += m_world.wallForceMagnitude()[i];
-            ++wallContacts;
-        }
-    }
-    const double contacts = static_cast<double>(m_world.particleContacts() + wallContacts);
-    const double meanContact = contacts > 0 ? (m_world.contactForceSum() + wallForce) / contacts : 0.0;
-    m.unbalanced = meanContact > 0 ? (net / n) / meanContact : 1.0;
-    m.kineticEnergy = ke;
+    m.unbalanced = unbalancedRatio();
+    m.kineticEnergy = kineticEnergy();
     if (m_stage == Stage::Shearing && m.p > 0)
         m.inertialNumber = m_config.protocol.strainRate * m_distribution.d50 * std::sqrt(p.density / m.p);
     m.porosity = 1.0 - solidVolume() / w.volume();

@@ -117,16 +117,8 @@ TEST(Collision, TwoSphereRestitutionFollowsTheViscousDamping) {
 }
 
 TEST(Collision, UndampedHertzCollisionConservesEnergy) {
-    auto cfg = test::contactConfig();
-    const double r = 1e-3, v0 = 0.5;
-    World w = test::twoSpheres(cfg, r, r, 2 * r + 1e-6);
-    w.settings().friction = 0.0;
-    w.setTimeStep(w.stableTimeStep(0.05));
-    auto& p = w.particles();
-    p.velocity[0] = Vec3(v0, 0, 0);
-    p.velocity[1] = Vec3(-v0, 0, 0);
-    for (int s = 0; s < 200000 && (p.position[1] - p.position[0]).norm() - 2 * r < 2e-6; ++s) w.step();
-    EXPECT_NEAR(p.velocity[1].x() - p.velocity[0].x(), 2 * v0, 2e-3 * v0);
+    // e = 1 switches the viscous damping off: the spheres leave as fast as they came.
+    EXPECT_NEAR(collide(1.0, 0.5), 1.0, 1e-3);
 }
 
 TEST(RollingSpring, MomentIsElasticThenCappedAtMuRRStarFn) {

@@ -14,27 +14,34 @@
 namespace triaxlab {
 namespace {
 
-TEST(TriaxialSeries, DenseSandContractsDilatesPeaksAndDilatesLessUnderPressure) {
+// The paper's 38 mm specimen with coarser grains, so a test runs in seconds.
+SimulationConfig coarseSpecimen(double height_mm, double upscaling) {
     SimulationConfig c = test::smallSpecimen();
     c.specimen.diameter_mm = 38;
-    c.specimen.height_mm = 76;
-    c.grainSize.upscaling = 9;   // about 900 spheres
-    c.protocol.confining_kPa = {100, 400};
-    c.protocol.finalAxialStrain_pct = 10;
+    c.specimen.height_mm = height_mm;
+    c.grainSize.upscaling = upscaling;
+    return c;
+}
+
+io::SeriesResult runOnTwoCores(const SimulationConfig& c) {
     io::SeriesOptions options;
     options.cores = 2;
-    const io::SeriesResult r = io::runSeries(c, options);
+    return io::runSeries(c, options);
+}
+
+TEST(TriaxialSeries, DenseSandContractsDilatesPeaksAndDilatesLessUnderPressure) {
+    SimulationConfig c = coarseSpecimen(76, 9);   // about 1,500 spheres
+    c.protocol.confining_kPa = {100, 400};
+    c.protocol.finalAxialStrain_pct = 10;
+    const io::SeriesResult r = runOnTwoCores(c);
     ASSERT_TRUE(r.ok()) << r.tests[0].failure << r.tests[1].failure;
     for (const io::TestResult& t : r.tests) {
         const TestFeatures& f = t.features;
         std::printf("%zd spheres, sigma3 %.0f kPa: q_peak %.1f kPa at %.2f %%, phi %.2f deg, psi %.2f deg, E50 %.1f MPa, eps_v_end %.2f %%\n",
                     static_cast<std::ptrdiff_t>(t.particles), t.sigma3 / 1e3, f.q_peak_kPa, f.eps_a_peak_pct, f.phi_peak_deg,
                     f.psi_max_deg, f.E50_MPa, f.eps_v_end_pct);
-        double maxEv = -1, minEv = 1;
-        for (const Measurement& m : t.measurements) {
-            maxEv = std::max(maxEv, m.volumetricStrain);
-            minEv = std::min(minEv, m.volumetricStrain);
-        }
+        double maxEv = -1;
+        for (const Measurement& m : t.measurements) maxEv = std::max(maxEv, m.volumetricStrain);
         EXPECT_GT(maxEv, 0.0) << "contracts first at " << t.sigma3;
         EXPECT_LT(t.measurements.back().volumetricStrain, -0.005) << "dilates at " << t.sigma3;
         EXPECT_TRUE(t.features.hasPeak) << t.sigma3;
@@ -56,23 +63,12 @@ TEST(TriaxialSeries, DenseSandContractsDilatesPeaksAndDilatesLessUnderPressure) 
     EXPECT_TRUE(r.envelope.valid);
 }
 
-}  // namespace
-}  // namespace triaxlab
-
-namespace triaxlab {
-namespace {
-
 io::TestResult shearAt200(const std::function<void(SimulationConfig&)>& change) {
-    SimulationConfig c = test::smallSpecimen();
-    c.specimen.diameter_mm = 38;
-    c.specimen.height_mm = 76;
-    c.grainSize.upscaling = 11;
+    SimulationConfig c = coarseSpecimen(76, 11);
     c.protocol.confining_kPa = {200};
     c.protocol.finalAxialStrain_pct = 6;
     change(c);
-    io::SeriesOptions options;
-    options.cores = 2;
-    io::SeriesResult r = io::runSeries(c, options);
+    io::SeriesResult r = runOnTwoCores(c);
     EXPECT_TRUE(r.ok()) << r.tests[0].failure;
     const TestFeatures& f = r.tests[0].features;
     std::printf("G %.2e Pa, mu %.2f: E50 %.1f MPa, q_peak %.1f kPa, psi %.2f deg\n", c.material.shearModulus,
@@ -92,26 +88,15 @@ TEST(MicroMacro, ContactModulusRaisesE50AndFrictionRaisesPeakAndDilation) {
     EXPECT_GT(rough.features.psi_max_deg, smooth.features.psi_max_deg + 2.0);
 }
 
-}  // namespace
-}  // namespace triaxlab
-
-namespace triaxlab {
-namespace {
-
 // The paper's multi-wall boundary on a coarse specimen (bands about 1.5 grains high): the
 // servo segments consolidate, hold sigma3 each, and the test runs to its end.
 TEST(TriaxialSeries, ElevenServoSegmentsRunToTheEnd) {
-    SimulationConfig c = test::smallSpecimen();
-    c.specimen.diameter_mm = 38;
-    c.specimen.height_mm = 80;
-    c.grainSize.upscaling = 10;
+    SimulationConfig c = coarseSpecimen(80, 10);
     c.boundary.lateral = "segmented";
     c.boundary.segments = 11;
     c.protocol.confining_kPa = {100};
     c.protocol.finalAxialStrain_pct = 6;
-    io::SeriesOptions options;
-    options.cores = 2;
-    const io::SeriesResult r = io::runSeries(c, options);
+    const io::SeriesResult r = runOnTwoCores(c);
     ASSERT_TRUE(r.ok()) << r.tests[0].failure;
     const Measurement& end = r.tests[0].measurements.back();
     ASSERT_EQ(end.segmentSigma3.size(), 11u);

@@ -103,6 +103,8 @@ private:
     double axialStrain() const;
     double volumetricStrain() const;
     double solidVolume() const;
+    double kineticEnergy() const;     ///< translational + rotational [J]
+    double unbalancedRatio() const;   ///< mean |net force| / mean |contact force| [-]
 
     SimulationConfig m_config;
     GrainSizeDistribution m_distribution;

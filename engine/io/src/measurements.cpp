@@ -76,6 +76,16 @@ void keepMonotone(MeasuredTest& t, int firstDataLine) {
     if (dropped) t.metadata["dropped_rows"] = std::to_string(dropped);
 }
 
+// Opens a measurement file and names the test after it.
+MeasuredTest openMeasurement(const std::string& path, std::ifstream& in) {
+    in.open(path);
+    if (!in) fail(path, 0, "cannot open the measurement file");
+    MeasuredTest t;
+    t.source = path;
+    t.name = std::filesystem::path(path).stem().string();
+    return t;
+}
+
 }  // namespace
 
 TestCurve MeasuredTest::curve() const {
@@ -88,11 +98,8 @@ TestCurve MeasuredTest::curve() const {
 }
 
 MeasuredTest readMeasuredCsv(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) fail(path, 0, "cannot open the measurement file");
-    MeasuredTest t;
-    t.source = path;
-    t.name = std::filesystem::path(path).stem().string();
+    std::ifstream in;
+    MeasuredTest t = openMeasurement(path, in);
     std::string line;
     int number_ = 0, firstData = 0;
     std::vector<std::string> header;
@@ -147,11 +154,8 @@ MeasuredTest readMeasuredCsv(const std::string& path) {
 }
 
 MeasuredTest readKarlsruheDat(const std::string& path, const std::string& testsCsvIn) {
-    std::ifstream in(path);
-    if (!in) fail(path, 0, "cannot open the measurement file");
-    MeasuredTest t;
-    t.source = path;
-    t.name = std::filesystem::path(path).stem().string();
+    std::ifstream in;
+    MeasuredTest t = openMeasurement(path, in);
     std::string line;
     int n = 0, firstData = 0;
     std::getline(in, line);
