@@ -1,5 +1,18 @@
-add_executable(triaxlab-cli cli/main.cpp cli/run_command.cpp cli/bench_command.cpp cli/progress.cpp)
+add_executable(triaxlab-cli cli/main.cpp cli/run_command.cpp cli/bench_command.cpp cli/progress.cpp cli/sweep_command.cpp)
 target_link_libraries(triaxlab-cli PRIVATE triaxlab_io CLI11::CLI11 triaxlab_warnings)
+
+if(TRIAXLAB_MPI_FOUND)
+  # Sweeps over MPI ranks (`mpirun -n N triaxlab-cli sweep ...`); the build works without.
+  target_compile_definitions(triaxlab-cli PRIVATE TRIAXLAB_HAVE_MPI)
+  target_link_libraries(triaxlab-cli PRIVATE MPI::MPI_CXX)
+endif()
+
+if(TRIAXLAB_BUILD_GUI)
+  # The sweep plots as PNG, with the same QtCharts figures as the desktop lab.
+  target_sources(triaxlab-cli PRIVATE cli/sweep_plots_command.cpp)
+  target_compile_definitions(triaxlab-cli PRIVATE TRIAXLAB_HAVE_PLOTS)
+  target_link_libraries(triaxlab-cli PRIVATE triaxlab_plots)
+endif()
 
 if(TRIAXLAB_BUILD_RENDER)
   # Headless snapshots through OSMesa: libOSMesa first in the link so that plain gl* calls

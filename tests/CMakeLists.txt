@@ -8,11 +8,13 @@ add_executable(triaxlab_tests
   engine/generator_test.cpp
   engine/local_strain_test.cpp
   engine/measurements_test.cpp
+  engine/sweep_test.cpp
   engine/walls_test.cpp
   engine/triaxial_trends_test.cpp
 )
 target_link_libraries(triaxlab_tests PRIVATE triaxlab_io GTest::gtest GTest::gtest_main triaxlab_warnings)
-target_compile_definitions(triaxlab_tests PRIVATE TRIAXLAB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+target_compile_definitions(triaxlab_tests PRIVATE TRIAXLAB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  TRIAXLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)
 gtest_discover_tests(triaxlab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
@@ -59,6 +61,16 @@ endif()
 add_test(NAME cli_synth_writes_a_readable_measurement_set
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/synth -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/synth_check.cmake)
+if(TRIAXLAB_BUILD_GUI)
+  set(TRIAXLAB_SWEEP_PLOTS ON)
+else()
+  set(TRIAXLAB_SWEEP_PLOTS OFF)
+endif()
+add_test(NAME cli_sweep_serial_resume_and_mpi_agree
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_check.sh $<TARGET_FILE:triaxlab-cli>
+          ${CMAKE_CURRENT_SOURCE_DIR}/cli/data/sweep_small.json ${CMAKE_CURRENT_BINARY_DIR}/sweep
+          ${TRIAXLAB_MPI_FOUND} ${TRIAXLAB_SWEEP_PLOTS})
+set_tests_properties(cli_sweep_serial_resume_and_mpi_agree PROPERTIES TIMEOUT 900)
 add_test(NAME cli_compare_finds_the_error_it_should
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_check.cmake)

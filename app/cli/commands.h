@@ -49,6 +49,24 @@ struct CompareOptions {
 /// Runs the model at the measured confining stresses and compares (io/compare.h).
 int compareCommand(const CompareOptions& options);
 
+struct SweepOptions {
+    std::string sweep;                  ///< sweep file (resources/sweeps)
+    std::string outDir = "sweep";
+    std::vector<std::string> overrides; ///< --set, applied to every case
+    int cores = 0;                      ///< without MPI: cores in all (0 = all); with: threads per rank (0 = 1)
+    bool quiet = false;
+    bool retryFailed = false;           ///< run stored failed cases again
+    bool plots = true;
+};
+/// Runs a sweep (threads, or MPI ranks when launched by mpirun) and writes results.csv,
+/// relations.json and plots/ (sweep_command.cpp).
+int sweepCommand(const SweepOptions& options);
+/// Rebuilds results.csv, relations.json and the plots of a sweep folder (finished or not).
+int sweepReport(const std::string& sweepDir, bool quiet, bool plots);
+/// Only with the Qt plots (TRIAXLAB_HAVE_PLOTS): PNGs of the relations and curve families
+/// under sweepDir/plots/; returns how many were written.
+int writeSweepPlots(const std::string& sweepDir);
+
 /// Reads measured tests and prints sigma3, points and the derived features of each.
 int measuredCommand(const std::vector<std::string>& files);
 

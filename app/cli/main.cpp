@@ -69,6 +69,22 @@ int main(int argc, char** argv) {
     auto* measuredCmd = app.add_subcommand("measured", "Read laboratory tests (lab CSV or Karlsruhe .dat) and print their features");
     measuredCmd->add_option("files", measuredFiles, "Measurement files")->required()->check(CLI::ExistingFile);
 
+    SweepOptions sweep;
+    auto* sweepCmd = app.add_subcommand("sweep", "Run a parameter study (sweep file), resumable; under mpirun the cases go over the ranks");
+    sweepCmd->add_option("sweep", sweep.sweep, "Sweep file (see resources/sweeps)")->required()->check(CLI::ExistingFile);
+    sweepCmd->add_option("--out", sweep.outDir, "Output folder (cases already in it are not run again)")->capture_default_str();
+    sweepCmd->add_option("--set", sweep.overrides, "Override a field of every case: path.to.field=value (repeatable)");
+    sweepCmd->add_option("--cores", sweep.cores, "Cores to use (0 = all); under MPI: threads per rank (0 = 1)");
+    sweepCmd->add_flag("--quiet", sweep.quiet, "No progress lines");
+    sweepCmd->add_flag("--retry-failed", sweep.retryFailed, "Run cases that failed before again");
+    sweepCmd->add_flag("!--no-plots", sweep.plots, "Do not draw the PNG plots");
+
+    std::string reportDir;
+    bool reportPlots = true;
+    auto* reportCmd = app.add_subcommand("sweep-report", "Rebuild the table, fits and plots of a sweep folder (finished or not)");
+    reportCmd->add_option("dir", reportDir, "Sweep output folder")->required()->check(CLI::ExistingDirectory);
+    reportCmd->add_flag("!--no-plots", reportPlots, "Do not draw the PNG plots");
+
     auto* paramsCmd = app.add_subcommand("params", "List every configuration field with unit, range and default");
 
     CLI11_PARSE(app, argc, argv);
@@ -83,6 +99,8 @@ int main(int argc, char** argv) {
             return 2;
 #endif
         }
+        if (*sweepCmd) return sweepCommand(sweep);
+        if (*reportCmd) return sweepReport(reportDir, false, reportPlots);
         if (*compareCmd) return compareCommand(compare);
         if (*synthCmd) return synthCommand(synth);
         if (*measuredCmd) return measuredCommand(measuredFiles);

@@ -289,4 +289,53 @@ MohrCircle mohrCircle(const FailurePoint& point) {
                       0.5 * std::abs(point.sigma1 - point.sigma3)};
 }
 
-} // namespace triaxlab
+LineFit fitLine(const std::vector<double>& x, const std::vector<double>& y) {
+    LineFit fit;
+    const std::size_t n = std::min(x.size(), y.size());
+    double sx = 0, sy = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!std::isfinite(x[i]) || !std::isfinite(y[i])) return fit;
+        sx += x[i];
+        sy += y[i];
+    }
+    fit.points = static_cast<int>(n);
+    if (n < 2) return fit;
+    const double mx = sx / double(n), my = sy / double(n);
+    double sxx = 0, sxy = 0, syy = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        sxx += (x[i] - mx) * (x[i] - mx);
+        sxy += (x[i] - mx) * (y[i] - my);
+        syy += (y[i] - my) * (y[i] - my);
+    }
+    if (!(sxx > 0)) return fit;
+    fit.slope = sxy / sxx;
+    fit.intercept = my - fit.slope * mx;
+    double residual = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double e = y[i] - (fit.intercept + fit.slope * x[i]);
+        residual += e * e;
+    }
+    fit.r2 = syy > 0 ? 1.0 - residual / syy : 1.0;
+    fit.valid = true;
+    return fit;
+}
+
+PowerLawFit fitPowerLaw(const std::vector<double>& x, const std::vector<double>& y) {
+    std::vector<double> lx, ly;
+    for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i)
+        if (x[i] > 0 && y[i] > 0 && std::isfinite(x[i]) && std::isfinite(y[i])) {
+            lx.push_back(std::log(x[i]));
+            ly.push_back(std::log(y[i]));
+        }
+    const LineFit line = fitLine(lx, ly);
+    PowerLawFit fit;
+    fit.points = line.points;
+    if (!line.valid) return fit;
+    fit.a = std::exp(line.intercept);
+    fit.b = line.slope;
+    fit.r2 = line.r2;
+    fit.valid = true;
+    return fit;
+}
+
+}  // namespace triaxlab

@@ -33,7 +33,7 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalStates) {
     std::uint64_t hashes[2];
     for (int threads : {1, 2}) {
         TriaxialTest t(c);
-        t.world().setThreads(threads);
+        t.world().setThreads(threads, 1);   // no small-world shortcut: really run 2 threads
         t.advance(6000);
         ASSERT_NE(t.stage(), Stage::Failed) << t.failure();
         hashes[threads - 1] = hashState(t.world());

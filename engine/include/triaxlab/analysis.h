@@ -91,4 +91,25 @@ struct MohrCircle {
 /// Mohr circle of one failure point.
 MohrCircle mohrCircle(const FailurePoint& point);
 
+/// Least-squares line y = intercept + slope x (micro-macro relations, paper section 3.5).
+struct LineFit {
+    double slope = 0;
+    double intercept = 0;
+    double r2 = 0;      ///< coefficient of determination [-]; 1 when y does not scatter
+    int points = 0;
+    bool valid = false; ///< false with fewer than 2 distinct x values or non-finite input
+};
+LineFit fitLine(const std::vector<double>& x, const std::vector<double>& y);
+
+/// Power law y = a x^b, fitted as a line in log-log (the paper's E50 = a G^b, Figure 7);
+/// r2 is that of the log-log line. Points with x <= 0 or y <= 0 are left out.
+struct PowerLawFit {
+    double a = 0;
+    double b = 0;
+    double r2 = 0;
+    int points = 0;
+    bool valid = false;
+};
+PowerLawFit fitPowerLaw(const std::vector<double>& x, const std::vector<double>& y);
+
 } // namespace triaxlab

@@ -63,8 +63,14 @@ public:
     double stableTimeStep(double safety) const;
     double time() const { return m_time; }
     std::int64_t stepCount() const { return m_stepCount; }
-    void setThreads(int threads) { m_threads = threads < 1 ? 1 : threads; }
-    int threads() const { return m_threads; }
+    /// Threads of the step loop. Fewer are used while the world is small (under
+    /// particlesPerThread spheres per thread, default 2048), where waking threads costs more
+    /// than it saves and busy-waiting threads on a loaded machine cost ten times the step.
+    void setThreads(int threads, std::size_t particlesPerThread = 2048) {
+        m_requestedThreads = m_threads = threads < 1 ? 1 : threads;
+        m_particlesPerThread = particlesPerThread < 1 ? 1 : particlesPerThread;
+    }
+    int threads() const { return m_requestedThreads; }
     /// Call after particles were added, removed or resized: the pair list is rebuilt and its
     /// history dropped at the next step.
     void invalidateNeighbours(bool dropHistory);
@@ -113,7 +119,9 @@ private:
     double m_time = 0;
     double m_skin = 0;
     std::int64_t m_stepCount = 0;
-    int m_threads = 1;
+    int m_threads = 1;            ///< threads in use (see setThreads)
+    int m_requestedThreads = 1;
+    std::size_t m_particlesPerThread = 2048;
     bool m_needRebuild = true;
     bool m_dropHistory = true;
     bool m_radiiChanging = false;
