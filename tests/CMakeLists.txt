@@ -70,7 +70,13 @@ add_test(NAME cli_sweep_serial_resume_and_mpi_agree
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_check.sh $<TARGET_FILE:triaxlab-cli>
           ${CMAKE_CURRENT_SOURCE_DIR}/cli/data/sweep_small.json ${CMAKE_CURRENT_BINARY_DIR}/sweep
           ${TRIAXLAB_MPI_FOUND} ${TRIAXLAB_SWEEP_PLOTS})
-set_tests_properties(cli_sweep_serial_resume_and_mpi_agree PROPERTIES TIMEOUT 900)
+set_tests_properties(cli_sweep_serial_resume_and_mpi_agree PROPERTIES TIMEOUT 900 FIXTURES_SETUP sweep_results)
+if(TRIAXLAB_BUILD_GUI)
+  add_test(NAME gui_opens_sweep_results
+    COMMAND ${CMAKE_COMMAND} -DGUI=$<TARGET_FILE:triaxlab> -DSWEEP=${CMAKE_CURRENT_BINARY_DIR}/sweep/serial
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/sweep_window.png -P ${CMAKE_CURRENT_SOURCE_DIR}/ui/sweep_window_check.cmake)
+  set_tests_properties(gui_opens_sweep_results PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED sweep_results)
+endif()
 add_test(NAME cli_compare_finds_the_error_it_should
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_check.cmake)

@@ -11,6 +11,7 @@
 #include <QVTKOpenGLNativeWidget.h>
 
 #include "../../ui/gui/main_window.h"
+#include "../../ui/gui/sweep_window.h"
 
 int main(int argc, char** argv) {
     QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
@@ -32,6 +33,9 @@ int main(int argc, char** argv) {
     QCommandLineOption colorBy("color-by", "colour field of the 3D view", "FIELD", "radius");
     parser.addOption(colorBy);
     parser.addOption(engine);
+    QCommandLineOption sweep("sweep", "open the plots and table of a sweep folder (triaxlab-cli sweep --out DIR); "
+                             "with --screenshot, the sweep window is saved", "DIR");
+    parser.addOption(sweep);
     parser.process(app);
     triaxlab::gui::MainWindow window;
     window.show();
@@ -96,9 +100,17 @@ int main(int argc, char** argv) {
         timer->start(100);
         QTimer::singleShot(0, &window, [&] { QMetaObject::invokeMethod(window.engine(), "runSeries", Qt::QueuedConnection); });
     }
+    triaxlab::gui::SweepWindow* sweepWindow = nullptr;
+    if (parser.isSet(sweep)) {
+        sweepWindow = window.openSweep(parser.value(sweep));
+        if (!sweepWindow) return 2;
+        std::printf("sweep: %d plots\n", sweepWindow->chartCount());
+        std::fflush(stdout);
+    }
     if (parser.isSet(shot)) {
         QTimer::singleShot(static_cast<int>(1000 * parser.value(after).toDouble()), &window, [&] {
-            window.grab().save(parser.value(shot));
+            if (sweepWindow) sweepWindow->grab().save(parser.value(shot));
+            else window.grab().save(parser.value(shot));
             window.close();
         });
     }

@@ -1,4 +1,5 @@
 #include "main_window.h"
+#include "sweep_window.h"
 
 #include <QAction>
 #include <QCheckBox>
@@ -181,6 +182,10 @@ void MainWindow::buildMenus() {
         } catch (const std::exception& e) {
             QMessageBox::warning(this, "Cannot open the run", QString::fromStdString(e.what()));
         }
+    });
+    file->addAction("Open s&weep results...", this, [this] {
+        const QString dir = QFileDialog::getExistingDirectory(this, "Sweep folder (triaxlab-cli sweep --out)");
+        if (!dir.isEmpty()) openSweep(dir);
     });
     QMenu* presets = file->addMenu("&Presets");
     const QDir dir(TRIAXLAB_RESOURCE_DIR "/presets");
@@ -418,6 +423,18 @@ void MainWindow::updateStatus(const Publication& p) {
                           .arg(p.message.empty() ? QString() : " | " + QString::fromStdString(p.message)));
     m_progress->setValue(static_cast<int>(1000 * p.stageProgress));
     m_progress->setFormat(QString("%1 %p%").arg(stageName(p.stage)));
+}
+
+SweepWindow* MainWindow::openSweep(const QString& dir) {
+    auto* window = new SweepWindow(this);
+    window->setAttribute(Qt::WA_DeleteOnClose);
+    if (!window->open(dir)) {
+        QMessageBox::warning(this, "Sweep results", window->error());
+        delete window;
+        return nullptr;
+    }
+    window->show();
+    return window;
 }
 
 }  // namespace triaxlab::gui

@@ -22,6 +22,7 @@ class QSlider;
 namespace triaxlab::gui {
 
 class SetupPanel;
+class SweepWindow;
 class PlotPanel;
 
 class MainWindow : public QMainWindow {
@@ -33,6 +34,8 @@ public:
     void loadConfigFile(const QString& path);
     /// Opens a saved run folder (config, curves, frames); throws std::runtime_error.
     void openRun(const QString& dir);
+    /// Shows a sweep folder's plots and table in a window of their own (nullptr on error).
+    SweepWindow* openSweep(const QString& dir);
     /// Writes the current run to a folder: config.json, test_<s3>kPa.csv, frames_<s3>kPa/*.vtp.
     void saveRunTo(const QString& dir);
     /// Frames available for replay, and the replay slider (tests).

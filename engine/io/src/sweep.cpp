@@ -120,7 +120,9 @@ SweepSpec loadSweep(const std::string& path, const std::vector<std::string>& ove
     }
     auto at = [&](const std::string& key, int occurrence = 0) {
         const int line = lineOfKey(text, key, occurrence);
-        return path + (line > 0 ? ":" + std::to_string(line) : "") + ": " + key;
+        std::string where = path;
+        if (line > 0) where.append(":").append(std::to_string(line));
+        return where.append(": ").append(key);
     };
     if (!doc.is_object()) throw ConfigError("", path + ":1: a sweep file must be a JSON object");
     static const std::set<std::string> keys{"name", "description", "base", "set", "confining_kPa", "vary",
