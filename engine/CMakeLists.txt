@@ -24,6 +24,7 @@ add_library(triaxlab_io
   io/src/measurements.cpp
   io/src/series_runner.cpp
   io/src/sweep.cpp
+  io/src/diagnose.cpp
 )
 target_include_directories(triaxlab_io PUBLIC io/include)
 target_link_libraries(triaxlab_io PUBLIC triaxlab_engine nlohmann_json::nlohmann_json PRIVATE Boost::headers triaxlab_warnings)

@@ -67,6 +67,26 @@ int sweepReport(const std::string& sweepDir, bool quiet, bool plots);
 /// under sweepDir/plots/; returns how many were written.
 int writeSweepPlots(const std::string& sweepDir);
 
+struct ModelOptions {
+    std::string config;
+    std::vector<std::string> measured;
+    std::string json;
+    std::vector<std::string> overrides;
+    std::vector<std::string> params{"G", "mu"};   ///< free parameters (paths, G, mu or effect names)
+    std::vector<std::string> effects;              ///< diagnose: candidates (empty = all absent)
+    std::string add;                               ///< calibrate: effect to add
+    std::vector<double> holdOut;                   ///< calibrate: confining stresses held out [kPa]
+    std::string cache = ".triaxlab-cache";
+    int cores = 0;
+    int maxEvaluations = 30;
+    bool fullSpecimen = false;                     ///< ignore the config's calibration specimen
+    bool quiet = false;
+};
+/// Calibrates the free parameters, probes every absent effect, ranks them (model_commands.cpp).
+int diagnoseCommand(const ModelOptions& options);
+/// Calibrates the free parameters (and an added effect), with an optional hold-out check.
+int calibrateCommand(const ModelOptions& options);
+
 /// Reads measured tests and prints sigma3, points and the derived features of each.
 int measuredCommand(const std::vector<std::string>& files);
 

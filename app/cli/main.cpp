@@ -69,6 +69,27 @@ int main(int argc, char** argv) {
     auto* measuredCmd = app.add_subcommand("measured", "Read laboratory tests (lab CSV or Karlsruhe .dat) and print their features");
     measuredCmd->add_option("files", measuredFiles, "Measurement files")->required()->check(CLI::ExistingFile);
 
+    ModelOptions diag, cal;
+    auto modelOptions = [&](CLI::App* cmd, ModelOptions& m) {
+        cmd->add_option("config", m.config, "JSON configuration")->required()->check(CLI::ExistingFile);
+        cmd->add_option("--measured", m.measured, "Measurement files (lab CSV or Karlsruhe .dat)")->required()->check(CLI::ExistingFile);
+        cmd->add_option("--json", m.json, "Write the result as JSON")->required();
+        cmd->add_option("--set", m.overrides, "Override a field: path.to.field=value (repeatable)");
+        cmd->add_option("--params", m.params, "Free parameters: config paths, G, mu or effect names")->delimiter(',')->capture_default_str();
+        cmd->add_option("--cache", m.cache, "Folder of cached simulations (by config hash)")->capture_default_str();
+        cmd->add_option("--cores", m.cores, "Cores to use (0 = all)");
+        cmd->add_option("--max-evaluations", m.maxEvaluations, "Simulations per calibration")->capture_default_str();
+        cmd->add_flag("--full-specimen", m.fullSpecimen, "Use the config's specimen, not its calibration specimen");
+        cmd->add_flag("--quiet", m.quiet, "No progress lines");
+    };
+    auto* diagCmd = app.add_subcommand("diagnose", "Calibrate the free parameters, then rank the missing physical effects by the residual each explains");
+    modelOptions(diagCmd, diag);
+    diagCmd->add_option("--effects", diag.effects, "Candidate effects (default: every effect the model lacks)")->delimiter(',');
+    auto* calCmd = app.add_subcommand("calibrate", "Fit the free parameters (and an added effect) to a measurement set");
+    modelOptions(calCmd, cal);
+    calCmd->add_option("--add", cal.add, "Effect to add and calibrate with the parameters");
+    calCmd->add_option("--hold-out", cal.holdOut, "Confining stresses [kPa] left out of the fit and predicted")->delimiter(',');
+
     SweepOptions sweep;
     auto* sweepCmd = app.add_subcommand("sweep", "Run a parameter study (sweep file), resumable; under mpirun the cases go over the ranks");
     sweepCmd->add_option("sweep", sweep.sweep, "Sweep file (see resources/sweeps)")->required()->check(CLI::ExistingFile);
@@ -99,6 +120,8 @@ int main(int argc, char** argv) {
             return 2;
 #endif
         }
+        if (*diagCmd) return diagnoseCommand(diag);
+        if (*calCmd) return calibrateCommand(cal);
         if (*sweepCmd) return sweepCommand(sweep);
         if (*reportCmd) return sweepReport(reportDir, false, reportPlots);
         if (*compareCmd) return compareCommand(compare);

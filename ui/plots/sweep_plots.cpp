@@ -116,7 +116,7 @@ std::unique_ptr<QChart> relationChart(const json& relation) {
         points->setColor(colour);
         points->setBorderColor(colour.darker(130));
         for (std::size_t i = 0; i < f["x"].size(); ++i) points->append(f["x"][i].get<double>(), f["y"][i].get<double>());
-        QString label = family.empty() ? QString() : valueText(f["family"].get<std::string>()) + ", ";
+        QString label = family.empty() ? QString() : shortName(family) + " " + valueText(f["family"].get<std::string>()) + ", ";
         label += QString("%1 kPa").arg(f["sigma3_kPa"].get<double>());
         points->setName(label);
         attach(*chart, points, x, y);

@@ -75,6 +75,14 @@ struct OutputConfig {
     int threads = 0;                ///< threads per test; 0 = share the machine's cores
 };
 
+/// The calibration specimen of `diagnose` and `calibrate`: the same physics with fewer, larger
+/// grains (and optionally a shorter test), so that the dozens of runs a diagnosis needs fit in
+/// minutes. 0 = as the specimen.
+struct CalibrationConfig {
+    double upscaling = 0;               ///< grain diameter multiplier of the calibration specimen [-]
+    double finalAxialStrain_pct = 0;    ///< end of shearing of the calibration runs [%]
+};
+
 struct SimulationConfig {
     std::string name = "unnamed";
     std::string description;
@@ -85,6 +93,7 @@ struct SimulationConfig {
     ContactConfig contact;
     ProtocolConfig protocol;
     OutputConfig output;
+    CalibrationConfig calibration;
 };
 
 /// A configuration error; `field` is the dotted JSON path ("material.shear_modulus_Pa").
@@ -161,6 +170,10 @@ void visitFields(Config& c, Visitor&& v) {
     v(FieldSpec{"output.interval_pct", "%", 1e-4, 10, "axial strain between output rows"}, c.output.interval_pct);
     v(FieldSpec{"output.write_vtk", "", 0, 0, "write the final particle state (.vtp)"}, c.output.writeVtk);
     v(FieldSpec{"output.threads", "-", 0, 256, "threads per test (0 = share the cores)"}, c.output.threads);
+    v(FieldSpec{"calibration.upscaling", "-", 0, 1000, "grain multiplier of the calibration specimen of diagnose/calibrate (0 = the specimen's)"},
+      c.calibration.upscaling);
+    v(FieldSpec{"calibration.final_axial_strain_pct", "%", 0, 60, "end of shearing of the calibration runs (0 = the protocol's)"},
+      c.calibration.finalAxialStrain_pct);
 }
 
 /// Checks the grain size curve: as many values as sieves, sieves ascending, passing not

@@ -78,6 +78,8 @@ TestComparison compareTest(const TestCurve& model, const MeasuredTest& measured,
     }
     c.errorQ = std::sqrt(sq / grid.size()) / qScale;
     c.errorEv = std::sqrt(sv / grid.size()) / vScale;
+    for (std::size_t k = 0; k < grid.size(); ++k) c.residuals.push_back((qm[k] - qx[k]) / qScale);
+    for (std::size_t k = 0; k < grid.size(); ++k) c.residuals.push_back((vm[k] - vx[k]) / vScale);
     // Features of both, over the same strain range.
     auto cut = [end](const TestCurve& in) {
         TestCurve t;

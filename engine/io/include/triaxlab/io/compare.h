@@ -25,6 +25,10 @@ struct TestComparison {
     double errorEv = 0;      ///< RMS(ev_model - ev_meas) / max(max|ev_meas|, 0.5 %) [-]
     TestFeatures model, measured;
     std::vector<Failure> fails;
+    /// The normalised residuals on the grid: (q_model - q_meas) / q scale at every grid point,
+    /// then (ev_model - ev_meas) / ev scale; errorQ and errorEv are the RMS of each half. Always
+    /// 2 x gridPoints long, so the residual vectors of two models can be compared point by point.
+    std::vector<double> residuals;
 };
 
 struct ComparisonOptions {

@@ -1,0 +1,138 @@
+#pragma once
+// Model against measurement, the part that learns: calibrate the model's free parameters to a
+// measurement set, measure how each physical effect the model lacks moves the residual (its
+// fingerprint), rank the effects by how much of the remaining residual each explains beyond
+// what re-tuning the free parameters can, and calibrate an added effect with the parameters.
+//
+// The residual r is the concatenation of every test's normalised residuals (compare.h). With
+// J the sensitivity of r to the free parameters at the calibrated point, P = I - J (J^T J)^-1 J^T
+// removes what re-tuning can do; an effect whose simulated change d (at some strength) leaves
+// |P (r + alpha d)|^2 small for some 0 <= alpha <= 1 explains 1 - |P (r + alpha d)|^2 / |P r|^2 of
+// the residual. No rule here knows what any effect "should" do: the catalogue below only says
+// which config fields switch an effect on, so adding an effect does not touch this code.
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "triaxlab/config.h"
+#include "triaxlab/io/compare.h"
+#include "triaxlab/io/measurements.h"
+
+namespace triaxlab::io {
+
+/// A physical effect the model can lack: a stable name, what it stands for, the config field
+/// that sets its strength (with unit and range), the settings that switch it on, and the
+/// strengths at which the diagnosis probes it.
+struct EffectInfo {
+    std::string name;                    ///< registry name, e.g. "contact_yield"
+    std::string help;                    ///< what it represents physically
+    std::string strengthPath;            ///< config field of the strength
+    std::string unit;
+    double min = 0, max = 1;             ///< range of the strength
+    bool logScale = false;               ///< calibrate the strength on a log scale
+    bool integer = false;
+    std::vector<std::string> switchOn;   ///< further "path=value" settings that enable it
+    std::vector<double> probes;          ///< strengths the diagnosis simulates (weak, strong)
+    /// True when the config already has the effect (it is then no candidate).
+    std::function<bool(const nlohmann::json& config)> present;
+};
+
+const std::vector<EffectInfo>& effectCatalogue();
+/// nullptr when there is no effect of that name.
+const EffectInfo* findEffect(const std::string& name);
+/// The `--set` overrides that enable an effect at a strength.
+std::vector<std::string> effectOverrides(const EffectInfo& effect, double strength);
+
+/// A free parameter of the calibration: a config field with bounds (log scale for moduli).
+struct FreeParameter {
+    std::string path;
+    double min = 0, max = 1;
+    bool logScale = false;
+    bool integer = false;
+};
+/// Bounds for a named field: the catalogue's for effect strengths, sensible ones for G and mu,
+/// the field's declared range otherwise. Throws ConfigError for unknown or non-numeric fields.
+FreeParameter freeParameter(const std::string& path);
+
+/// One simulation of the model against the measurement set.
+struct Evaluation {
+    bool ok = false;
+    std::string failure;
+    double error = 0;                      ///< overallError (compare.h)
+    std::vector<double> residual;          ///< all tests' residuals, in measurement order
+    std::vector<TestComparison> tests;
+    std::string hash;                      ///< config hash (the cache key)
+};
+
+/// Runs the model at the measured confining stresses, with overrides on top of a base config,
+/// caching every simulation in `cacheDir/cases/<hash>/` (the sweep's case folders), so a
+/// repeated configuration costs nothing.
+class ModelEvaluator {
+public:
+    ModelEvaluator(SimulationConfig base, std::vector<MeasuredTest> measured, std::string cacheDir, int cores);
+    Evaluation evaluate(const std::vector<std::string>& overrides);
+    const std::vector<MeasuredTest>& measured() const { return m_measured; }
+    const SimulationConfig& base() const { return m_base; }
+    int simulations() const { return m_simulations; }
+    int cacheHits() const { return m_cacheHits; }
+    /// Called before each simulation that is not cached: (label, how many ran so far).
+    std::function<void(const std::string&, int)> onSimulation;
+
+private:
+    SimulationConfig m_base;
+    std::vector<MeasuredTest> m_measured;
+    std::string m_cacheDir;
+    int m_cores;
+    int m_simulations = 0, m_cacheHits = 0;
+};
+
+struct CalibrationOptions {
+    int maxEvaluations = 30;           ///< simulations (the history's length) at most
+    double relativeTolerance = 0.01;   ///< stop when the sum of squares improves by less than this
+};
+
+struct Calibration {
+    std::vector<std::pair<std::string, double>> parameters;   ///< fitted values
+    double errorBefore = 0;            ///< at the starting point
+    double errorAfter = 0;             ///< at the best point
+    std::vector<double> history;       ///< error of every simulation, in order (cached repeats not counted)
+    std::vector<double> bestHistory;   ///< best error so far after each evaluation
+    Evaluation best;
+    std::vector<std::string> bestOverrides;
+};
+
+/// Least squares over the free parameters (Eigen's Levenberg-Marquardt on the residual vector,
+/// parameters scaled to [0, 1], log scale where set), from the base config's values.
+/// `fixed` overrides (e.g. an added effect's switches) apply to every evaluation.
+Calibration calibrate(ModelEvaluator& model, const std::vector<FreeParameter>& free, const std::vector<std::string>& fixed,
+                      const CalibrationOptions& options, const std::function<void(int, double, double)>& onIteration = {});
+
+struct EffectScore {
+    std::string effect;
+    double explained = 0;       ///< share of the remaining residual explained beyond re-tuning [0, 1]
+    double strength = 0;        ///< best strength (interpolated between the probes)
+    std::string unit;
+    std::string why;            ///< plain-language reason from the fingerprint
+    nlohmann::json fingerprint; ///< per probe: strength, error, explained, feature changes
+};
+
+struct Diagnosis {
+    double errorBefore = 0;         ///< the model as given
+    double errorCalibrated = 0;     ///< after calibrating the free parameters
+    Calibration calibration;
+    std::vector<EffectScore> ranking;   ///< best first
+    std::string conclusion;
+    nlohmann::json json() const;
+};
+
+struct DiagnoseOptions {
+    CalibrationOptions calibration;
+    double explainedThreshold = 0.3;   ///< below this for all effects: "no effect explains it"
+    std::vector<std::string> effects;  ///< candidates (empty = every effect absent from the model)
+};
+
+Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free, const DiagnoseOptions& options,
+                   const std::function<void(const std::string&)>& log = {});
+
+}  // namespace triaxlab::io

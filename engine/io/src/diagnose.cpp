@@ -1,0 +1,514 @@
+#include "triaxlab/io/diagnose.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <unsupported/Eigen/LevenbergMarquardt>
+#include <sstream>
+
+#include "triaxlab/io/config_json.h"
+#include "triaxlab/io/sweep.h"
+
+namespace triaxlab::io {
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+json configValue(const json& config, const std::string& path) {
+    std::string pointer;
+    std::stringstream ss(path);
+    for (std::string part; std::getline(ss, part, '.');) pointer += "/" + part;
+    const json::json_pointer p(pointer);
+    return config.contains(p) ? config[p] : json();
+}
+
+double numberAt(const json& config, const std::string& path) {
+    const json v = configValue(config, path);
+    return v.is_number() ? v.get<double>() : 0.0;
+}
+
+std::string number(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
+}
+
+}  // namespace
+
+const std::vector<EffectInfo>& effectCatalogue() {
+    static const std::vector<EffectInfo> catalogue{
+        {"rolling_resistance",
+         "Resistance of grains to rolling over each other, standing for grain shape and interlocking: an "
+         "elastic-plastic rolling spring whose moment is capped at mu_r R* Fn (PHYSICS.md section 4)",
+         "contact.rolling_friction", "-", 0.005, 1.0, true, false, {"contact.rolling=\"rrlinear\""}, {0.05, 0.25},
+         [](const json& c) { return configValue(c, "contact.rolling") != "free"; }},
+        {"platen_friction",
+         "End restraint: friction between the grains and the loading platens, which stiffens the ends of the "
+         "specimen and confines the middle",
+         "boundary.platen_friction", "-", 0.01, 1.5, false, false, {}, {0.25, 0.7},
+         [](const json& c) { return numberAt(c, "boundary.platen_friction") > 0; }},
+        {"segmented_wall",
+         "Lateral boundary flexibility: N stacked servo-controlled wall segments instead of one rigid "
+         "cylinder, so the specimen can bulge as a membrane-confined specimen does",
+         "boundary.segments", "segments", 3, 41, false, true, {"boundary.lateral=\"segmented\""}, {5, 11},
+         [](const json& c) { return configValue(c, "boundary.lateral") == "segmented"; }},
+        {"capillary_cohesion",
+         "Liquid bridges between grains of a partially saturated sand (Willett force from the water content): an "
+         "attraction that adds cohesion, largest in relative terms at low confining stress",
+         "contact.water_content", "-", 0.001, 0.3, true, false, {}, {0.02, 0.08},
+         [](const json& c) { return numberAt(c, "contact.water_content") > 0; }},
+        {"contact_yield",
+         "Contact yield or grain damage at high stress (Thornton 1997): normal contacts become plastic beyond a "
+         "mean contact pressure, so stiffness and strength grow less than elastically with confining stress",
+         "contact.yield_pressure_Pa", "Pa", 1e6, 1e10, true, false, {}, {3e8, 1e8},
+         [](const json& c) { return numberAt(c, "contact.yield_pressure_Pa") > 0; }},
+    };
+    return catalogue;
+}
+
+const EffectInfo* findEffect(const std::string& name) {
+    for (const EffectInfo& e : effectCatalogue())
+        if (e.name == name) return &e;
+    return nullptr;
+}
+
+std::vector<std::string> effectOverrides(const EffectInfo& effect, double strength) {
+    std::vector<std::string> o = effect.switchOn;
+    o.push_back(effect.strengthPath + "=" + (effect.integer ? std::to_string(std::lround(strength)) : number(strength)));
+    return o;
+}
+
+FreeParameter freeParameter(const std::string& path) {
+    for (const EffectInfo& e : effectCatalogue())
+        if (e.strengthPath == path) return {path, e.min, e.max, e.logScale, e.integer};
+    if (path == "material.shear_modulus_Pa") return {path, 1e7, 1e11, true, false};
+    if (path == "material.friction") return {path, 0.05, 1.5, false, false};
+    FreeParameter found;
+    bool numeric = false;
+    SimulationConfig c;
+    visitFields(c, [&](const FieldSpec& f, auto& ref) {
+        using T = std::decay_t<decltype(ref)>;
+        if (f.path == path && std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+            found = {path, f.min, f.max, f.min > 0 && f.max / f.min > 1e3, std::is_integral_v<T>};
+            numeric = true;
+        }
+    });
+    if (!numeric) throw ConfigError(path, path + ": not a numeric config field, cannot be calibrated (see `triaxlab-cli params`)");
+    return found;
+}
+
+ModelEvaluator::ModelEvaluator(SimulationConfig base, std::vector<MeasuredTest> measured, std::string cacheDir, int cores)
+    : m_base(std::move(base)), m_measured(std::move(measured)), m_cacheDir(std::move(cacheDir)), m_cores(cores) {
+    m_base.protocol.confining_kPa.clear();
+    for (const MeasuredTest& m : m_measured) m_base.protocol.confining_kPa.push_back(m.sigma3_kPa);
+    m_base.output.writeVtk = false;
+    validate(m_base);
+}
+
+Evaluation ModelEvaluator::evaluate(const std::vector<std::string>& overrides) {
+    Evaluation ev;
+    SweepCase c;
+    c.config = parseConfig(toJson(m_base).dump(), "model", overrides);
+    c.hash = ev.hash = configHash(c.config);
+    for (const std::string& o : overrides) {
+        const auto eq = o.find('=');
+        c.values.emplace_back(o.substr(0, eq), o.substr(eq + 1));
+    }
+    json stored = storedSweepCase(m_cacheDir, c.hash);
+    if (stored.is_null()) {
+        if (onSimulation) onSimulation(c.label(), m_simulations);
+        const json packed = runSweepCase(c, (fs::path(m_cacheDir) / ".work").string(), m_cores);
+        storeSweepCase(m_cacheDir, packed);
+        stored = storedSweepCase(m_cacheDir, c.hash);
+        ++m_simulations;
+    } else {
+        ++m_cacheHits;
+    }
+    ev.ok = stored.value("ok", false);
+    ev.failure = stored.value("error", "");
+    for (const MeasuredTest& m : m_measured) {
+        const auto columns = readCsvColumns((fs::path(m_cacheDir) / "cases" / c.hash / testCsvName(m.sigma3_kPa)).string());
+        TestCurve curve;
+        for (const auto& [name, col] : columns) {
+            if (name == "eps_a_pct") for (double v : col) curve.axialStrain.push_back(v / 100);
+            if (name == "q_kPa") for (double v : col) curve.deviatoricStress.push_back(v * 1e3);
+            if (name == "eps_v_pct") for (double v : col) curve.volumetricStrain.push_back(v / 100);
+            if (name == "sigma3_kPa") for (double v : col) curve.confiningStress.push_back(v * 1e3);
+        }
+        if (curve.axialStrain.size() < 3) {
+            ev.ok = false;
+            if (ev.failure.empty()) ev.failure = "no curve at " + number(m.sigma3_kPa) + " kPa";
+            break;
+        }
+        ev.tests.push_back(compareTest(curve, m));
+        ev.residual.insert(ev.residual.end(), ev.tests.back().residuals.begin(), ev.tests.back().residuals.end());
+    }
+    // A run that failed (unstable, not consolidated) is a bad model, not a result: a large error
+    // steers the optimiser away, and the diagnosis leaves it out.
+    ev.error = ev.ok ? overallError(ev.tests) : 10.0;
+    return ev;
+}
+
+namespace {
+
+double toValue(const FreeParameter& p, double x) {
+    x = std::clamp(x, 0.0, 1.0);
+    double v = p.logScale ? p.min * std::pow(p.max / p.min, x) : p.min + x * (p.max - p.min);
+    return p.integer ? std::round(v) : v;
+}
+
+double toUnit(const FreeParameter& p, double v) {
+    v = std::clamp(v, p.min, p.max);
+    return p.logScale ? std::log(v / p.min) / std::log(p.max / p.min) : (v - p.min) / (p.max - p.min);
+}
+
+std::vector<std::string> overridesAt(const std::vector<FreeParameter>& free, const std::vector<double>& x,
+                                     const std::vector<std::string>& fixed) {
+    std::vector<std::string> o = fixed;
+    for (std::size_t k = 0; k < free.size(); ++k) {
+        const double v = toValue(free[k], x[k]);
+        o.push_back(free[k].path + "=" + (free[k].integer ? std::to_string(std::lround(v)) : number(v)));
+    }
+    return o;
+}
+
+// The value a field has in the base config with the fixed overrides applied.
+double startValue(const ModelEvaluator& model, const std::vector<std::string>& fixed, const FreeParameter& p) {
+    const SimulationConfig c = parseConfig(toJson(model.base()).dump(), "model", fixed);
+    const json v = configValue(toJson(c), p.path);
+    return v.is_number() ? v.get<double>() : p.min;
+}
+
+}  // namespace
+
+namespace {
+
+Eigen::VectorXd asVector(const std::vector<double>& v) { return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())); }
+
+// The calibration as least squares on the residual vector, for Eigen's Levenberg-Marquardt
+// (MINPACK's lmder). The Jacobian is a forward difference with a step of 5 % of each
+// parameter's (log) range: DEM curves are noisy at small scales, and a step at machine
+// precision would measure the noise. f(x) itself comes from the cache when the point repeats.
+struct CalibrationFunctor : Eigen::DenseFunctor<double> {
+    ModelEvaluator& model;
+    const std::vector<FreeParameter>& free;
+    const std::vector<std::string>& fixed;
+    Calibration& cal;
+    std::vector<double>& bestX;
+    const std::function<void(int, double, double)>& onIteration;
+    int maxEvaluations;
+    static constexpr double kStep = 0.05;
+
+    CalibrationFunctor(ModelEvaluator& m, const std::vector<FreeParameter>& f, const std::vector<std::string>& fx, Calibration& c,
+                       std::vector<double>& bx, const std::function<void(int, double, double)>& cb, int maxEval, int values)
+        : Eigen::DenseFunctor<double>(static_cast<int>(f.size()), values), model(m), free(f), fixed(fx), cal(c), bestX(bx),
+          onIteration(cb), maxEvaluations(maxEval) {}
+
+    Eigen::VectorXd residualAt(const Eigen::VectorXd& x) {
+        std::vector<double> at(free.size());
+        for (std::size_t k = 0; k < free.size(); ++k) at[k] = std::clamp(x[static_cast<Eigen::Index>(k)], 0.0, 1.0);
+        const std::vector<std::string> o = overridesAt(free, at, fixed);
+        const int before = model.simulations();
+        const Evaluation e = model.evaluate(o);
+        if (model.simulations() > before) {   // a new simulation: one more point of the history
+            cal.history.push_back(e.error);
+            if (e.error < cal.best.error) {
+                cal.best = e;
+                cal.bestOverrides = o;
+                bestX = at;
+            }
+            cal.bestHistory.push_back(cal.best.error);
+            if (onIteration) onIteration(static_cast<int>(cal.history.size()) - 1, e.error, cal.best.error);
+        }
+        // A failed run has no curve: a large residual steers away from it.
+        const double scale = 1.0 / std::sqrt(double(values()));
+        if (!e.ok || static_cast<int>(e.residual.size()) != values()) return Eigen::VectorXd::Constant(values(), 10.0 * scale);
+        return asVector(e.residual) * scale;
+    }
+    bool exhausted() const { return static_cast<int>(cal.history.size()) >= maxEvaluations; }
+    int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& fvec) {
+        if (exhausted()) return -1;   // tells lmder to stop
+        fvec = residualAt(x);
+        return 0;
+    }
+    int df(const Eigen::VectorXd& x, Eigen::MatrixXd& fjac) {
+        const Eigen::VectorXd f0 = residualAt(x);
+        for (Eigen::Index k = 0; k < x.size(); ++k) {
+            if (exhausted()) return -1;
+            Eigen::VectorXd xk = x;
+            const double h = std::clamp(x[k], 0.0, 1.0) + kStep <= 1.0 ? kStep : -kStep;
+            xk[k] = std::clamp(x[k], 0.0, 1.0) + h;
+            fjac.col(k) = (residualAt(xk) - f0) / h;
+        }
+        return 0;
+    }
+};
+
+}  // namespace
+
+Calibration calibrate(ModelEvaluator& model, const std::vector<FreeParameter>& free, const std::vector<std::string>& fixed,
+                      const CalibrationOptions& options, const std::function<void(int, double, double)>& onIteration) {
+    Calibration cal;
+    const std::size_t n = free.size();
+    std::vector<double> x(n);
+    for (std::size_t k = 0; k < n; ++k) x[k] = toUnit(free[k], startValue(model, fixed, free[k]));
+    const Evaluation start = model.evaluate(overridesAt(free, x, fixed));
+    cal.errorBefore = start.error;
+    cal.best = start;
+    cal.bestOverrides = overridesAt(free, x, fixed);
+    cal.history.push_back(start.error);
+    cal.bestHistory.push_back(start.error);
+    std::vector<double> bestX = x;
+    if (onIteration) onIteration(0, start.error, start.error);
+    if (n > 0 && !start.residual.empty()) {
+        CalibrationFunctor functor(model, free, fixed, cal, bestX, onIteration, options.maxEvaluations,
+                                   static_cast<int>(start.residual.size()));
+        Eigen::LevenbergMarquardt<CalibrationFunctor> lm(functor);
+        lm.setMaxfev(options.maxEvaluations);
+        lm.setFtol(options.relativeTolerance);   // relative reduction of the sum of squares
+        lm.setXtol(0.01);                        // 1 % of a parameter's range
+        lm.setFactor(1.0);                       // first step at most the size of the start point's scale
+        Eigen::VectorXd z = asVector(x);
+        lm.minimize(z);
+    }
+    for (std::size_t k = 0; k < n; ++k) cal.parameters.emplace_back(free[k].path, toValue(free[k], bestX[k]));
+    cal.errorAfter = cal.best.error;
+    return cal;
+}
+
+namespace {
+
+// Features the reason text may speak of: per test relative (q_peak, E50, q_res) or absolute
+// (psi_max in deg, eps_v at the end in %), and the envelope's c and phi.
+struct FeatureSet {
+    std::vector<double> qPeak, e50, qRes, psi, evEnd, sigma3;
+    double phi = 0, c = 0;
+};
+
+FeatureSet featuresOf(const std::vector<TestComparison>& tests, bool measured) {
+    FeatureSet f;
+    std::vector<FailurePoint> points;
+    for (const TestComparison& t : tests) {
+        const TestFeatures& x = measured ? t.measured : t.model;
+        f.qPeak.push_back(x.q_peak_kPa);
+        f.e50.push_back(x.E50_MPa);
+        f.qRes.push_back(x.q_res_kPa);
+        f.psi.push_back(x.psi_max_deg);
+        f.evEnd.push_back(x.eps_v_end_pct);
+        f.sigma3.push_back(t.sigma3_kPa);
+        points.push_back({1e3 * t.sigma3_kPa, 1e3 * (x.q_peak_kPa + t.sigma3_kPa)});
+    }
+    const FailureEnvelope env = fitFailureEnvelope(points);
+    f.phi = env.phi_deg;
+    f.c = env.c_kPa;
+    return f;
+}
+
+struct Change {
+    std::string text;
+    double weight;   // size on a common scale, only to pick what to mention
+};
+
+std::string signedPct(double rel) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%+.0f %%", 100 * rel);
+    return buf;
+}
+
+// "q_peak +18 % at 100 kPa to +5 % at 400 kPa": how a feature moves, by pressure.
+void describeRelative(const char* name, const std::vector<double>& from, const std::vector<double>& to,
+                      const std::vector<double>& sigma3, std::vector<Change>& out) {
+    if (from.empty()) return;
+    std::vector<double> rel;
+    for (std::size_t i = 0; i < from.size(); ++i) rel.push_back(std::abs(from[i]) > 1e-9 ? (to[i] - from[i]) / std::abs(from[i]) : 0.0);
+    double mean = 0;
+    for (double r : rel) mean += std::abs(r) / double(rel.size());
+    std::string text = std::string(name) + " " + signedPct(rel.front()) + " at " + number(sigma3.front()) + " kPa";
+    if (rel.size() > 1) text += " to " + signedPct(rel.back()) + " at " + number(sigma3.back()) + " kPa";
+    out.push_back({text, mean / 0.10});
+}
+
+void describeAbsolute(const char* name, const char* unit, double scale, const std::vector<double>& from, const std::vector<double>& to,
+                      const std::vector<double>& sigma3, std::vector<Change>& out) {
+    if (from.empty()) return;
+    double mean = 0;
+    for (std::size_t i = 0; i < from.size(); ++i) mean += std::abs(to[i] - from[i]) / double(from.size());
+    char buf[160];
+    if (from.size() > 1)
+        std::snprintf(buf, sizeof buf, "%s %+.1f %s at %s kPa to %+.1f %s at %s kPa", name, to.front() - from.front(), unit,
+                      number(sigma3.front()).c_str(), to.back() - from.back(), unit, number(sigma3.back()).c_str());
+    else
+        std::snprintf(buf, sizeof buf, "%s %+.1f %s", name, to.front() - from.front(), unit);
+    out.push_back({buf, mean / scale});
+}
+
+std::vector<Change> changes(const FeatureSet& from, const FeatureSet& to) {
+    std::vector<Change> c;
+    describeRelative("q_peak", from.qPeak, to.qPeak, from.sigma3, c);
+    describeRelative("E50", from.e50, to.e50, from.sigma3, c);
+    describeRelative("q_res", from.qRes, to.qRes, from.sigma3, c);
+    describeAbsolute("psi_max", "deg", 3.0, from.psi, to.psi, from.sigma3, c);
+    describeAbsolute("eps_v_end", "%", 0.5, from.evEnd, to.evEnd, from.sigma3, c);
+    if (from.sigma3.size() > 1) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "envelope c %+.1f kPa, phi %+.1f deg", to.c - from.c, to.phi - from.phi);
+        c.push_back({buf, std::max(std::abs(to.c - from.c) / 10.0, std::abs(to.phi - from.phi) / 2.0)});
+    }
+    std::sort(c.begin(), c.end(), [](const Change& a, const Change& b) { return a.weight > b.weight; });
+    return c;
+}
+
+std::string joinTop(const std::vector<Change>& c, std::size_t count) {
+    std::string s;
+    for (std::size_t i = 0; i < std::min(count, c.size()); ++i) s += (i ? "; " : "") + c[i].text;
+    return s;
+}
+
+}  // namespace
+
+Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free, const DiagnoseOptions& options,
+                   const std::function<void(const std::string&)>& log) {
+    auto say = [&](const std::string& s) { if (log) log(s); };
+    Diagnosis d;
+    // 1. What the current physics can reach: calibrate its free parameters.
+    say("calibrating the free parameters");
+    d.calibration = calibrate(model, free, {}, options.calibration, [&](int it, double e, double best) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "  calibration evaluation %d: error %.4f (best %.4f)", it, e, best);
+        say(buf);
+    });
+    d.errorBefore = d.calibration.errorBefore;
+    d.errorCalibrated = d.calibration.errorAfter;
+    const Evaluation& star = d.calibration.best;
+    if (!star.ok) throw std::runtime_error("the calibrated model does not run: " + star.failure);
+    const Eigen::VectorXd r = asVector(star.residual);
+
+    // 2. What re-tuning can do: sensitivities of the residual to each free parameter.
+    std::vector<double> x;
+    for (std::size_t k = 0; k < free.size(); ++k) x.push_back(toUnit(free[k], d.calibration.parameters[k].second));
+    Eigen::MatrixXd J(r.size(), static_cast<Eigen::Index>(free.size()));
+    for (std::size_t k = 0; k < free.size(); ++k) {
+        std::vector<double> xk = x;
+        const double h = xk[k] + 0.05 <= 1.0 ? 0.05 : -0.05;
+        xk[k] += h;
+        say("sensitivity to " + free[k].path);
+        const Evaluation e = model.evaluate(overridesAt(free, xk, {}));
+        if (e.ok && e.residual.size() == star.residual.size()) J.col(static_cast<Eigen::Index>(k)) = (asVector(e.residual) - r) / h;
+        else J.col(static_cast<Eigen::Index>(k)).setZero();
+    }
+    // P v = v - Q Q^T v over the columns that carry information.
+    Eigen::MatrixXd Q(r.size(), 0);
+    if (J.cols() > 0 && J.norm() > 0) {
+        Eigen::HouseholderQR<Eigen::MatrixXd> qr(J);
+        Q = qr.householderQ() * Eigen::MatrixXd::Identity(r.size(), J.cols());
+    }
+    auto project = [&](const Eigen::VectorXd& v) { return Eigen::VectorXd(v - Q * (Q.transpose() * v)); };
+    const Eigen::VectorXd pr = project(r);
+    const double remaining = pr.squaredNorm();
+    const FeatureSet starFeatures = featuresOf(star.tests, false), measuredFeatures = featuresOf(star.tests, true);
+    const std::vector<Change> needs = changes(starFeatures, measuredFeatures);
+
+    // 3. Fingerprints: each candidate effect at its probe strengths.
+    const json baseJson = toJson(model.base());
+    std::vector<const EffectInfo*> candidates;
+    for (const EffectInfo& e : effectCatalogue()) {
+        const bool named = options.effects.empty() || std::find(options.effects.begin(), options.effects.end(), e.name) != options.effects.end();
+        if (named && !e.present(baseJson)) candidates.push_back(&e);
+    }
+    for (const EffectInfo* effect : candidates) {
+        EffectScore score;
+        score.effect = effect->name;
+        score.unit = effect->unit;
+        score.fingerprint = json::array();
+        double bestExplained = -1e300, bestAlpha = 0;
+        std::vector<Change> bestChanges;
+        for (double s : effect->probes) {
+            std::vector<std::string> o = d.calibration.bestOverrides;
+            for (const std::string& e : effectOverrides(*effect, s)) o.push_back(e);
+            say("fingerprint of " + effect->name + " at " + number(s) + " " + effect->unit);
+            const Evaluation e = model.evaluate(o);
+            json probe = {{"strength", s}, {"error", e.error}, {"ok", e.ok}};
+            if (!e.ok || e.residual.size() != star.residual.size()) {
+                probe["failure"] = e.failure;
+                score.fingerprint.push_back(probe);
+                continue;
+            }
+            const Eigen::VectorXd delta = asVector(e.residual) - r;
+            const Eigen::VectorXd pd = project(delta);
+            // The effect's own direction, at any share of this strength up to all of it.
+            double alpha = pd.squaredNorm() > 0 ? -pd.dot(pr) / pd.squaredNorm() : 0.0;
+            alpha = std::clamp(alpha, 0.0, 1.0);
+            const double explained = remaining > 0 ? 1.0 - (pr + alpha * pd).squaredNorm() / remaining : 0.0;
+            const double explainedFull = remaining > 0 ? 1.0 - (pr + pd).squaredNorm() / remaining : 0.0;
+            const std::vector<Change> moved = changes(starFeatures, featuresOf(e.tests, false));
+            probe.update({{"explained", explained}, {"explained_at_full_strength", explainedFull}, {"share_of_strength", alpha},
+                          {"changes", joinTop(moved, 4)}});
+            score.fingerprint.push_back(probe);
+            if (explained > bestExplained) {
+                bestExplained = explained;
+                bestAlpha = alpha;
+                score.strength = s;
+                bestChanges = moved;
+            }
+        }
+        score.explained = std::max(0.0, bestExplained);
+        if (bestExplained <= -1e299) {
+            score.why = "every probe of this effect failed to run; see the fingerprint";
+        } else {
+            char head[200];
+            std::snprintf(head, sizeof head, "at %s %s it moves %s", number(score.strength).c_str(), effect->unit.c_str(),
+                          joinTop(bestChanges, 2).c_str());
+            std::string why = head;
+            why += "; the calibrated model needs " + joinTop(needs, 2);
+            char tail[160];
+            if (score.explained > 0.05)
+                std::snprintf(tail, sizeof tail, "; with G and mu re-tuned it removes %.0f %% of the residual%s", 100 * score.explained,
+                              bestAlpha < 0.6 ? " (at a weaker strength than probed)" : "");
+            else
+                std::snprintf(tail, sizeof tail, "; re-tuning the free parameters does as much, or its change points the wrong way");
+            score.why = why + tail;
+        }
+        d.ranking.push_back(score);
+    }
+    std::sort(d.ranking.begin(), d.ranking.end(), [](const EffectScore& a, const EffectScore& b) { return a.explained > b.explained; });
+    if (d.ranking.empty()) {
+        d.conclusion = "every effect of the catalogue is already in the model";
+    } else if (d.ranking.front().explained < options.explainedThreshold) {
+        char buf[400];
+        std::snprintf(buf, sizeof buf,
+                      "no effect in the catalogue explains the residual left after calibration (best: %s, %.0f %%); the "
+                      "measurement may be noisy, or the missing physics (grain shape, breakage, ageing...) is outside the catalogue",
+                      d.ranking.front().effect.c_str(), 100 * d.ranking.front().explained);
+        d.conclusion = buf;
+    } else {
+        char buf[300];
+        std::snprintf(buf, sizeof buf, "%s explains %.0f %% of the residual left after calibration; add it and calibrate "
+                      "(triaxlab-cli calibrate ... --add %s)",
+                      d.ranking.front().effect.c_str(), 100 * d.ranking.front().explained, d.ranking.front().effect.c_str());
+        d.conclusion = buf;
+    }
+    return d;
+}
+
+json Diagnosis::json() const {
+    nlohmann::json ranked = nlohmann::json::array();
+    for (const EffectScore& s : ranking)
+        ranked.push_back({{"effect", s.effect}, {"explained", s.explained}, {"strength", s.strength}, {"unit", s.unit},
+                          {"why", s.why}, {"fingerprint", s.fingerprint}});
+    nlohmann::json params = nlohmann::json::object();
+    for (const auto& [p, v] : calibration.parameters) params[p] = v;
+    return {{"error_before", errorBefore},
+            {"error_calibrated", errorCalibrated},
+            {"calibrated_parameters", params},
+            {"calibration_history", calibration.history},
+            {"ranking", ranked},
+            {"conclusion", conclusion},
+            {"method", "residual r = normalised q and eps_v residuals of all tests; P removes the span of the "
+                       "free parameters' sensitivities; explained = 1 - |P(r + a d)|^2 / |P r|^2 for the effect's simulated change "
+                       "d, 0 <= a <= 1"}};
+}
+
+}  // namespace triaxlab::io
