@@ -3,6 +3,7 @@ add_executable(triaxlab_tests
   engine/analysis_test.cpp
   engine/config_test.cpp
   engine/contact_laws_test.cpp
+  engine/contact_effects_test.cpp
   engine/control_test.cpp
   engine/determinism_test.cpp
   engine/generator_test.cpp
@@ -10,6 +11,7 @@ add_executable(triaxlab_tests
   engine/measurements_test.cpp
   engine/walls_test.cpp
   engine/triaxial_trends_test.cpp
+  engine/effects_trends_test.cpp
 )
 target_link_libraries(triaxlab_tests PRIVATE triaxlab_io GTest::gtest GTest::gtest_main triaxlab_warnings)
 target_compile_definitions(triaxlab_tests PRIVATE TRIAXLAB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")

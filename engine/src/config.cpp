@@ -48,6 +48,10 @@ void validate(const SimulationConfig& c) {
     if (c.contact.tangential == "none" && c.material.friction > 0)
         throw ConfigError("contact.tangential", "'none' (frictionless) contradicts material.friction = " +
                                                     std::to_string(c.material.friction) + "; set the friction to 0");
+    if (c.contact.yieldPressure > 0 && c.contact.normal != "hertz")
+        throw ConfigError("contact.yield_pressure_Pa", "the yield limit applies to Hertz contacts; set contact.normal = hertz or the yield pressure to 0");
+    if (c.contact.waterContent > 0 && c.contact.surfaceTension <= 0)
+        throw ConfigError("contact.surface_tension_N_m", "must be > 0 for liquid bridges (contact.water_content > 0)");
     if (c.specimen.height_mm < 0.5 * c.specimen.diameter_mm)
         throw ConfigError("specimen.height_mm", "is less than half the diameter; a triaxial specimen is taller");
     if (c.protocol.initialScale >= 1.0 && c.protocol.growthStages > 1)

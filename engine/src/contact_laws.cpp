@@ -6,8 +6,10 @@ namespace triaxlab {
 
 const std::vector<ContactLawInfo>& contactLawRegistry() {
     static const std::vector<ContactLawInfo> registry{
-        {"hertz", ContactRole::Normal, "Hertz elastic spheres, Fn = 4/3 E* sqrt(R*) d^1.5 (Itasca 'hertz')",
-         {"material.shear_modulus_Pa", "material.poisson_ratio"}},
+        {"hertz", ContactRole::Normal,
+         "Hertz elastic spheres, Fn = 4/3 E* sqrt(R*) d^1.5 (Itasca 'hertz'); with a yield pressure > 0, "
+         "Thornton (1997) elastic-perfectly plastic: Fn = F_y + pi p_y R* (d - d_y) beyond yield, elastic unloading",
+         {"material.shear_modulus_Pa", "material.poisson_ratio", "contact.yield_pressure_Pa"}},
         {"linear", ContactRole::Normal, "Linear spring of the wall stiffness, Fn = k d",
          {"boundary.wall_stiffness_N_m"}},
         {"mindlin", ContactRole::Tangential,
@@ -22,7 +24,11 @@ const std::vector<ContactLawInfo>& contactLawRegistry() {
         {"rrlinear", ContactRole::Rolling,
          "Elastic-plastic rolling spring kr = kt R*^2, |Mr| <= mu_r R* Fn (Ai et al. 2011 type C)",
          {"contact.rolling_friction"}},
-        {"none", ContactRole::Cohesion, "Dry, cohesionless contacts", {}},
+        {"none", ContactRole::Cohesion, "Dry, cohesionless contacts (contact.water_content = 0)", {}},
+        {"capillary", ContactRole::Cohesion,
+         "Liquid bridges from the start of shearing: Willett F = 2 pi R gamma cos(theta) / (1 + 1.05 s^ + 2.5 s^2), "
+         "rupture at s > (1 + theta/2) V^(1/3); on when contact.water_content > 0",
+         {"contact.water_content", "contact.surface_tension_N_m", "contact.contact_angle_deg"}},
     };
     return registry;
 }
@@ -43,15 +49,26 @@ std::string_view roleName(ContactRole role) {
     return "?";
 }
 
-static NormalLaw makeNormal(const std::string& name, const std::string& field, const SimulationConfig& c) {
+static WallNormalLaw makeNormal(const std::string& name, const std::string& field, const SimulationConfig& c) {
     if (!findContactLaw(ContactRole::Normal, name))
         throw ConfigError(field, "unknown normal contact law '" + name + "'");
     if (name == "hertz") return HertzNormal::fromMaterial(c.material.shearModulus, c.material.poissonRatio);
     return LinearNormal{c.boundary.wallStiffness};
 }
 
-NormalLaw makeParticleNormalLaw(const SimulationConfig& c) { return makeNormal(c.contact.normal, "contact.normal", c); }
-NormalLaw makeWallNormalLaw(const SimulationConfig& c) { return makeNormal(c.boundary.wallContact, "boundary.wall_contact", c); }
+NormalLaw makeParticleNormalLaw(const SimulationConfig& c) {
+    if (c.contact.yieldPressure > 0) {
+        if (c.contact.normal != "hertz")
+            throw ConfigError("contact.yield_pressure_Pa", "the yield limit applies to Hertz contacts (contact.normal = hertz)");
+        return ThorntonNormal::fromMaterial(c.material.shearModulus, c.material.poissonRatio, c.contact.yieldPressure);
+    }
+    return std::visit([](const auto& law) -> NormalLaw { return law; }, makeNormal(c.contact.normal, "contact.normal", c));
+}
+WallNormalLaw makeWallNormalLaw(const SimulationConfig& c) { return makeNormal(c.boundary.wallContact, "boundary.wall_contact", c); }
+
+CapillaryBridge makeCapillaryBridge(const SimulationConfig& c) {
+    return {c.contact.surfaceTension, c.contact.contactAngle_deg * std::numbers::pi / 180.0};
+}
 
 RollingMode rollingModeFromName(const std::string& name) {
     if (name == "free") return RollingMode::Free;

@@ -161,6 +161,13 @@ void TriaxialTest::beginShearing() {
     auto& s = m_world.settings();
     s.friction = m_config.material.friction;   // final micro parameters (PHYSICS.md section 8)
     s.rolling = rollingModeFromName(m_config.contact.rolling);
+    if (m_config.contact.waterContent > 0) {
+        // The bridges come with the friction, at the end of consolidation: the wet test shears
+        // the same consolidated packing as the dry one, so their difference is the bridges'.
+        // V_w = w M_solid / rho_water, shared equally over the contacts (World::wetContacts).
+        const double solidMass = m_world.particles().density * solidVolume();
+        m_world.wetContacts(m_config.contact.waterContent * solidMass / kWaterDensity);
+    }
     auto& w = m_world.walls();
     m_height0 = w.height();
     m_volume0 = w.volume();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <type_traits>
 
 namespace triaxlab {
 
@@ -53,7 +54,8 @@ inline void projectKeepLength(Vec3& v, const Vec3& n) {
 }  // namespace
 
 World::World(const SimulationConfig& config)
-    : m_normalLaw(makeParticleNormalLaw(config)), m_wallLaw(makeWallNormalLaw(config)) {
+    : m_normalLaw(makeParticleNormalLaw(config)), m_wallLaw(makeWallNormalLaw(config)),
+      m_capillary(makeCapillaryBridge(config)) {
     m_particles.density = config.material.density;
     m_settings.friction = config.material.friction;
     m_settings.platenFriction = config.boundary.platenFriction;
@@ -82,6 +84,7 @@ double World::stableTimeStep(double safety) const {
     std::visit([&](const auto& law) {
         using T = std::decay_t<decltype(law)>;
         if constexpr (std::is_same_v<T, HertzNormal>) dt = std::min(dt, rayleigh(law));
+        else if constexpr (std::is_same_v<T, ThorntonNormal>) dt = std::min(dt, rayleigh(law.elastic));   // never stiffer than Hertz
         else dt = std::min(dt, springLimit(law.stiffness));
     }, m_normalLaw);
     std::visit([&](const auto& law) {
@@ -157,17 +160,33 @@ void World::updateNeighbours() {
 }
 
 void World::computeContactForces() {
-    const bool friction = m_settings.friction > 0;
-    const bool spring = m_settings.rolling == RollingMode::Spring;
+    // Runtime switches become template flags: a path pays only for the effects it uses.
+    auto flag = [](bool on, auto&& next) {
+        if (on) next(std::true_type{});
+        else next(std::false_type{});
+    };
     std::visit([&](const auto& law) {
-        if (friction && spring) contactKernel<std::decay_t<decltype(law)>, true, true>(law);
-        else if (friction) contactKernel<std::decay_t<decltype(law)>, true, false>(law);
-        else if (spring) contactKernel<std::decay_t<decltype(law)>, false, true>(law);
-        else contactKernel<std::decay_t<decltype(law)>, false, false>(law);
+        flag(m_settings.friction > 0, [&](auto friction) {
+            flag(m_settings.rolling == RollingMode::Spring, [&](auto spring) {
+                flag(m_settings.capillary, [&](auto capillary) {
+                    contactKernel<std::decay_t<decltype(law)>, decltype(friction)::value, decltype(spring)::value,
+                                  decltype(capillary)::value>(law);
+                });
+            });
+        });
     }, m_normalLaw);
 }
 
-template <class Normal, bool Friction, bool Spring>
+namespace {
+// The normal laws that keep per-contact state get it from the pair history.
+template <class Normal>
+inline NormalResponse normalResponse(const Normal& law, double overlap, double rStar, PairHistory& history) {
+    if constexpr (std::is_same_v<Normal, ThorntonNormal>) return law.compute(overlap, rStar, history.maxOverlap);
+    else return law.compute(overlap, rStar);
+}
+}  // namespace
+
+template <class Normal, bool Friction, bool Spring, bool Capillary>
 void World::contactKernel(const Normal& law) {
     const auto& p = m_particles;
     const auto& start = m_neighbours.start();
@@ -176,6 +195,8 @@ void World::contactKernel(const Normal& law) {
     const std::int64_t n = static_cast<std::int64_t>(p.size());
     const double dt = m_dt, mu = m_settings.friction, muR = m_settings.rollingFriction;
     const double viscous = m_settings.viscousFactor;
+    const CapillaryBridge capillary = m_capillary;
+    const double newBridge = m_bridgeVolume;
     std::int64_t contacts = 0;
 #pragma omp parallel for schedule(static, 256) num_threads(m_threads) reduction(+ : contacts)
     for (std::int64_t i = 0; i < n; ++i) {
@@ -190,6 +211,24 @@ void World::contactKernel(const Normal& law) {
             const double dist2 = d.squaredNorm();
             const double reach = ri + rj;
             if (dist2 >= reach * reach) {
+                if constexpr (Capillary) {
+                    // An open pair keeps its bridge, and feels its pull, up to the rupture gap.
+                    PairHistory& h = history[k];
+                    if (h.bridgeVolume > 0) {
+                        const double dist = std::sqrt(dist2);
+                        const double gap = dist - reach;
+                        if (gap <= capillary.ruptureDistance(h.bridgeVolume)) {
+                            const double pull = capillary.force(gap, CapillaryBridge::bridgeRadius(ri, rj), h.bridgeVolume);
+                            m_pairForce[k] = (pull / dist) * d;   // on i, towards j; central: no torque
+                            m_pairTorqueI[k].setZero();
+                            m_pairTorqueJ[k].setZero();
+                            const double volume = h.bridgeVolume;
+                            h = PairHistory{};                    // the solid contact is open
+                            h.bridgeVolume = volume;
+                            continue;
+                        }
+                    }
+                }
                 m_pairForce[k].setZero();
                 m_pairTorqueI[k].setZero();
                 m_pairTorqueJ[k].setZero();
@@ -200,7 +239,7 @@ void World::contactKernel(const Normal& law) {
             const Vec3 nrm = d / dist;   // from i to j
             const double overlap = reach - dist;
             const double rStar = ri * rj / reach;
-            const NormalResponse resp = law.compute(overlap, rStar);
+            const NormalResponse resp = normalResponse(law, overlap, rStar, history[k]);
             const double armI = ri - 0.5 * overlap, armJ = rj - 0.5 * overlap;
             // Velocity of j's surface relative to i's at the contact point.
             const Vec3 vRel = p.velocity[j] - vi - (armI * wi + armJ * p.angularVelocity[j]).cross(nrm);
@@ -213,6 +252,15 @@ void World::contactKernel(const Normal& law) {
                 fn = std::max(0.0, fn - damp * vn);
             }
             Vec3 force = -fn * nrm;   // on i
+            if constexpr (Capillary) {
+                // A bridge forms on contact. Its pull acts through the meniscus, outside the
+                // solid contact, so the Coulomb cap below stays mu times the repulsive force
+                // (which the pull raises by pressing the grains together); capping with the
+                // net force would leave a pair held only by its bridge without friction.
+                double& volume = history[k].bridgeVolume;
+                if (volume == 0) volume = newBridge;
+                if (volume > 0) force += capillary.force(0.0, CapillaryBridge::bridgeRadius(ri, rj), volume) * nrm;
+            }
             if constexpr (Friction) {
                 Vec3& shear = history[k].shear;
                 projectKeepLength(shear, nrm);
@@ -479,5 +527,45 @@ void World::particleStress(double out[6]) const {
 }
 
 void World::controlWalls() { m_walls.control(m_dt); }
+
+double World::wetContacts(double waterVolume) {
+    // Equal shares over the touching pairs: the pair list is current (steps ran since the last
+    // change), and the Verlet criterion keeps every touching pair in it.
+    auto& history = m_neighbours.history();
+    const auto& start = m_neighbours.start();
+    const auto& second = m_neighbours.second();
+    const auto& p = m_particles;
+    std::vector<std::int64_t> touching;
+    for (std::size_t i = 0; i + 1 < start.size(); ++i)
+        for (std::int64_t k = start[i]; k < start[i + 1]; ++k) {
+            const std::int32_t j = second[k];
+            const double reach = p.radius[i] + p.radius[j];
+            if ((p.position[j] - p.position[i]).squaredNorm() < reach * reach) touching.push_back(k);
+        }
+    if (touching.empty() || !(waterVolume > 0)) return 0.0;
+    m_bridgeVolume = waterVolume / static_cast<double>(touching.size());
+    for (std::int64_t k : touching) history[k].bridgeVolume = m_bridgeVolume;
+    m_settings.capillary = true;
+    // Pairs up to the rupture gap must stay in the list (a 5 % margin keeps the strict
+    // `gap < skin` of the list build clear of a bridge at its rupture gap).
+    const double rupture = m_capillary.ruptureDistance(m_bridgeVolume);
+    if (m_skin < 1.05 * rupture) {
+        m_skin = 1.05 * rupture;
+        invalidateNeighbours(false);
+    }
+    return m_bridgeVolume;
+}
+
+std::int64_t World::bridgeCount() const {
+    std::int64_t n = 0;
+    for (const PairHistory& h : m_neighbours.history()) n += h.bridgeVolume > 0 ? 1 : 0;
+    return n;
+}
+
+double World::bridgeWaterVolume() const {
+    double v = 0;
+    for (const PairHistory& h : m_neighbours.history()) v += h.bridgeVolume;
+    return v;
+}
 
 }  // namespace triaxlab

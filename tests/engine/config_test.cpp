@@ -68,6 +68,19 @@ TEST(Config, OverrideOfUnknownFieldIsRejected) {
     EXPECT_NE(errorOf(doc(""), {"novalue"}).find("path.to.field=value"), std::string::npos);
 }
 
+TEST(Config, ContactYieldAndCapillaryFieldsLoadWithRangesAndRelations) {
+    const SimulationConfig c = io::parseConfig(doc(R"("contact": {"yield_pressure_Pa": 3e7, "water_content": 0.05})"), "ok.json",
+                                               {"contact.contact_angle_deg=20"});
+    EXPECT_DOUBLE_EQ(c.contact.yieldPressure, 3e7);
+    EXPECT_DOUBLE_EQ(c.contact.waterContent, 0.05);
+    EXPECT_DOUBLE_EQ(c.contact.surfaceTension, 0.072);
+    EXPECT_DOUBLE_EQ(c.contact.contactAngle_deg, 20);
+    EXPECT_NE(errorOf(doc(R"("contact": {"water_content": 0.5})")).find("contact.water_content"), std::string::npos);
+    EXPECT_NE(errorOf(doc(R"("contact": {"contact_angle_deg": 120})")).find("contact.contact_angle_deg"), std::string::npos);
+    const std::string linear = errorOf(doc(R"("contact": {"normal": "linear", "yield_pressure_Pa": 3e7})"));
+    EXPECT_NE(linear.find("contact.yield_pressure_Pa"), std::string::npos) << linear;
+}
+
 TEST(Config, MissingFileIsReported) {
     try {
         io::loadConfig("/nonexistent/config.json");

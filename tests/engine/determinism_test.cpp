@@ -41,5 +41,28 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalStates) {
     EXPECT_EQ(hashes[0], hashes[1]);
 }
 
+TEST(Determinism, ContactYieldAndLiquidBridgesKeepOneAndTwoThreadsIdentical) {
+    SimulationConfig c = test::smallSpecimen();
+    c.contact.yieldPressure = 3e7;     // plastic state in every loaded contact
+    c.contact.waterContent = 0.05;     // bridges from the start of shearing
+    c.contact.surfaceTension = 2.0;
+    c.contact.rolling = "rrlinear";
+    std::uint64_t hashes[2];
+    double water[2];
+    for (int threads : {1, 2}) {
+        TriaxialTest t(c);
+        t.world().setThreads(threads);
+        while (t.stage() == Stage::Generation || t.stage() == Stage::Consolidation) t.advance(100000, true);
+        ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
+        t.advance(3000);
+        ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
+        ASSERT_GT(t.world().bridgeCount(), 0);
+        hashes[threads - 1] = hashState(t.world());
+        water[threads - 1] = t.world().bridgeWaterVolume();
+    }
+    EXPECT_EQ(hashes[0], hashes[1]);
+    EXPECT_EQ(water[0], water[1]);
+}
+
 }  // namespace
 }  // namespace triaxlab

@@ -52,6 +52,10 @@ struct ContactConfig {
     double rollingFriction = 0.15;       ///< mu_r of the rolling spring ("rrlinear") [-]
     double localDamping = 0.7;           ///< Cundall local damping alpha [-]
     double restitution = 1.0;            ///< viscous damping from restitution e; 1 = none [-]
+    double yieldPressure = 0.0;          ///< Thornton mean contact yield pressure p_y; 0 = elastic Hertz [Pa]
+    double waterContent = 0.0;           ///< mass of water / mass of solids w; 0 = dry [-]
+    double surfaceTension = 0.072;       ///< liquid surface tension gamma (water 0.072) [N/m]
+    double contactAngle_deg = 0.0;       ///< liquid-solid contact angle theta [deg]
 };
 
 struct ProtocolConfig {
@@ -146,6 +150,20 @@ void visitFields(Config& c, Visitor&& v) {
     v(FieldSpec{"contact.rolling_friction", "-", 0, 10, "mu_r of the elastic-plastic rolling spring"}, c.contact.rollingFriction);
     v(FieldSpec{"contact.local_damping", "-", 0, 0.99, "Cundall local damping alpha"}, c.contact.localDamping);
     v(FieldSpec{"contact.restitution", "-", 0.01, 1, "restitution of the viscous damping (1 = none)"}, c.contact.restitution);
+    v(FieldSpec{"contact.yield_pressure_Pa", "Pa", 0, 1e11,
+                "Thornton (1997) contact yield between grains: mean contact pressure p_y beyond which Hertz contacts "
+                "grow plastically, Fn = F_y + pi p_y R* (d - d_y), and unload elastically (0 = elastic Hertz; walls never yield)"},
+      c.contact.yieldPressure);
+    v(FieldSpec{"contact.water_content", "-", 0, 0.3,
+                "water mass / solid mass w (paper: 0.05; 0 = dry). At the start of shearing the water volume "
+                "w M_solid / 1000 kg/m^3 is shared equally over the touching pairs as liquid bridges; bridges that form "
+                "later take the same volume, a ruptured bridge's water is lost"},
+      c.contact.waterContent);
+    v(FieldSpec{"contact.surface_tension_N_m", "N/m", 0, 10,
+                "surface tension gamma of the liquid bridges (water 0.072; scale it with grain upscaling to keep the "
+                "capillary stress)"},
+      c.contact.surfaceTension);
+    v(FieldSpec{"contact.contact_angle_deg", "deg", 0, 90, "liquid-solid contact angle theta of the bridges"}, c.contact.contactAngle_deg);
     v(FieldSpec{"protocol.confining_kPa", "kPa", 0.1, 1e5, "confining stress of each test"}, c.protocol.confining_kPa);
     v(FieldSpec{"protocol.strain_rate_per_s", "1/s", 1e-6, 100, "axial strain rate of shearing"}, c.protocol.strainRate);
     v(FieldSpec{"protocol.final_axial_strain_pct", "%", 0.01, 60, "axial strain at the end of shearing"}, c.protocol.finalAxialStrain_pct);

@@ -4,11 +4,13 @@
 // only the contact geometry and its own parameters; the force loop is instantiated once per
 // combination (see world.cpp), so the laws cost no virtual call per contact.
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <string_view>
 #include <variant>
 #include <vector>
 
+#include "triaxlab/capillary_bridge.h"
 #include "triaxlab/config.h"
 
 namespace triaxlab {
@@ -45,7 +47,55 @@ struct LinearNormal {
     }
 };
 
-using NormalLaw = std::variant<HertzNormal, LinearNormal>;
+/// Thornton (1997) elastic-perfectly plastic spheres (PHYSICS.md section 6): Hertz until the
+/// mean contact pressure Fn / (pi a^2) reaches the yield pressure p_y, then Fn grows linearly
+/// with the contact area, Fn = F_y + pi p_y R* (overlap - overlap_y), so the mean pressure
+/// stays p_y. Thornton defines p_y as the limiting *peak* pressure, which makes the stiffness
+/// continuous at yield; this lab follows PHYSICS.md and limits the mean pressure, so the
+/// tangent stiffness drops from Hertz's 1.5 pi p_y R* to pi p_y R* at yield.
+/// Unloading is Thornton's: Hertz with the enlarged curvature radius R_p from the largest
+/// overlap, returning Fn to 0 at the plastic overlap delta_p > 0. The per-contact state is the
+/// largest overlap reached (PairHistory::maxOverlap).
+struct ThorntonNormal {
+    HertzNormal elastic;
+    double yieldPressure;   ///< mean contact pressure at yield p_y [Pa], > 0
+    static ThorntonNormal fromMaterial(double shearModulus, double poissonRatio, double yieldPressure) {
+        return {HertzNormal::fromMaterial(shearModulus, poissonRatio), yieldPressure};
+    }
+    /// Overlap at yield [m]: the Hertz mean pressure 4 E* a / (3 pi R*) equals p_y.
+    double yieldOverlap(double effectiveRadius) const {
+        const double ay = 3.0 * std::numbers::pi * yieldPressure * effectiveRadius / (4.0 * elastic.effectiveModulus);
+        return ay * ay / effectiveRadius;
+    }
+    /// overlap [m] > 0, effectiveRadius R* [m]; io maxOverlap: largest overlap of this
+    /// contact so far [m], raised here when the contact loads further.
+    NormalResponse compute(double overlap, double effectiveRadius, double& maxOverlap) const {
+        if (overlap > maxOverlap) maxOverlap = overlap;
+        const double yield = yieldOverlap(effectiveRadius);
+        if (maxOverlap <= yield) return elastic.compute(overlap, effectiveRadius);
+        const double aMax = std::sqrt(effectiveRadius * maxOverlap);   // contact radius at the largest load
+        const double fMax = plasticForce(maxOverlap, effectiveRadius, yield);
+        if (overlap >= maxOverlap) {   // plastic loading: stiffness pi p_y R*, a grows as Hertz's
+            return {fMax, std::numbers::pi * yieldPressure * effectiveRadius, 8.0 * elastic.effectiveShear * aMax};
+        }
+        // Elastic unloading (Thornton 1997): Hertz with curvature R_p through (delta_max, F_max)
+        // with the contact radius a_max there, F_max = 4/3 E* a_max^3 / R_p, and
+        // delta_max - delta_p = a_max^2 / R_p.
+        const double rP = 4.0 * elastic.effectiveModulus * aMax * aMax * aMax / (3.0 * fMax);
+        const double elasticPart = overlap - (maxOverlap - aMax * aMax / rP);   // overlap - delta_p
+        if (elasticPart <= 0) return {};
+        return elastic.compute(elasticPart, rP);   // a = sqrt(R_p (delta - delta_p)) sets kn and kt
+    }
+    /// Loading-curve force beyond yield [N]: F_y + pi p_y R* (overlap - overlap_y).
+    double plasticForce(double overlap, double effectiveRadius, double yield) const {
+        const double fy = elastic.compute(yield, effectiveRadius).force;
+        return fy + std::numbers::pi * yieldPressure * effectiveRadius * (overlap - yield);
+    }
+};
+
+/// Particle-particle normal laws. Walls take only the elastic ones (WallNormalLaw).
+using NormalLaw = std::variant<HertzNormal, LinearNormal, ThorntonNormal>;
+using WallNormalLaw = std::variant<HertzNormal, LinearNormal>;
 
 /// Rolling resistance modes. Blocking (the paper's RF) acts on the integrator, the spring
 /// (Iwashita and Oda 1998, Ai et al. 2011 type C) on each contact.
@@ -66,11 +116,17 @@ const std::vector<ContactLawInfo>& contactLawRegistry();
 const ContactLawInfo* findContactLaw(ContactRole role, std::string_view name);
 std::string_view roleName(ContactRole role);
 
-/// Builds the particle-particle normal law from the config (throws ConfigError).
+/// Builds the particle-particle normal law from the config (throws ConfigError): Thornton's
+/// when contact.yield_pressure_Pa > 0, else the one named by contact.normal.
 NormalLaw makeParticleNormalLaw(const SimulationConfig& config);
-/// Builds the particle-wall normal law from the config (throws ConfigError).
-NormalLaw makeWallNormalLaw(const SimulationConfig& config);
+/// Builds the particle-wall normal law from the config (throws ConfigError); walls never yield.
+WallNormalLaw makeWallNormalLaw(const SimulationConfig& config);
 RollingMode rollingModeFromName(const std::string& name);
+/// The liquid bridge law of the config (contact.surface_tension_N_m, contact.contact_angle_deg).
+CapillaryBridge makeCapillaryBridge(const SimulationConfig& config);
+
+/// Water density used to turn contact.water_content into a volume [kg/m^3].
+inline constexpr double kWaterDensity = 1000.0;
 
 /// Tsuji viscous damping factor 2 sqrt(5/6) beta from the restitution coefficient [-];
 /// 0 when e = 1 (no damping).

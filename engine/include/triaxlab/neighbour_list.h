@@ -12,6 +12,8 @@ namespace triaxlab {
 struct PairHistory {
     Vec3 shear = Vec3::Zero();     ///< stored tangential force on i [N]
     Vec3 rolling = Vec3::Zero();   ///< stored rolling moment on j [N m]
+    double maxOverlap = 0;         ///< largest overlap of the contact (Thornton yield) [m]
+    double bridgeVolume = 0;       ///< liquid bridge volume, 0 = none (capillary) [m^3]
 };
 
 class NeighbourList {

@@ -31,6 +31,7 @@ struct StepSettings {
     double rollingFriction = 0.15;   ///< mu_r for RollingMode::Spring [-]
     double localDamping = 0.7;       ///< Cundall alpha [-]
     double viscousFactor = 0.0;      ///< 2 sqrt(5/6) beta of the viscous damping [-]
+    bool capillary = false;          ///< liquid bridges act (set by wetContacts())
 };
 
 /// A problem found while stepping: NaN, a particle outside the walls, a step too large for
@@ -84,6 +85,16 @@ public:
     /// While radii change (generation), the Verlet check also counts their growth since the
     /// last rebuild.
     void setRadiiChanging(bool changing) { m_radiiChanging = changing; }
+    /// Switches the liquid bridges on (PHYSICS.md section 5): shares `waterVolume` [m^3]
+    /// equally over the pairs touching now, gives later contacts bridges of the same volume,
+    /// and widens the Verlet skin to the rupture distance so no live bridge leaves the pair
+    /// list. Returns the volume of one bridge [m^3] (0 when no pair touches: stays dry).
+    double wetContacts(double waterVolume);
+    /// Volume of a bridge formed from now on [m^3].
+    double bridgeVolume() const { return m_bridgeVolume; }
+    /// Live liquid bridges and their total volume [m^3].
+    std::int64_t bridgeCount() const;
+    double bridgeWaterVolume() const;
     /// Verlet skin [m].
     double skin() const { return m_skin; }
     void setSkin(double skin) { m_skin = skin; }
@@ -94,7 +105,7 @@ private:
     void assembleForces();
     void integrate();
     void controlWalls();
-    template <class Normal, bool Friction, bool Spring>
+    template <class Normal, bool Friction, bool Spring, bool Capillary>
     void contactKernel(const Normal& law);
     template <class WallLaw>
     void assembleForces(const WallLaw& law);
@@ -105,7 +116,9 @@ private:
     WallSystem m_walls;
     NeighbourList m_neighbours;
     NormalLaw m_normalLaw;
-    NormalLaw m_wallLaw;
+    WallNormalLaw m_wallLaw;
+    CapillaryBridge m_capillary;
+    double m_bridgeVolume = 0;
     StepSettings m_settings;
     StepProfile m_profile;
     Instability m_instability;
