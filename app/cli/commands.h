@@ -57,6 +57,7 @@ struct SweepOptions {
     bool quiet = false;
     bool retryFailed = false;           ///< run stored failed cases again
     bool plots = true;
+    bool list = false;                  ///< print the cases and whether each is stored; run nothing
 };
 /// Runs a sweep (threads, or MPI ranks when launched by mpirun) and writes results.csv,
 /// relations.json and plots/ (sweep_command.cpp).

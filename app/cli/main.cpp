@@ -99,6 +99,7 @@ int main(int argc, char** argv) {
     sweepCmd->add_flag("--quiet", sweep.quiet, "No progress lines");
     sweepCmd->add_flag("--retry-failed", sweep.retryFailed, "Run cases that failed before again");
     sweepCmd->add_flag("!--no-plots", sweep.plots, "Do not draw the PNG plots");
+    sweepCmd->add_flag("--list", sweep.list, "Print the cases, their hashes and whether each is stored in --out; run nothing");
 
     std::string reportDir;
     bool reportPlots = true;

@@ -111,33 +111,16 @@ int synthCommand(const SynthOptions& o) {
     series.cores = o.cores;
     const io::SeriesResult result = io::runSeries(config, series);
     std::filesystem::create_directories(o.outDir);
-    std::mt19937_64 rng(static_cast<std::uint64_t>(o.seed));
-    std::normal_distribution<double> gauss(0.0, 1.0);
-    int written = 0;
-    for (const auto& t : result.tests) {
-        if (t.stage != Stage::Finished) {
+    for (const auto& t : result.tests)
+        if (t.stage != Stage::Finished)
             std::fprintf(stderr, "sigma3 %.0f kPa failed, not written: %s\n", t.sigma3 / 1e3, t.failure.c_str());
-            continue;
-        }
-        io::MeasuredTest m;
-        m.sigma3_kPa = t.sigma3 / 1e3;
-        m.name = "test_" + std::to_string(std::llround(m.sigma3_kPa)) + "kPa";   // nothing about the model
-        double qMax = 0, evMax = 0;
-        for (const auto& row : t.measurements) {
-            qMax = std::max(qMax, std::abs(row.q));
-            evMax = std::max(evMax, std::abs(row.volumetricStrain));
-        }
-        for (const auto& row : t.measurements) {
-            m.axialStrain.push_back(row.axialStrain);
-            m.deviatoricStress.push_back(row.q + o.noise_pct / 100.0 * qMax * gauss(rng));
-            m.volumetricStrain.push_back(row.volumetricStrain + o.noise_pct / 100.0 * evMax * gauss(rng));
-        }
+    const std::vector<io::MeasuredTest> set = io::synthesizeMeasurements(result, o.noise_pct, o.seed);
+    for (const io::MeasuredTest& m : set) {
         const std::string path = o.outDir + "/" + m.name + ".csv";
         io::writeMeasuredCsv(path, m);
         std::printf("wrote %s (%zu rows, noise %.2f %%)\n", path.c_str(), m.axialStrain.size(), o.noise_pct);
-        ++written;
     }
-    return written == static_cast<int>(result.tests.size()) ? 0 : 1;
+    return set.size() == result.tests.size() ? 0 : 1;
 }
 
 int measuredCommand(const std::vector<std::string>& files) {

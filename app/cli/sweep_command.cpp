@@ -168,6 +168,15 @@ int sweepCommand(const SweepOptions& options) {
     }
 #endif
 
+    if (options.list) {   // what would run, and nothing else
+        std::cout << "case,config_hash,stored,label\n";
+        for (const io::SweepCase& c : cases) {
+            const json stored = io::storedSweepCase(options.outDir, c.hash);
+            std::cout << c.index << "," << c.hash << "," << (stored.is_null() ? "no" : stored.value("ok", false) ? "ok" : "failed")
+                      << ",\"" << c.label() << "\"\n";
+        }
+        return 0;
+    }
     fs::create_directories(fs::path(options.outDir) / "cases");
     writeSweepFolder(options, spec, cases);
     std::deque<int> queue;

@@ -67,7 +67,8 @@ NormalLaw makeParticleNormalLaw(const SimulationConfig& c) {
 WallNormalLaw makeWallNormalLaw(const SimulationConfig& c) { return makeNormal(c.boundary.wallContact, "boundary.wall_contact", c); }
 
 CapillaryBridge makeCapillaryBridge(const SimulationConfig& c) {
-    return {c.contact.surfaceTension, c.contact.contactAngle_deg * std::numbers::pi / 180.0};
+    const double scale = c.contact.scaleSurfaceTension ? c.grainSize.upscaling : 1.0;
+    return {c.contact.surfaceTension * scale, c.contact.contactAngle_deg * std::numbers::pi / 180.0};
 }
 
 RollingMode rollingModeFromName(const std::string& name) {

@@ -28,6 +28,13 @@ TEST(Config, ValidDocumentLoadsAndOverridesApply) {
     EXPECT_DOUBLE_EQ(c.material.shearModulus, 5e8);
     EXPECT_EQ(c.boundary.lateral, "segmented");
     EXPECT_EQ(io::configHash(c), io::configHash(io::parseConfig(io::toJson(c).dump(), "again.json")));
+    // A list that only loses its tail is another config.
+    SimulationConfig shorter = c;
+    shorter.protocol.confining_kPa.pop_back();
+    EXPECT_NE(io::configHash(shorter), io::configHash(c));
+    SimulationConfig changed = c;
+    changed.contact.yieldPressure = 1e8;
+    EXPECT_NE(io::configHash(changed), io::configHash(c));
 }
 
 TEST(Config, OutOfRangeValueNamesLineAndField) {

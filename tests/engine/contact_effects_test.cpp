@@ -146,6 +146,7 @@ TEST(Capillary, WillettForceUntilRuptureAndNoBridgeWithoutContact) {
     SimulationConfig c = test::contactConfig();
     const double r1 = 1e-3, r2 = 1.5e-3, gamma = 0.072, theta = 20 * kPi / 180, volume = 2e-11;
     c.contact.surfaceTension = gamma;
+    c.contact.scaleSurfaceTension = false;   // gamma as given
     c.contact.contactAngle_deg = 20;
     HeldPair pair{test::twoSpheres(c, r1, r2, r1 + r2 - 1e-7)};
     pair.world.setTimeStep(1e-9);

@@ -46,12 +46,13 @@ TEST(Determinism, ContactYieldAndLiquidBridgesKeepOneAndTwoThreadsIdentical) {
     c.contact.yieldPressure = 3e7;     // plastic state in every loaded contact
     c.contact.waterContent = 0.05;     // bridges from the start of shearing
     c.contact.surfaceTension = 2.0;
+    c.contact.scaleSurfaceTension = false;   // gamma as given
     c.contact.rolling = "rrlinear";
     std::uint64_t hashes[2];
     double water[2];
     for (int threads : {1, 2}) {
         TriaxialTest t(c);
-        t.world().setThreads(threads);
+        t.world().setThreads(threads, 1);   // really 2 threads on this small world
         while (t.stage() == Stage::Generation || t.stage() == Stage::Consolidation) t.advance(100000, true);
         ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
         t.advance(3000);

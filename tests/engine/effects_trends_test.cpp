@@ -70,6 +70,7 @@ TEST(EffectsTrend, CapillaryBridgesRaiseTheLowPressurePeakAndGiveCohesion) {
     const io::SeriesResult dry = run(c, "dry");
     c.contact.waterContent = 0.05;
     c.contact.surfaceTension = 2.0;
+    c.contact.scaleSurfaceTension = false;   // gamma as given
     const io::SeriesResult wet = run(c, "wet, gamma 2 N/m");
     ASSERT_TRUE(dry.ok() && wet.ok());
     const double gainLow = wet.tests[0].features.q_peak_kPa / dry.tests[0].features.q_peak_kPa - 1.0;

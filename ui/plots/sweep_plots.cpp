@@ -100,6 +100,8 @@ std::unique_ptr<QChart> relationChart(const json& relation) {
         const double px = 0.08 * std::max(1e-12, xmax - xmin), py = 0.08 * std::max(1e-12, ymax - ymin);
         if (xmin <= xmax) vx->setRange(xmin - px, xmax + px);
         if (ymin <= ymax) vy->setRange(ymin - py, ymax + py);
+        vx->applyNiceNumbers();
+        vy->applyNiceNumbers();
         x = vx;
         y = vy;
     }

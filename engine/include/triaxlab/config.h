@@ -56,6 +56,7 @@ struct ContactConfig {
     double waterContent = 0.0;           ///< mass of water / mass of solids w; 0 = dry [-]
     double surfaceTension = 0.072;       ///< liquid surface tension gamma (water 0.072) [N/m]
     double contactAngle_deg = 0.0;       ///< liquid-solid contact angle theta [deg]
+    bool scaleSurfaceTension = true;     ///< multiply gamma by grain_size.upscaling (see visitFields)
 };
 
 struct ProtocolConfig {
@@ -169,10 +170,13 @@ void visitFields(Config& c, Visitor&& v) {
                 "later take the same volume, a ruptured bridge's water is lost"},
       c.contact.waterContent);
     v(FieldSpec{"contact.surface_tension_N_m", "N/m", 0, 10,
-                "surface tension gamma of the liquid bridges (water 0.072; scale it with grain upscaling to keep the "
-                "capillary stress)"},
+                "surface tension gamma of the liquid bridges (water 0.072; see contact.scale_surface_tension)"},
       c.contact.surfaceTension);
     v(FieldSpec{"contact.contact_angle_deg", "deg", 0, 90, "liquid-solid contact angle theta of the bridges"}, c.contact.contactAngle_deg);
+    v(FieldSpec{"contact.scale_surface_tension", "", 0, 0,
+                "multiply the surface tension by grain_size.upscaling, so that upscaled grains keep the real grains' ratio "
+                "of bridge force (~ gamma d) to contact force (~ sigma d^2), i.e. the same capillary cohesion"},
+      c.contact.scaleSurfaceTension);
     v(FieldSpec{"protocol.confining_kPa", "kPa", 0.1, 1e5, "confining stress of each test"}, c.protocol.confining_kPa);
     v(FieldSpec{"protocol.strain_rate_per_s", "1/s", 1e-6, 100, "axial strain rate of shearing"}, c.protocol.strainRate);
     v(FieldSpec{"protocol.final_axial_strain_pct", "%", 0.01, 60, "axial strain at the end of shearing"}, c.protocol.finalAxialStrain_pct);

@@ -173,7 +173,17 @@ json toJson(const SimulationConfig& config) {
 }
 
 std::string configHash(const SimulationConfig& config) {
-    const std::string text = toJson(config).dump();
+    // Only the fields that differ from their defaults: a field added to the schema later, whose
+    // default keeps the old behaviour, leaves every existing hash (and cache) valid.
+    // Field by field (a list is one field: a shorter list differs).
+    const json defaults = toJson(SimulationConfig{}), actual = toJson(config);
+    json changed = json::object();
+    SimulationConfig walk;
+    visitFields(walk, [&](const FieldSpec& f, auto&) {
+        const json::json_pointer p = pointerOf(f.path);
+        if (actual[p] != defaults[p]) changed[f.path] = actual[p];
+    });
+    const std::string text = changed.dump();
     std::uint64_t h = 1469598103934665603ull;
     for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
     std::ostringstream s;

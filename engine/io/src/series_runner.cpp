@@ -6,9 +6,11 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <random>
 #include <thread>
 
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/measurements.h"
 #include "triaxlab/io/writers.h"
 
 namespace triaxlab::io {
@@ -187,6 +189,31 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
                  {"generation_s", result.generationSeconds},
                  {"particle_steps_per_s", result.wallSeconds > 0 ? double(result.particles) * double(steps) / result.wallSeconds : 0.0}};
     return s;
+}
+
+std::vector<MeasuredTest> synthesizeMeasurements(const SeriesResult& result, double noise_pct, std::int64_t seed) {
+    std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    std::vector<MeasuredTest> set;
+    for (const TestResult& t : result.tests) {
+        if (t.stage != Stage::Finished) continue;
+        MeasuredTest m;
+        m.sigma3_kPa = t.sigma3 / 1e3;
+        m.name = "test_" + std::to_string(std::llround(m.sigma3_kPa)) + "kPa";
+        m.source = m.name + ".csv";
+        double qMax = 0, evMax = 0;
+        for (const Measurement& row : t.measurements) {
+            qMax = std::max(qMax, std::abs(row.q));
+            evMax = std::max(evMax, std::abs(row.volumetricStrain));
+        }
+        for (const Measurement& row : t.measurements) {
+            m.axialStrain.push_back(row.axialStrain);
+            m.deviatoricStress.push_back(row.q + noise_pct / 100.0 * qMax * gauss(rng));
+            m.volumetricStrain.push_back(row.volumetricStrain + noise_pct / 100.0 * evMax * gauss(rng));
+        }
+        set.push_back(std::move(m));
+    }
+    return set;
 }
 
 }  // namespace triaxlab::io

@@ -17,7 +17,8 @@ SimulationConfig loadConfig(const std::string& path, const std::vector<std::stri
 SimulationConfig parseConfig(const std::string& text, const std::string& source,
                              const std::vector<std::string>& overrides = {});
 nlohmann::json toJson(const SimulationConfig& config);
-/// 16 hex digits identifying the configuration (FNV-1a of its canonical JSON).
+/// 16 hex digits identifying the configuration: FNV-1a of the canonical JSON of the fields
+/// that differ from their defaults (so adding a field with a neutral default keeps hashes).
 std::string configHash(const SimulationConfig& config);
 /// One line per field: path, unit, range, default, help (for `triaxlab-cli params`).
 std::string describeFields();

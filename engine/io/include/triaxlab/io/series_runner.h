@@ -11,6 +11,8 @@
 
 namespace triaxlab::io {
 
+struct MeasuredTest;
+
 struct TestResult {
     double sigma3 = 0;                   ///< target confining stress [Pa]
     Stage stage = Stage::Generation;     ///< Finished, or Failed with `failure`
@@ -56,5 +58,10 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
 
 /// summary.json: `tests`, `envelope`, `cost` and more (stable names, see README).
 nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& result);
+
+/// A measurement set from a simulated series (finished tests only): Gaussian noise of
+/// `noise_pct` % of each curve's largest magnitude on q and eps_v, named test_<s3>kPa, with
+/// nothing that names the model's effects or parameters.
+std::vector<MeasuredTest> synthesizeMeasurements(const SeriesResult& result, double noise_pct, std::int64_t seed);
 
 }  // namespace triaxlab::io
