@@ -10,6 +10,7 @@ add_executable(triaxlab_tests
   engine/local_strain_test.cpp
   engine/measurements_test.cpp
   engine/sweep_test.cpp
+  engine/diagnose_test.cpp
   engine/walls_test.cpp
   engine/triaxial_trends_test.cpp
   engine/effects_trends_test.cpp
@@ -79,6 +80,10 @@ if(TRIAXLAB_BUILD_GUI)
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/sweep_window.png -P ${CMAKE_CURRENT_SOURCE_DIR}/ui/sweep_window_check.cmake)
   set_tests_properties(gui_opens_sweep_results PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED sweep_results)
 endif()
+add_test(NAME cli_diagnose_and_calibrate_write_their_json
+  COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/diagnose -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/diagnose_check.cmake)
+set_tests_properties(cli_diagnose_and_calibrate_write_their_json PROPERTIES TIMEOUT 1200)
 add_test(NAME cli_compare_finds_the_error_it_should
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
-          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_check.cmake)
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare -DPLOTS=${TRIAXLAB_SWEEP_PLOTS} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_check.cmake)

@@ -4,7 +4,8 @@
 #include <string>
 #include <vector>
 
-namespace triaxlab { struct Snapshot; }
+namespace triaxlab { struct Snapshot; struct TestCurve; }
+namespace triaxlab::io { struct MeasuredTest; struct TestComparison; }
 
 namespace triaxlab::cli {
 
@@ -43,6 +44,7 @@ struct CompareOptions {
     std::string config;
     std::vector<std::string> measured;
     std::string json;
+    std::string plot;         ///< PNG of the curves, failing ranges shaded (builds with the Qt plots)
     std::vector<std::string> overrides;
     int cores = 0;
 };
@@ -67,6 +69,9 @@ int sweepReport(const std::string& sweepDir, bool quiet, bool plots);
 /// Only with the Qt plots (TRIAXLAB_HAVE_PLOTS): PNGs of the relations and curve families
 /// under sweepDir/plots/; returns how many were written.
 int writeSweepPlots(const std::string& sweepDir);
+/// Only with the Qt plots: model and measured curves, failing ranges shaded, as one PNG.
+bool writeComparisonPlot(const std::string& png, const std::string& title, const std::vector<io::MeasuredTest>& measured,
+                         const std::vector<TestCurve>& model, const std::vector<io::TestComparison>& comparisons);
 
 struct ModelOptions {
     std::string config;

@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
     compareCmd->add_option("config", compare.config, "JSON configuration")->required()->check(CLI::ExistingFile);
     compareCmd->add_option("--measured", compare.measured, "Measurement files (lab CSV or Karlsruhe .dat)")->required()->check(CLI::ExistingFile);
     compareCmd->add_option("--json", compare.json, "Write the comparison as JSON")->required();
+    compareCmd->add_option("--plot", compare.plot, "Write the curves as PNG, failing ranges shaded");
     compareCmd->add_option("--set", compare.overrides, "Override a field: path.to.field=value (repeatable)");
     compareCmd->add_option("--cores", compare.cores, "Cores to use (0 = all)");
 

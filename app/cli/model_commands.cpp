@@ -72,7 +72,7 @@ int diagnoseCommand(const ModelOptions& o) {
     out["cache_hits"] = model.cacheHits();
     out["particles_note"] = o.fullSpecimen ? "full specimen" : "calibration specimen (calibration.* of the config)";
     std::ofstream(o.json) << out.dump(2) << "\n";
-    std::printf("error %.4f as given, %.4f after calibrating", d.errorBefore, d.errorCalibrated);
+    std::printf("error %.4f as given, %.4f after calibrating (seed-to-seed scatter %.4f)", d.errorBefore, d.errorCalibrated, d.seedScatter);
     for (const auto& [p, v] : d.calibration.parameters) std::printf(" %s=%.4g", p.c_str(), v);
     std::printf("\n");
     int rank = 1;

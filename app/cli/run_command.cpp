@@ -80,6 +80,7 @@ int compareCommand(const CompareOptions& o) {
     series.cores = o.cores;
     const io::SeriesResult result = io::runSeries(config, series);
     std::vector<io::TestComparison> tests;
+    std::vector<TestCurve> curves;
     for (std::size_t i = 0; i < set.size(); ++i) {
         const auto& t = result.tests[i];
         if (t.stage != Stage::Finished) throw std::runtime_error("the model failed at " + std::to_string(t.sigma3 / 1e3) + " kPa: " + t.failure);
@@ -91,8 +92,19 @@ int compareCommand(const CompareOptions& o) {
             curve.confiningStress.push_back(m.sigma3);
         }
         tests.push_back(io::compareTest(curve, set[i]));
+        curves.push_back(curve);
     }
     std::ofstream(o.json) << io::comparisonJson(tests).dump(2) << "\n";
+    if (!o.plot.empty()) {
+#ifdef TRIAXLAB_HAVE_PLOTS
+        char title[200];
+        std::snprintf(title, sizeof title, "%s against %zu measured tests: error %.3f", config.name.c_str(), set.size(), io::overallError(tests));
+        if (!writeComparisonPlot(o.plot, title, set, curves, tests)) throw std::runtime_error(o.plot + ": cannot write the plot");
+        std::printf("plot in %s\n", o.plot.c_str());
+#else
+        std::fprintf(stderr, "warning: no --plot: this triaxlab-cli was built without the Qt plots (-DTRIAXLAB_BUILD_GUI=ON)\n");
+#endif
+    }
     std::printf("error %.3f (mean of (error_q + error_ev) / 2)\n", io::overallError(tests));
     for (std::size_t i = 0; i < tests.size(); ++i) {
         const auto& c = tests[i];

@@ -102,6 +102,7 @@ FreeParameter freeParameter(const std::string& path) {
 
 ModelEvaluator::ModelEvaluator(SimulationConfig base, std::vector<MeasuredTest> measured, std::string cacheDir, int cores)
     : m_base(std::move(base)), m_measured(std::move(measured)), m_cacheDir(std::move(cacheDir)), m_cores(cores) {
+    std::stable_sort(m_measured.begin(), m_measured.end(), [](const MeasuredTest& a, const MeasuredTest& b) { return a.sigma3_kPa < b.sigma3_kPa; });
     m_base.protocol.confining_kPa.clear();
     for (const MeasuredTest& m : m_measured) m_base.protocol.confining_kPa.push_back(m.sigma3_kPa);
     m_base.output.writeVtk = false;
@@ -269,7 +270,7 @@ Calibration calibrate(ModelEvaluator& model, const std::vector<FreeParameter>& f
         Eigen::LevenbergMarquardt<CalibrationFunctor> lm(functor);
         lm.setMaxfev(options.maxEvaluations);
         lm.setFtol(options.relativeTolerance);   // relative reduction of the sum of squares
-        lm.setXtol(0.01);                        // 1 % of a parameter's range
+        lm.setXtol(1e-3);                        // steps below 0.1 % of a range are noise: stop
         lm.setFactor(1.0);                       // first step at most the size of the start point's scale
         Eigen::VectorXd z = asVector(x);
         lm.minimize(z);
@@ -386,6 +387,30 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
     if (!star.ok) throw std::runtime_error("the calibrated model does not run: " + star.failure);
     const Eigen::VectorXd r = asVector(star.residual);
 
+    // 1b. The resolution: the same calibrated model on another random packing.
+    {
+        std::vector<std::string> o = d.calibration.bestOverrides;
+        o.push_back("specimen.seed=" + std::to_string(model.base().specimen.seed + 1));
+        say("seed-to-seed scatter of the calibrated model");
+        const Evaluation other = model.evaluate(o);
+        if (other.ok && other.residual.size() == star.residual.size()) {
+            const std::size_t perTest = star.residual.size() / std::max<std::size_t>(1, star.tests.size());
+            double sum = 0;
+            for (std::size_t t = 0; t < star.tests.size(); ++t) {
+                double sq = 0, sv = 0;
+                const std::size_t half = perTest / 2;
+                for (std::size_t k = 0; k < half; ++k) {
+                    const double dq = other.residual[t * perTest + k] - star.residual[t * perTest + k];
+                    const double dv = other.residual[t * perTest + half + k] - star.residual[t * perTest + half + k];
+                    sq += dq * dq;
+                    sv += dv * dv;
+                }
+                sum += 0.5 * (std::sqrt(sq / double(half)) + std::sqrt(sv / double(half))) / std::sqrt(2.0);
+            }
+            d.seedScatter = sum / double(star.tests.size());
+        }
+    }
+
     // 2. What re-tuning can do: sensitivities of the residual to each free parameter.
     std::vector<double> x;
     for (std::size_t k = 0; k < free.size(); ++k) x.push_back(toUnit(free[k], d.calibration.parameters[k].second));
@@ -428,7 +453,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         for (double s : effect->probes) {
             std::vector<std::string> o = d.calibration.bestOverrides;
             for (const std::string& e : effectOverrides(*effect, s)) o.push_back(e);
-            say("fingerprint of " + effect->name + " at " + number(s) + " " + effect->unit);
+            say("fingerprint of " + effect->name + " at " + number(s) + (effect->unit == "-" ? "" : " " + effect->unit));
             const Evaluation e = model.evaluate(o);
             json probe = {{"strength", s}, {"error", e.error}, {"ok", e.ok}};
             if (!e.ok || e.residual.size() != star.residual.size()) {
@@ -459,7 +484,8 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
             score.why = "every probe of this effect failed to run; see the fingerprint";
         } else {
             char head[200];
-            std::snprintf(head, sizeof head, "at %s %s it moves %s", number(score.strength).c_str(), effect->unit.c_str(),
+            std::snprintf(head, sizeof head, "at %s%s it moves %s", number(score.strength).c_str(),
+                          effect->unit == "-" ? "" : (" " + effect->unit).c_str(),
                           joinTop(bestChanges, 2).c_str());
             std::string why = head;
             why += "; the calibrated model needs " + joinTop(needs, 2);
@@ -476,6 +502,14 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
     std::sort(d.ranking.begin(), d.ranking.end(), [](const EffectScore& a, const EffectScore& b) { return a.explained > b.explained; });
     if (d.ranking.empty()) {
         d.conclusion = "every effect of the catalogue is already in the model";
+    } else if (d.seedScatter > 0 && d.errorCalibrated < 1.5 * d.seedScatter) {
+        char buf[400];
+        std::snprintf(buf, sizeof buf,
+                      "the residual left after calibration (error %.3f) is within the model's own seed-to-seed scatter (%.3f): "
+                      "no effect can be told from the packing's randomness at this specimen size; use a larger calibration "
+                      "specimen (calibration.upscaling) before adding physics (best candidate: %s, %.0f %%)",
+                      d.errorCalibrated, d.seedScatter, d.ranking.front().effect.c_str(), 100 * d.ranking.front().explained);
+        d.conclusion = buf;
     } else if (d.ranking.front().explained < options.explainedThreshold) {
         char buf[400];
         std::snprintf(buf, sizeof buf,
@@ -502,6 +536,7 @@ json Diagnosis::json() const {
     for (const auto& [p, v] : calibration.parameters) params[p] = v;
     return {{"error_before", errorBefore},
             {"error_calibrated", errorCalibrated},
+            {"seed_scatter", seedScatter},
             {"calibrated_parameters", params},
             {"calibration_history", calibration.history},
             {"ranking", ranked},

@@ -120,6 +120,10 @@ struct EffectScore {
 struct Diagnosis {
     double errorBefore = 0;         ///< the model as given
     double errorCalibrated = 0;     ///< after calibrating the free parameters
+    /// The model's own scatter at the calibrated point: the error measure of the difference
+    /// between two specimen seeds, divided by sqrt 2 (one model's distance to its mean). A
+    /// residual at or below it cannot be told from the packing's randomness.
+    double seedScatter = 0;
     Calibration calibration;
     std::vector<EffectScore> ranking;   ///< best first
     std::string conclusion;

@@ -1,0 +1,74 @@
+// Model against measurement: the effect catalogue is consistent with the config, and the
+// calibration finds a hidden contact modulus in a noisy synthetic measurement.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+
+#include "triaxlab/io/config_json.h"
+#include "triaxlab/io/diagnose.h"
+#include "triaxlab/io/series_runner.h"
+
+namespace triaxlab {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kPreset = std::string(TRIAXLAB_SOURCE_DIR) + "/resources/presets/hai-duong-paper.json";
+
+TEST(EffectCatalogue, EveryEffectSwitchesOnThroughRealConfigFields) {
+    SimulationConfig base = io::loadConfig(kPreset, {"contact.rolling=free"});
+    const nlohmann::json baseJson = io::toJson(base);
+    std::set<std::string> names;
+    for (const io::EffectInfo& e : io::effectCatalogue()) {
+        EXPECT_TRUE(names.insert(e.name).second) << e.name << " twice";
+        EXPECT_FALSE(e.help.empty()) << e.name;
+        EXPECT_FALSE(e.present(baseJson)) << e.name << " is on in a model with free rolling, frictionless platens, a rigid wall, dry, elastic";
+        ASSERT_GE(e.probes.size(), 1u) << e.name;
+        for (double s : e.probes) {
+            EXPECT_GE(s, e.min) << e.name;
+            EXPECT_LE(s, e.max) << e.name;
+            // The overrides are valid config (a misspelt field would throw) and switch it on.
+            const SimulationConfig on = io::parseConfig(baseJson.dump(), "base", io::effectOverrides(e, s));
+            EXPECT_TRUE(e.present(io::toJson(on))) << e.name << " at " << s;
+            EXPECT_NE(io::configHash(on), io::configHash(base)) << e.name;
+        }
+        const io::FreeParameter p = io::freeParameter(e.strengthPath);
+        EXPECT_EQ(p.min, e.min) << e.name;
+        EXPECT_EQ(p.logScale, e.logScale) << e.name;
+        EXPECT_EQ(io::findEffect(e.name), &e);
+    }
+    EXPECT_EQ(io::findEffect("no_such_effect"), nullptr);
+    EXPECT_THROW(io::freeParameter("boundary.lateral"), ConfigError);   // text: not calibratable
+}
+
+TEST(Calibration, FindsAHiddenContactModulusInANoisyMeasurement) {
+    const std::vector<std::string> coarse{"grain_size.upscaling=14", "protocol.confining_kPa=[200]",
+                                          "protocol.final_axial_strain_pct=3", "output.write_vtk=false"};
+    std::vector<std::string> truth = coarse;
+    truth.push_back("material.shear_modulus_Pa=4e8");
+    const io::SeriesResult synthetic = io::runSeries(io::loadConfig(kPreset, truth), {});
+    ASSERT_TRUE(synthetic.ok());
+    const auto measured = io::synthesizeMeasurements(synthetic, 2.0, 11);
+    const fs::path cache = fs::temp_directory_path() / "triaxlab_calibration_test";
+    fs::remove_all(cache);
+    io::ModelEvaluator model(io::loadConfig(kPreset, coarse), measured, cache.string(), 0);   // starts at G = 1e9
+    io::CalibrationOptions options;
+    options.maxEvaluations = 12;
+    const io::Calibration cal = io::calibrate(model, {io::freeParameter("material.shear_modulus_Pa")}, {}, options);
+    ASSERT_EQ(cal.parameters.size(), 1u);
+    const double g = cal.parameters[0].second;
+    EXPECT_GT(g, 4e8 / 1.5);
+    EXPECT_LT(g, 4e8 * 1.5);
+    EXPECT_LT(cal.errorAfter, cal.errorBefore / 3) << "from " << cal.errorBefore << " to " << cal.errorAfter;
+    EXPECT_LE(static_cast<int>(cal.history.size()), options.maxEvaluations);
+    for (std::size_t k = 1; k < cal.bestHistory.size(); ++k) EXPECT_LE(cal.bestHistory[k], cal.bestHistory[k - 1]);
+    // A second calibration costs no simulation: every point is in the cache.
+    const int ran = model.simulations();
+    io::calibrate(model, {io::freeParameter("material.shear_modulus_Pa")}, {}, options);
+    EXPECT_EQ(model.simulations(), ran);
+    std::cout << "G " << g << " Pa (truth 4e8), error " << cal.errorBefore << " -> " << cal.errorAfter << " in "
+              << cal.history.size() << " simulations\n";
+}
+
+}  // namespace
+}  // namespace triaxlab

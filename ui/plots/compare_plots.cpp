@@ -1,0 +1,124 @@
+#include "compare_plots.h"
+
+#include <QAreaSeries>
+#include <QChart>
+#include <QChartView>
+#include <QCoreApplication>
+#include <QImage>
+#include <QLegendMarker>
+#include <QLineSeries>
+#include <QPainter>
+#include <QValueAxis>
+#include <algorithm>
+#include <memory>
+
+namespace triaxlab::plots {
+using namespace QtCharts;
+
+namespace {
+
+QColor testColour(int k) {
+    static const QColor colours[] = {QColor(31, 119, 180), QColor(214, 39, 40), QColor(44, 160, 44), QColor(148, 103, 189),
+                                     QColor(255, 127, 14), QColor(140, 86, 75)};
+    return colours[k % 6];
+}
+
+QImage renderChart(QChart* chart, QSize size) {
+    QChartView view(chart);   // owns the chart from here
+    view.setRenderHint(QPainter::Antialiasing);
+    view.resize(size);
+    view.setAttribute(Qt::WA_DontShowOnScreen);
+    view.show();
+    QCoreApplication::processEvents();
+    QImage image = view.grab().toImage();
+    view.hide();
+    return image;
+}
+
+QChart* panel(const std::vector<ComparedTest>& tests, bool volumetric) {
+    auto* chart = new QChart;
+    chart->setTitle(volumetric ? "volumetric strain (compression +); shaded: model fails" : "deviatoric stress; shaded: model fails");
+    chart->legend()->setAlignment(Qt::AlignBottom);
+    auto* x = new QValueAxis;
+    auto* y = new QValueAxis;
+    x->setTitleText("eps_a [%]");
+    y->setTitleText(volumetric ? "eps_v [%]" : "q [kPa]");
+    chart->addAxis(x, Qt::AlignBottom);
+    chart->addAxis(y, Qt::AlignLeft);
+    double xmax = 0, ymin = 0, ymax = 0;
+    for (const ComparedTest& t : tests) {
+        for (double v : t.measuredStrain_pct) xmax = std::max(xmax, v);
+        for (double v : t.modelStrain_pct) xmax = std::max(xmax, v);
+        for (double v : volumetric ? t.measuredEv_pct : t.measuredQ_kPa) ymin = std::min(ymin, v), ymax = std::max(ymax, v);
+        for (double v : volumetric ? t.modelEv_pct : t.modelQ_kPa) ymin = std::min(ymin, v), ymax = std::max(ymax, v);
+    }
+    const double pad = 0.05 * (ymax - ymin);
+    // Failing ranges first, under the curves: a translucent band over the whole height.
+    int k = 0;
+    for (const ComparedTest& t : tests) {
+        for (const auto& [from, to] : volumetric ? t.evFails_pct : t.qFails_pct) {
+            auto* upper = new QLineSeries;
+            auto* lower = new QLineSeries;
+            upper->append(from, ymax + pad);
+            upper->append(to, ymax + pad);
+            lower->append(from, ymin - pad);
+            lower->append(to, ymin - pad);
+            auto* band = new QAreaSeries(upper, lower);
+            QColor c = testColour(k);
+            c.setAlpha(40);
+            band->setBrush(c);
+            band->setPen(Qt::NoPen);
+            band->setName(QString("fails at %1 kPa").arg(t.sigma3_kPa));
+            chart->addSeries(band);
+            band->attachAxis(x);
+            band->attachAxis(y);
+            for (QLegendMarker* m : chart->legend()->markers(band)) m->setVisible(false);   // the title says what bands mean
+        }
+        ++k;
+    }
+    k = 0;
+    for (const ComparedTest& t : tests) {
+        const QColor c = testColour(k++);
+        auto add = [&](const std::vector<double>& xs, const std::vector<double>& ys, bool model) {
+            auto* line = new QLineSeries;
+            QPen pen(c, model ? 2.2 : 1.6);
+            if (!model) pen.setStyle(Qt::DashLine);
+            line->setPen(pen);
+            QList<QPointF> points;
+            for (std::size_t i = 0; i < std::min(xs.size(), ys.size()); ++i) points.append(QPointF(xs[i], ys[i]));
+            line->append(points);
+            line->setName(QString("%1 %2").arg(t.sigma3_kPa).arg(model ? "model" : "lab"));
+            chart->addSeries(line);
+            line->attachAxis(x);
+            line->attachAxis(y);
+        };
+        add(t.modelStrain_pct, volumetric ? t.modelEv_pct : t.modelQ_kPa, true);
+        add(t.measuredStrain_pct, volumetric ? t.measuredEv_pct : t.measuredQ_kPa, false);
+    }
+    x->setRange(0, xmax);
+    y->setRange(ymin - pad, ymax + pad);
+    x->applyNiceNumbers();
+    y->applyNiceNumbers();
+    return chart;
+}
+
+}  // namespace
+
+bool saveComparisonPng(const std::vector<ComparedTest>& tests, const QString& title, const QString& path) {
+    const QSize half(760, 620);
+    const QImage left = renderChart(panel(tests, false), half);
+    const QImage right = renderChart(panel(tests, true), half);
+    QImage image(2 * half.width(), half.height() + 40, QImage::Format_ARGB32);
+    image.fill(Qt::white);
+    QPainter painter(&image);
+    QFont font = painter.font();
+    font.setPointSize(13);
+    painter.setFont(font);
+    painter.drawText(QRect(0, 0, image.width(), 40), Qt::AlignCenter, title);
+    painter.drawImage(0, 40, left);
+    painter.drawImage(half.width(), 40, right);
+    painter.end();
+    return image.save(path, "PNG");
+}
+
+}  // namespace triaxlab::plots

@@ -1,0 +1,22 @@
+#pragma once
+// Model against measurement as a figure: q and eps_v against eps_a, the model's curves solid
+// and the measured ones dashed, one colour per confining stress, and the strain ranges where
+// the model fails (io::Failure) shaded. Used by `triaxlab-cli compare --plot`.
+#include <QString>
+#include <utility>
+#include <vector>
+
+namespace triaxlab::plots {
+
+struct ComparedTest {
+    double sigma3_kPa = 0;
+    std::vector<double> modelStrain_pct, modelQ_kPa, modelEv_pct;
+    std::vector<double> measuredStrain_pct, measuredQ_kPa, measuredEv_pct;
+    std::vector<std::pair<double, double>> qFails_pct, evFails_pct;   ///< failing eps_a ranges [%]
+};
+
+/// Writes one PNG with the q and the eps_v panel side by side; false if it cannot be written.
+/// Needs a QApplication.
+bool saveComparisonPng(const std::vector<ComparedTest>& tests, const QString& title, const QString& path);
+
+}  // namespace triaxlab::plots
