@@ -56,7 +56,18 @@ sums_after=$(cd "$out/resume/cases" && md5sum */result.json | sort | grep -F -f 
 cmp "$out/serial/results.csv" "$out/resume/results.csv" || fail "resumed table differs from the serial one"
 echo "resume: $before cases kept, $((6 - before)) run after the restart"
 
-# 3. MPI: two ranks, the same table to the last digit.
+# 3. A case that fails is reported, the other finishes, the exit code says so.
+failing=$(dirname "$sweep")/sweep_failing.json
+set +e
+"$cli" sweep "$failing" --out "$out/failing" --quiet --no-plots 2> "$out/failing.log"
+rc=$?
+set -e
+[ "$rc" -eq 1 ] || fail "a sweep with a failed case exited $rc, expected 1"
+grep -q ',failed,' "$out/failing/results.csv" || fail "the failed case is not in the table as failed"
+grep -q ',finished,' "$out/failing/results.csv" || fail "the good case did not finish"
+echo "failing case: reported, the other finished"
+
+# 4. MPI: two ranks, the same table to the last digit.
 if [ "$mpi" = ON ]; then
   command -v mpirun > /dev/null || fail "triaxlab-cli was built with MPI but mpirun is not installed (openmpi-bin)"
   mpirun --allow-run-as-root --oversubscribe -n 2 "$cli" sweep "$sweep" --out "$out/mpi" --no-plots > "$out/mpi.log" 2>&1 \
