@@ -167,7 +167,8 @@ std::string SetupPanel::formJson() const {
         using T = std::decay_t<decltype(ref)>;
         auto it = m_fields.find(f.path);
         if (it == m_fields.end()) return;
-        std::string p = "/" + std::string(f.path);
+        std::string p(1, '/');   // built by append: GCC 12 warns falsely (-Wrestrict) on "/" + string
+        p.append(f.path);
         std::replace(p.begin(), p.end(), '.', '/');
         const nlohmann::json::json_pointer ptr(p);
         if constexpr (std::is_same_v<T, bool>) {

@@ -86,6 +86,7 @@ struct OutputConfig {
 struct CalibrationConfig {
     double upscaling = 0;               ///< grain diameter multiplier of the calibration specimen [-]
     double finalAxialStrain_pct = 0;    ///< end of shearing of the calibration runs [%]
+    int seeds = 1;                      ///< packings averaged per evaluation (damps the chaotic scatter) [-]
 };
 
 struct SimulationConfig {
@@ -196,6 +197,10 @@ void visitFields(Config& c, Visitor&& v) {
       c.calibration.upscaling);
     v(FieldSpec{"calibration.final_axial_strain_pct", "%", 0, 60, "end of shearing of the calibration runs (0 = the protocol's)"},
       c.calibration.finalAxialStrain_pct);
+    v(FieldSpec{"calibration.seeds", "-", 1, 16,
+                "packings (specimen seeds) whose residuals each diagnose/calibrate evaluation averages; k packings "
+                "cut the model's seed-to-seed scatter by about sqrt(k) at k times the cost"},
+      c.calibration.seeds);
 }
 
 /// Checks the grain size curve: as many values as sieves, sieves ascending, passing not

@@ -110,6 +110,36 @@ ModelEvaluator::ModelEvaluator(SimulationConfig base, std::vector<MeasuredTest> 
 }
 
 Evaluation ModelEvaluator::evaluate(const std::vector<std::string>& overrides) {
+    const int seeds = std::max(1, m_base.calibration.seeds);
+    bool seedGiven = false;
+    for (const std::string& o : overrides) seedGiven = seedGiven || o.rfind("specimen.seed=", 0) == 0;
+    if (seeds == 1 || seedGiven) return evaluateOne(overrides);
+    // The mean residual over several packings: the features and failures are the first's.
+    Evaluation mean = evaluateOne(overrides);
+    for (int k = 1; k < seeds && mean.ok; ++k) {
+        std::vector<std::string> o = overrides;
+        o.push_back("specimen.seed=" + std::to_string(m_base.specimen.seed + k));
+        const Evaluation e = evaluateOne(o);
+        if (!e.ok || e.residual.size() != mean.residual.size()) return e;
+        for (std::size_t i = 0; i < mean.residual.size(); ++i) mean.residual[i] += e.residual[i];
+    }
+    if (!mean.ok) return mean;
+    for (double& r : mean.residual) r /= seeds;
+    const std::size_t perTest = mean.residual.size() / std::max<std::size_t>(1, mean.tests.size()), half = perTest / 2;
+    double sum = 0;
+    for (std::size_t t = 0; t < mean.tests.size(); ++t) {
+        double sq = 0, sv = 0;
+        for (std::size_t k = 0; k < half; ++k) {
+            sq += mean.residual[t * perTest + k] * mean.residual[t * perTest + k];
+            sv += mean.residual[t * perTest + half + k] * mean.residual[t * perTest + half + k];
+        }
+        sum += 0.5 * (std::sqrt(sq / double(half)) + std::sqrt(sv / double(half)));
+    }
+    mean.error = sum / double(mean.tests.size());
+    return mean;
+}
+
+Evaluation ModelEvaluator::evaluateOne(const std::vector<std::string>& overrides) {
     Evaluation ev;
     SweepCase c;
     c.config = parseConfig(toJson(m_base).dump(), "model", overrides);
@@ -390,7 +420,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
     // 1b. The resolution: the same calibrated model on another random packing.
     {
         std::vector<std::string> o = d.calibration.bestOverrides;
-        o.push_back("specimen.seed=" + std::to_string(model.base().specimen.seed + 1));
+        o.push_back("specimen.seed=" + std::to_string(model.base().specimen.seed + std::max(1, model.base().calibration.seeds)));
         say("seed-to-seed scatter of the calibrated model");
         const Evaluation other = model.evaluate(o);
         if (other.ok && other.residual.size() == star.residual.size()) {
@@ -405,9 +435,12 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
                     sq += dq * dq;
                     sv += dv * dv;
                 }
-                sum += 0.5 * (std::sqrt(sq / double(half)) + std::sqrt(sv / double(half))) / std::sqrt(2.0);
+                sum += 0.5 * (std::sqrt(sq / double(half)) + std::sqrt(sv / double(half)));
             }
-            d.seedScatter = sum / double(star.tests.size());
+            // other - mean of k has the variance of one packing times (1 + 1/k); the mean of k
+            // packings scatters by one packing's sigma / sqrt(k).
+            const double k = std::max(1, model.base().calibration.seeds);
+            d.seedScatter = sum / double(star.tests.size()) / std::sqrt(1.0 + 1.0 / k) / std::sqrt(k);
         }
     }
 

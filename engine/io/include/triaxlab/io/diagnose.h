@@ -71,6 +71,8 @@ struct Evaluation {
 class ModelEvaluator {
 public:
     ModelEvaluator(SimulationConfig base, std::vector<MeasuredTest> measured, std::string cacheDir, int cores);
+    /// With calibration.seeds = k > 1 (and no seed among the overrides), the residual is the
+    /// mean over k packings (seeds s, s+1, ...), the error that of the mean residual.
     Evaluation evaluate(const std::vector<std::string>& overrides);
     const std::vector<MeasuredTest>& measured() const { return m_measured; }
     const SimulationConfig& base() const { return m_base; }
@@ -80,6 +82,7 @@ public:
     std::function<void(const std::string&, int)> onSimulation;
 
 private:
+    Evaluation evaluateOne(const std::vector<std::string>& overrides);
     SimulationConfig m_base;
     std::vector<MeasuredTest> m_measured;
     std::string m_cacheDir;
@@ -120,9 +123,10 @@ struct EffectScore {
 struct Diagnosis {
     double errorBefore = 0;         ///< the model as given
     double errorCalibrated = 0;     ///< after calibrating the free parameters
-    /// The model's own scatter at the calibrated point: the error measure of the difference
-    /// between two specimen seeds, divided by sqrt 2 (one model's distance to its mean). A
-    /// residual at or below it cannot be told from the packing's randomness.
+    /// The model's own scatter at the calibrated point, from one more packing (seed): the
+    /// error measure of the calibrated model's expected distance from its mean over packings
+    /// (with calibration.seeds = k, of the k-packing mean). A residual at or below it cannot
+    /// be told from the packing's randomness.
     double seedScatter = 0;
     Calibration calibration;
     std::vector<EffectScore> ranking;   ///< best first
