@@ -76,9 +76,11 @@ int diagnoseCommand(const ModelOptions& o) {
     for (const auto& [p, v] : d.calibration.parameters) std::printf(" %s=%.4g", p.c_str(), v);
     std::printf("\n");
     int rank = 1;
-    for (const io::EffectScore& s : d.ranking)
-        std::printf("%d. %-20s explains %5.1f %%  (best probe %.4g %s)\n   %s\n", rank++, s.effect.c_str(), 100 * s.explained, s.strength,
-                    s.unit.c_str(), s.why.c_str());
+    for (const io::EffectScore& s : d.ranking) {
+        char probe[64] = "no probe ran";
+        if (s.strength != 0) std::snprintf(probe, sizeof probe, "best probe %.4g%s%s", s.strength, s.unit == "-" ? "" : " ", s.unit == "-" ? "" : s.unit.c_str());
+        std::printf("%d. %-20s explains %5.1f %%  (%s)\n   %s\n", rank++, s.effect.c_str(), 100 * s.explained, probe, s.why.c_str());
+    }
     std::printf("%s\n%d simulations, %d from the cache; diagnosis in %s\n", d.conclusion.c_str(), model.simulations(), model.cacheHits(),
                 o.json.c_str());
     return 0;
