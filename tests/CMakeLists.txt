@@ -79,6 +79,11 @@ if(TRIAXLAB_BUILD_GUI)
     COMMAND ${CMAKE_COMMAND} -DGUI=$<TARGET_FILE:triaxlab> -DSWEEP=${CMAKE_CURRENT_BINARY_DIR}/sweep/serial
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/sweep_window.png -P ${CMAKE_CURRENT_SOURCE_DIR}/ui/sweep_window_check.cmake)
   set_tests_properties(gui_opens_sweep_results PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED sweep_results)
+  add_test(NAME gui_compare_workspace_matches_the_cli
+    COMMAND ${CMAKE_COMMAND} -DGUI=$<TARGET_FILE:triaxlab> -DCLI=$<TARGET_FILE:triaxlab-cli>
+            -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/ui/data/compare_small.json -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare_window
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/ui/compare_window_check.cmake)
+  set_tests_properties(gui_compare_workspace_matches_the_cli PROPERTIES TIMEOUT 600)
 endif()
 add_test(NAME cli_diagnose_and_calibrate_write_their_json
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json

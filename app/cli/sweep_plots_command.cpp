@@ -62,26 +62,7 @@ int writeSweepPlots(const std::string& sweepDir) {
 bool writeComparisonPlot(const std::string& png, const std::string& title, const std::vector<io::MeasuredTest>& measured,
                          const std::vector<TestCurve>& model, const std::vector<io::TestComparison>& comparisons) {
     const auto app = offscreenApplication();
-    std::vector<plots::ComparedTest> tests;
-    for (std::size_t i = 0; i < measured.size() && i < model.size() && i < comparisons.size(); ++i) {
-        plots::ComparedTest t;
-        t.sigma3_kPa = measured[i].sigma3_kPa;
-        for (std::size_t k = 0; k < model[i].axialStrain.size(); ++k) {
-            t.modelStrain_pct.push_back(100 * model[i].axialStrain[k]);
-            t.modelQ_kPa.push_back(model[i].deviatoricStress[k] / 1e3);
-            t.modelEv_pct.push_back(100 * model[i].volumetricStrain[k]);
-        }
-        for (std::size_t k = 0; k < measured[i].axialStrain.size(); ++k) {
-            t.measuredStrain_pct.push_back(100 * measured[i].axialStrain[k]);
-            t.measuredQ_kPa.push_back(measured[i].deviatoricStress[k] / 1e3);
-            t.measuredEv_pct.push_back(100 * measured[i].volumetricStrain[k]);
-        }
-        for (const io::Failure& f : comparisons[i].fails) {
-            if (f.what == "q") t.qFails_pct.emplace_back(f.from_pct, f.to_pct);
-            if (f.what == "eps_v") t.evFails_pct.emplace_back(f.from_pct, f.to_pct);
-        }
-        tests.push_back(std::move(t));
-    }
+    const std::vector<plots::ComparedTest> tests = plots::comparedTests(measured, model, comparisons);
     return plots::saveComparisonPng(tests, QString::fromStdString(title), QString::fromStdString(png));
 }
 

@@ -11,6 +11,7 @@
 #include <QVTKOpenGLNativeWidget.h>
 
 #include "../../ui/gui/main_window.h"
+#include "../../ui/gui/compare_window.h"
 #include "../../ui/gui/sweep_window.h"
 
 int main(int argc, char** argv) {
@@ -36,6 +37,9 @@ int main(int argc, char** argv) {
     QCommandLineOption sweep("sweep", "open the plots and table of a sweep folder (triaxlab-cli sweep --out DIR); "
                              "with --screenshot, the sweep window is saved", "DIR");
     parser.addOption(sweep);
+    QCommandLineOption compareWith("compare-with", "open the Compare workspace with this measurement file (repeatable) and run the "
+                                   "comparison; prints the error; with --screenshot, saves the workspace when done", "FILE");
+    parser.addOption(compareWith);
     parser.process(app);
     triaxlab::gui::MainWindow window;
     window.show();
@@ -107,7 +111,16 @@ int main(int argc, char** argv) {
         std::printf("sweep: %d plots\n", sweepWindow->chartCount());
         std::fflush(stdout);
     }
-    if (parser.isSet(shot)) {
+    if (parser.isSet(compareWith)) {
+        auto* compare = window.openCompare(parser.values(compareWith));
+        QObject::connect(compare, &triaxlab::gui::CompareWindow::finished, &window, [&, compare] {
+            std::printf("compare: error %.4f, %d tests in the table\n", compare->lastError(), compare->tableRows());
+            std::fflush(stdout);
+            if (parser.isSet(shot)) compare->grab().save(parser.value(shot));
+            window.close();
+        });
+        QTimer::singleShot(0, compare, &triaxlab::gui::CompareWindow::compare);
+    } else if (parser.isSet(shot)) {
         QTimer::singleShot(static_cast<int>(1000 * parser.value(after).toDouble()), &window, [&] {
             if (sweepWindow) sweepWindow->grab().save(parser.value(shot));
             else window.grab().save(parser.value(shot));

@@ -1,4 +1,5 @@
 #include "main_window.h"
+#include "compare_window.h"
 #include "sweep_window.h"
 
 #include <QAction>
@@ -211,6 +212,8 @@ void MainWindow::buildMenus() {
         act->setObjectName(QString("action_") + a.slot);
         run->addAction(act);
     }
+    QMenu* tools = menuBar()->addMenu("&Tools");
+    tools->addAction("&Compare with measurements...", this, [this] { openCompare({}); });
     QMenu* view = menuBar()->addMenu("&View");
     view->addAction("Front", this, [this] { m_scene.setCamera(render::CameraView::Front); m_view->renderWindow()->Render(); });
     view->addAction("Top", this, [this] { m_scene.setCamera(render::CameraView::Top); m_view->renderWindow()->Render(); });
@@ -433,6 +436,14 @@ SweepWindow* MainWindow::openSweep(const QString& dir) {
         delete window;
         return nullptr;
     }
+    window->show();
+    return window;
+}
+
+CompareWindow* MainWindow::openCompare(const QStringList& files) {
+    auto* window = new CompareWindow(m_config, this);
+    window->setAttribute(Qt::WA_DeleteOnClose);
+    if (!files.isEmpty()) window->addFiles(files);
     window->show();
     return window;
 }

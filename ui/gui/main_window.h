@@ -23,6 +23,7 @@ namespace triaxlab::gui {
 
 class SetupPanel;
 class SweepWindow;
+class CompareWindow;
 class PlotPanel;
 
 class MainWindow : public QMainWindow {
@@ -36,6 +37,8 @@ public:
     void openRun(const QString& dir);
     /// Shows a sweep folder's plots and table in a window of their own (nullptr on error).
     SweepWindow* openSweep(const QString& dir);
+    /// The Compare workspace for the current config, with these measurement files added.
+    CompareWindow* openCompare(const QStringList& files);
     /// Writes the current run to a folder: config.json, test_<s3>kPa.csv, frames_<s3>kPa/*.vtp.
     void saveRunTo(const QString& dir);
     /// Frames available for replay, and the replay slider (tests).

@@ -1,5 +1,9 @@
 #include "compare_plots.h"
 
+#include "triaxlab/analysis.h"
+#include "triaxlab/io/compare.h"
+#include "triaxlab/io/measurements.h"
+
 #include <QAreaSeries>
 #include <QChart>
 #include <QChartView>
@@ -35,7 +39,9 @@ QImage renderChart(QChart* chart, QSize size) {
     return image;
 }
 
-QChart* panel(const std::vector<ComparedTest>& tests, bool volumetric) {
+}  // namespace
+
+QChart* comparisonChart(const std::vector<ComparedTest>& tests, bool volumetric) {
     auto* chart = new QChart;
     chart->setTitle(volumetric ? "volumetric strain (compression +); shaded: model fails" : "deviatoric stress; shaded: model fails");
     chart->legend()->setAlignment(Qt::AlignBottom);
@@ -102,12 +108,35 @@ QChart* panel(const std::vector<ComparedTest>& tests, bool volumetric) {
     return chart;
 }
 
-}  // namespace
+std::vector<ComparedTest> comparedTests(const std::vector<io::MeasuredTest>& measured, const std::vector<TestCurve>& model,
+                                        const std::vector<io::TestComparison>& comparisons) {
+    std::vector<ComparedTest> tests;
+    for (std::size_t i = 0; i < measured.size() && i < model.size() && i < comparisons.size(); ++i) {
+        ComparedTest t;
+        t.sigma3_kPa = measured[i].sigma3_kPa;
+        for (std::size_t k = 0; k < model[i].axialStrain.size(); ++k) {
+            t.modelStrain_pct.push_back(100 * model[i].axialStrain[k]);
+            t.modelQ_kPa.push_back(model[i].deviatoricStress[k] / 1e3);
+            t.modelEv_pct.push_back(100 * model[i].volumetricStrain[k]);
+        }
+        for (std::size_t k = 0; k < measured[i].axialStrain.size(); ++k) {
+            t.measuredStrain_pct.push_back(100 * measured[i].axialStrain[k]);
+            t.measuredQ_kPa.push_back(measured[i].deviatoricStress[k] / 1e3);
+            t.measuredEv_pct.push_back(100 * measured[i].volumetricStrain[k]);
+        }
+        for (const io::Failure& f : comparisons[i].fails) {
+            if (f.what == "q") t.qFails_pct.emplace_back(f.from_pct, f.to_pct);
+            if (f.what == "eps_v") t.evFails_pct.emplace_back(f.from_pct, f.to_pct);
+        }
+        tests.push_back(std::move(t));
+    }
+    return tests;
+}
 
 bool saveComparisonPng(const std::vector<ComparedTest>& tests, const QString& title, const QString& path) {
     const QSize half(760, 620);
-    const QImage left = renderChart(panel(tests, false), half);
-    const QImage right = renderChart(panel(tests, true), half);
+    const QImage left = renderChart(comparisonChart(tests, false), half);
+    const QImage right = renderChart(comparisonChart(tests, true), half);
     QImage image(2 * half.width(), half.height() + 40, QImage::Format_ARGB32);
     image.fill(Qt::white);
     QPainter painter(&image);

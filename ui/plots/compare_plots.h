@@ -6,6 +6,10 @@
 #include <utility>
 #include <vector>
 
+namespace QtCharts { class QChart; }
+namespace triaxlab { struct TestCurve; }
+namespace triaxlab::io { struct MeasuredTest; struct TestComparison; }
+
 namespace triaxlab::plots {
 
 struct ComparedTest {
@@ -14,6 +18,15 @@ struct ComparedTest {
     std::vector<double> measuredStrain_pct, measuredQ_kPa, measuredEv_pct;
     std::vector<std::pair<double, double>> qFails_pct, evFails_pct;   ///< failing eps_a ranges [%]
 };
+
+
+/// The figure's data from the model's curves, the measurements and their comparison (SI units
+/// in, the figure's % and kPa out).
+std::vector<ComparedTest> comparedTests(const std::vector<io::MeasuredTest>& measured, const std::vector<TestCurve>& model,
+                                        const std::vector<io::TestComparison>& comparisons);
+
+/// One panel: q (volumetric = false) or eps_v against eps_a; the caller owns the chart.
+QtCharts::QChart* comparisonChart(const std::vector<ComparedTest>& tests, bool volumetric);
 
 /// Writes one PNG with the q and the eps_v panel side by side; false if it cannot be written.
 /// Needs a QApplication.

@@ -175,6 +175,7 @@ Evaluation ModelEvaluator::evaluateOne(const std::vector<std::string>& overrides
             break;
         }
         ev.tests.push_back(compareTest(curve, m));
+        ev.curves.push_back(curve);
         ev.residual.insert(ev.residual.end(), ev.tests.back().residuals.begin(), ev.tests.back().residuals.end());
     }
     // A run that failed (unstable, not consolidated) is a bad model, not a result: a large error

@@ -62,6 +62,7 @@ struct Evaluation {
     double error = 0;                      ///< overallError (compare.h)
     std::vector<double> residual;          ///< all tests' residuals, in measurement order
     std::vector<TestComparison> tests;
+    std::vector<TestCurve> curves;         ///< the model's curves (of the first packing)
     std::string hash;                      ///< config hash (the cache key)
 };
 

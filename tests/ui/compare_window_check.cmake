@@ -1,0 +1,25 @@
+# The desktop lab's Compare workspace against a measurement set synthesised (no noise) by the
+# CLI from the same config: the workspace runs the model itself and must find error ~0 with a
+# row per test, and save a picture of the workspace. Needs an X server (xvfb-run).
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${CLI} synth ${CONFIG} --noise 0 --out ${OUT}/set RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "synth failed: ${err}")
+endif()
+set(ENV{XDG_CACHE_HOME} ${OUT}/cache)
+execute_process(COMMAND ${GUI} ${CONFIG} --compare-with ${OUT}/set/test_100kPa.csv --compare-with ${OUT}/set/test_200kPa.csv
+                --screenshot ${OUT}/compare_window.png RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 600)
+message(STATUS "${out}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "triaxlab --compare-with failed (${rc}): ${out} ${err}")
+endif()
+if(NOT out MATCHES "compare: error ([0-9.]+), 2 tests in the table")
+  message(FATAL_ERROR "unexpected output: ${out}")
+endif()
+if(CMAKE_MATCH_1 GREATER 0.001)
+  message(FATAL_ERROR "the workspace finds error ${CMAKE_MATCH_1} against the model's own curves")
+endif()
+file(SIZE ${OUT}/compare_window.png size)
+if(size LESS 30000)
+  message(FATAL_ERROR "compare window screenshot is only ${size} bytes: blank?")
+endif()
