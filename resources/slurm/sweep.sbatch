@@ -9,10 +9,10 @@
 # Submitting the same command again after a time-out or a crash resumes: cases already in the
 # output folder (same configuration hash) are not run again.
 #
-# Cost: cases x confining stresses x (steps x particles) / (particle-steps per second per core).
-# The paper preset (2,813 spheres, 10 % axial strain) takes about 1.0e8 particle-steps per test
-# (3.5e4 steps of generation and consolidation, shared by the test's pressures, plus 2.5-4e4 of
-# shearing), at 2-4 M particle-steps/s on one core of a 2-core VM: 30-60 s per test per core.
+# Cost: cases x confining stresses x steps x particles / (particle-steps per second per core).
+# A paper-preset test at 200 kPa (2,813 spheres, 10 % axial strain) takes 3.6e4 steps (1.0e8
+# particle-steps, 22 s on one core of the 2-core VM the README measures on) at G = 1e8 Pa and
+# about 3 times that at G = 1e9 Pa (the time step shrinks as 1/sqrt(G)).
 #SBATCH --job-name=triaxlab-sweep
 #SBATCH --time=04:00:00
 #SBATCH --ntasks=16
