@@ -8,6 +8,7 @@ add_executable(triaxlab_tests
   engine/determinism_test.cpp
   engine/generator_test.cpp
   engine/local_strain_test.cpp
+  engine/shear_band_test.cpp
   engine/measurements_test.cpp
   engine/sweep_test.cpp
   engine/diagnose_test.cpp

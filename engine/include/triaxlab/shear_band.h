@@ -1,0 +1,40 @@
+#pragma once
+// Shear band detection from a per-sphere shear strain field (PHYSICS.md section 10): how
+// localised the shear is, and the plane, inclination and thickness of the band when there is
+// one, compared with the Coulomb, Roscoe and Arthur angles.
+#include <vector>
+
+#include "triaxlab/particles.h"
+
+namespace triaxlab {
+
+struct BandOptions {
+    double topShare = 0.10;            ///< share of the spheres counted as "most strained" [-]
+    double localisedThreshold = 0.30;  ///< localisation index above which a band is reported [-]
+};
+
+struct ShearBand {
+    /// Share of the total shear strain carried by the most strained topShare of the spheres:
+    /// topShare for a perfectly uniform field, towards 1 when a thin band carries it all [-].
+    double localisationIndex = 0;
+    bool localised = false;
+    Vec3 centre = Vec3::Zero();        ///< a point of the fitted band plane [m]
+    Vec3 normal = Vec3::UnitZ();       ///< unit normal of the band plane
+    double inclination_deg = 0;        ///< angle between the band plane and the horizontal [deg]
+    double thickness = 0;              ///< 2 x RMS distance of the band's spheres from the plane [m]
+    int spheres = 0;                   ///< spheres in the band
+};
+
+/// Fits the band: the strain-weighted least-squares plane (smallest principal axis of the
+/// weighted covariance) through the most strained spheres. `shearStrain` per sphere, same order
+/// as `positions`.
+ShearBand detectShearBand(const std::vector<Vec3>& positions, const std::vector<double>& shearStrain, const BandOptions& options = {});
+
+/// Classical band inclinations to the horizontal [deg]: Coulomb 45 + phi/2, Roscoe 45 + psi/2,
+/// Arthur 45 + (phi + psi)/4.
+struct BandTheories {
+    double coulomb_deg, roscoe_deg, arthur_deg;
+};
+BandTheories bandTheories(double phi_deg, double psi_deg);
+
+}  // namespace triaxlab
