@@ -41,15 +41,8 @@ std::vector<io::MeasuredTest> readSet(const std::vector<std::string>& files) {
 // The config the model runs: the file with --set, then, unless --full-specimen, the preset's
 // calibration specimen (fewer, larger grains, same physics).
 SimulationConfig modelConfig(const ModelOptions& o) {
-    std::vector<std::string> overrides = o.overrides;
-    SimulationConfig c = io::loadConfig(o.config, overrides);
-    if (!o.fullSpecimen) {
-        if (c.calibration.upscaling > 0) overrides.push_back("grain_size.upscaling=" + std::to_string(c.calibration.upscaling));
-        if (c.calibration.finalAxialStrain_pct > 0)
-            overrides.push_back("protocol.final_axial_strain_pct=" + std::to_string(c.calibration.finalAxialStrain_pct));
-        c = io::loadConfig(o.config, overrides);
-    }
-    return c;
+    const SimulationConfig c = io::loadConfig(o.config, o.overrides);
+    return o.fullSpecimen ? c : io::calibrationSpecimen(c);
 }
 
 void progressLine(const std::string& s) { std::cerr << s << std::endl; }

@@ -84,13 +84,7 @@ int compareCommand(const CompareOptions& o) {
     for (std::size_t i = 0; i < set.size(); ++i) {
         const auto& t = result.tests[i];
         if (t.stage != Stage::Finished) throw std::runtime_error("the model failed at " + std::to_string(t.sigma3 / 1e3) + " kPa: " + t.failure);
-        TestCurve curve;
-        for (const auto& m : t.measurements) {
-            curve.axialStrain.push_back(m.axialStrain);
-            curve.volumetricStrain.push_back(m.volumetricStrain);
-            curve.deviatoricStress.push_back(m.q);
-            curve.confiningStress.push_back(m.sigma3);
-        }
+        const TestCurve curve = curveOf(t.measurements);
         tests.push_back(io::compareTest(curve, set[i]));
         curves.push_back(curve);
     }

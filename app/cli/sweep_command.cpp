@@ -121,14 +121,7 @@ void writeSweepFolder(const SweepOptions& options, const io::SweepSpec& spec, co
     doc["base"] = "base.json";
     for (const std::string& o : options.overrides) {
         const auto eq = o.find('=');
-        const std::string value = o.substr(eq + 1);
-        json v;
-        try {
-            v = json::parse(value);
-        } catch (const json::parse_error&) {
-            v = value;
-        }
-        doc["set"][o.substr(0, eq)] = v;
+        doc["set"][o.substr(0, eq)] = io::parseOverrideValue(o.substr(eq + 1));
     }
     std::ofstream(dir / "sweep.json") << doc.dump(2) << "\n";
     std::ofstream manifest(dir / "cases.csv");

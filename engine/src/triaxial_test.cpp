@@ -356,9 +356,9 @@ std::shared_ptr<const Snapshot> TriaxialTest::snapshot() const {
     return m_snapshot;
 }
 
-TestCurve TriaxialTest::curve() const {
+TestCurve curveOf(const std::vector<Measurement>& measurements) {
     TestCurve c;
-    for (const Measurement& m : m_measurements) {
+    for (const Measurement& m : measurements) {
         c.axialStrain.push_back(m.axialStrain);
         c.volumetricStrain.push_back(m.volumetricStrain);
         c.deviatoricStress.push_back(m.q);

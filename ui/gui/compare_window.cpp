@@ -49,13 +49,6 @@ QString cacheDir() {
     return (base.isEmpty() ? QDir::tempPath() + "/triaxlab" : base) + "/simulations";
 }
 
-// The calibration specimen of the config (fewer, larger grains), as the CLI's diagnose uses.
-SimulationConfig calibrationSpecimen(SimulationConfig c) {
-    if (c.calibration.upscaling > 0) c.grainSize.upscaling = c.calibration.upscaling;
-    if (c.calibration.finalAxialStrain_pct > 0) c.protocol.finalAxialStrain_pct = c.calibration.finalAxialStrain_pct;
-    return c;
-}
-
 QTableWidgetItem* cell(const QString& text) {
     auto* item = new QTableWidgetItem(text);
     item->setFlags(item->flags() & ~Qt::ItemIsEditable);
@@ -231,7 +224,7 @@ void CompareWindow::diagnose() {
     setBusy(true, "diagnosing: calibrating G and mu, then probing each missing effect (see Log)...");
     m_tabs->setCurrentWidget(m_log);
     const auto files = toStd(m_files);
-    const SimulationConfig config = calibrationSpecimen(m_config);
+    const SimulationConfig config = m_config;   // the worker makes the calibration specimen
     const std::string cache = cacheDir().toStdString();
     QPointer<CompareWindow> self(this);
     auto alive = m_alive;
@@ -240,7 +233,7 @@ void CompareWindow::diagnose() {
             if (*alive) QMetaObject::invokeMethod(qApp, [self, fn] { if (self) fn(*self); }, Qt::QueuedConnection);
         };
         try {
-            io::ModelEvaluator model(config, io::readMeasurementSet(files), cache, 0);
+            io::ModelEvaluator model(io::calibrationSpecimen(config), io::readMeasurementSet(files), cache, 0);
             const std::vector<io::FreeParameter> free{io::freeParameter("material.shear_modulus_Pa"), io::freeParameter("material.friction")};
             const io::Diagnosis d = io::diagnose(model, free, {}, [&](const std::string& line) {
                 post([line](CompareWindow& w) { w.m_log->append(QString::fromStdString(line)); });

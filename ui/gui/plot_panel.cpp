@@ -140,13 +140,7 @@ void PlotPanel::setCurves(const std::vector<std::shared_ptr<const std::vector<Me
     mohr.series.clear();
     for (std::size_t i = 0; i < curves.size(); ++i) {
         if (!curves[i] || curves[i]->size() < 3) continue;
-        TestCurve tc;
-        for (const Measurement& m : *curves[i]) {
-            tc.axialStrain.push_back(m.axialStrain);
-            tc.volumetricStrain.push_back(m.volumetricStrain);
-            tc.deviatoricStress.push_back(m.q);
-            tc.confiningStress.push_back(m.sigma3);
-        }
+        const TestCurve tc = curveOf(*curves[i]);
         try {
             const TestFeatures f = deriveFeatures(tc);
             if (!f.hasPeak) continue;

@@ -55,6 +55,9 @@ struct Snapshot {
     Measurement latest;
 };
 
+/// The analysis curve (SI units, as deriveFeatures takes it) of a series of measurements.
+TestCurve curveOf(const std::vector<Measurement>& measurements);
+
 class TriaxialTest {
 public:
     /// Builds the distribution and places the spheres; throws ConfigError/runtime_error.
@@ -89,7 +92,7 @@ public:
     double maxInertialNumber() const { return m_maxInertial; }
     bool quasiStatic() const { return m_maxInertial <= m_config.protocol.maxInertialNumber; }
     /// Shearing curve of the recorded measurements, for deriveFeatures().
-    TestCurve curve() const;
+    TestCurve curve() const { return curveOf(m_measurements); }
 
 private:
     void beginGrowthStage(int index);

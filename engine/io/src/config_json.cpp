@@ -11,16 +11,16 @@
 #include <type_traits>
 
 namespace triaxlab::io {
-namespace {
-
 using nlohmann::json;
 
-json::json_pointer pointerOf(const std::string& dotted) {
+json::json_pointer fieldPointer(const std::string& dotted) {
     std::string p;
     std::stringstream ss(dotted);
     for (std::string part; std::getline(ss, part, '.');) p += "/" + part;
     return json::json_pointer(p);
 }
+
+namespace {
 
 // nlohmann keeps no line numbers: find the key's line by walking the path's names in order.
 int lineOfField(const std::string& text, const std::string& dotted) {
@@ -53,7 +53,7 @@ struct Binder {
     template <class T>
     void operator()(const FieldSpec& f, T& ref) const {
         known.insert(f.path);
-        const auto ptr = pointerOf(f.path);
+        const auto ptr = fieldPointer(f.path);
         if (!doc.contains(ptr)) return;
         const json& v = doc.at(ptr);
         if constexpr (std::is_same_v<T, std::string>) {
@@ -102,7 +102,20 @@ void collectLeaves(const json& node, const std::string& prefix, std::vector<std:
     }
 }
 
-json parseValue(const std::string& text) {
+
+}  // namespace
+
+json parseJsonDocument(const std::string& text, const std::string& source) {
+    try {
+        return json::parse(text);
+    } catch (const json::parse_error& e) {
+        const std::size_t upto = std::min<std::size_t>(e.byte, text.size());
+        const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n');
+        throw ConfigError("", source + ":" + std::to_string(line) + ": not valid JSON: " + e.what());
+    }
+}
+
+json parseOverrideValue(const std::string& text) {
     try {
         return json::parse(text);
     } catch (const json::parse_error&) {
@@ -110,17 +123,8 @@ json parseValue(const std::string& text) {
     }
 }
 
-}  // namespace
-
 SimulationConfig parseConfig(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
-    json doc;
-    try {
-        doc = json::parse(text);
-    } catch (const json::parse_error& e) {
-        const std::size_t upto = std::min<std::size_t>(e.byte, text.size());
-        const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n');
-        throw ConfigError("", source + ":" + std::to_string(line) + ": not valid JSON: " + e.what());
-    }
+    json doc = parseJsonDocument(text, source);
     if (!doc.is_object()) throw ConfigError("", source + ":1: the document must be a JSON object");
     SimulationConfig config;
     std::set<std::string> known;
@@ -131,7 +135,7 @@ SimulationConfig parseConfig(const std::string& text, const std::string& source,
         const std::string path = o.substr(0, eq);
         if (!known.count(path)) throw ConfigError(path, "--set " + o + ": no such field (see `triaxlab-cli params`)");
         try {
-            doc[pointerOf(path)] = parseValue(o.substr(eq + 1));
+            doc[fieldPointer(path)] = parseOverrideValue(o.substr(eq + 1));
         } catch (const json::exception&) {
             throw ConfigError(path, source + ": --set " + o + ": the document holds a value where this field's section should be");
         }
@@ -168,7 +172,7 @@ SimulationConfig loadConfig(const std::string& path, const std::vector<std::stri
 json toJson(const SimulationConfig& config) {
     json doc = json::object();
     SimulationConfig copy = config;
-    visitFields(copy, [&](const FieldSpec& f, auto& ref) { doc[pointerOf(f.path)] = ref; });
+    visitFields(copy, [&](const FieldSpec& f, auto& ref) { doc[fieldPointer(f.path)] = ref; });
     return doc;
 }
 
@@ -180,7 +184,7 @@ std::string configHash(const SimulationConfig& config) {
     json changed = json::object();
     SimulationConfig walk;
     visitFields(walk, [&](const FieldSpec& f, auto&) {
-        const json::json_pointer p = pointerOf(f.path);
+        const json::json_pointer p = fieldPointer(f.path);
         if (actual[p] != defaults[p]) changed[f.path] = actual[p];
     });
     const std::string text = changed.dump();

@@ -9,7 +9,9 @@
 #include <sstream>
 
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/series_runner.h"
 #include "triaxlab/io/sweep.h"
+#include "triaxlab/io/writers.h"
 
 namespace triaxlab::io {
 using nlohmann::json;
@@ -18,11 +20,25 @@ namespace fs = std::filesystem;
 namespace {
 
 json configValue(const json& config, const std::string& path) {
-    std::string pointer;
-    std::stringstream ss(path);
-    for (std::string part; std::getline(ss, part, '.');) pointer += "/" + part;
-    const json::json_pointer p(pointer);
+    const json::json_pointer p = fieldPointer(path);
     return config.contains(p) ? config[p] : json();
+}
+
+// The error measure of compare.h (mean over tests of (RMS q + RMS eps_v) / 2) of a residual
+// vector laid out as TestComparison::residuals, test after test.
+double residualError(const std::vector<double>& residual, std::size_t tests) {
+    if (tests == 0 || residual.empty()) return 0;
+    const std::size_t perTest = residual.size() / tests, half = perTest / 2;
+    double sum = 0;
+    for (std::size_t t = 0; t < tests; ++t) {
+        double sq = 0, sv = 0;
+        for (std::size_t k = 0; k < half; ++k) {
+            sq += residual[t * perTest + k] * residual[t * perTest + k];
+            sv += residual[t * perTest + half + k] * residual[t * perTest + half + k];
+        }
+        sum += 0.5 * (std::sqrt(sq / double(half)) + std::sqrt(sv / double(half)));
+    }
+    return sum / double(tests);
 }
 
 double numberAt(const json& config, const std::string& path) {
@@ -81,6 +97,13 @@ std::vector<std::string> effectOverrides(const EffectInfo& effect, double streng
     return o;
 }
 
+SimulationConfig calibrationSpecimen(SimulationConfig c) {
+    if (c.calibration.upscaling > 0) c.grainSize.upscaling = c.calibration.upscaling;
+    if (c.calibration.finalAxialStrain_pct > 0) c.protocol.finalAxialStrain_pct = c.calibration.finalAxialStrain_pct;
+    validate(c);
+    return c;
+}
+
 FreeParameter freeParameter(const std::string& path) {
     for (const EffectInfo& e : effectCatalogue())
         if (e.strengthPath == path) return {path, e.min, e.max, e.logScale, e.integer};
@@ -125,17 +148,7 @@ Evaluation ModelEvaluator::evaluate(const std::vector<std::string>& overrides) {
     }
     if (!mean.ok) return mean;
     for (double& r : mean.residual) r /= seeds;
-    const std::size_t perTest = mean.residual.size() / std::max<std::size_t>(1, mean.tests.size()), half = perTest / 2;
-    double sum = 0;
-    for (std::size_t t = 0; t < mean.tests.size(); ++t) {
-        double sq = 0, sv = 0;
-        for (std::size_t k = 0; k < half; ++k) {
-            sq += mean.residual[t * perTest + k] * mean.residual[t * perTest + k];
-            sv += mean.residual[t * perTest + half + k] * mean.residual[t * perTest + half + k];
-        }
-        sum += 0.5 * (std::sqrt(sq / double(half)) + std::sqrt(sv / double(half)));
-    }
-    mean.error = sum / double(mean.tests.size());
+    mean.error = residualError(mean.residual, mean.tests.size());
     return mean;
 }
 
@@ -161,14 +174,9 @@ Evaluation ModelEvaluator::evaluateOne(const std::vector<std::string>& overrides
     ev.ok = stored.value("ok", false);
     ev.failure = stored.value("error", "");
     for (const MeasuredTest& m : m_measured) {
-        const auto columns = readCsvColumns((fs::path(m_cacheDir) / "cases" / c.hash / testCsvName(m.sigma3_kPa)).string());
+        const fs::path csv = fs::path(m_cacheDir) / "cases" / c.hash / testCsvName(m.sigma3_kPa);
         TestCurve curve;
-        for (const auto& [name, col] : columns) {
-            if (name == "eps_a_pct") for (double v : col) curve.axialStrain.push_back(v / 100);
-            if (name == "q_kPa") for (double v : col) curve.deviatoricStress.push_back(v * 1e3);
-            if (name == "eps_v_pct") for (double v : col) curve.volumetricStrain.push_back(v / 100);
-            if (name == "sigma3_kPa") for (double v : col) curve.confiningStress.push_back(v * 1e3);
-        }
+        if (fs::exists(csv)) curve = curveOf(readMeasurementsCsv(csv.string()));
         if (curve.axialStrain.size() < 3) {
             ev.ok = false;
             if (ev.failure.empty()) ev.failure = "no curve at " + number(m.sigma3_kPa) + " kPa";
@@ -425,23 +433,12 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         say("seed-to-seed scatter of the calibrated model");
         const Evaluation other = model.evaluate(o);
         if (other.ok && other.residual.size() == star.residual.size()) {
-            const std::size_t perTest = star.residual.size() / std::max<std::size_t>(1, star.tests.size());
-            double sum = 0;
-            for (std::size_t t = 0; t < star.tests.size(); ++t) {
-                double sq = 0, sv = 0;
-                const std::size_t half = perTest / 2;
-                for (std::size_t k = 0; k < half; ++k) {
-                    const double dq = other.residual[t * perTest + k] - star.residual[t * perTest + k];
-                    const double dv = other.residual[t * perTest + half + k] - star.residual[t * perTest + half + k];
-                    sq += dq * dq;
-                    sv += dv * dv;
-                }
-                sum += 0.5 * (std::sqrt(sq / double(half)) + std::sqrt(sv / double(half)));
-            }
+            std::vector<double> difference(star.residual.size());
+            for (std::size_t i = 0; i < difference.size(); ++i) difference[i] = other.residual[i] - star.residual[i];
             // other - mean of k has the variance of one packing times (1 + 1/k); the mean of k
             // packings scatters by one packing's sigma / sqrt(k).
             const double k = std::max(1, model.base().calibration.seeds);
-            d.seedScatter = sum / double(star.tests.size()) / std::sqrt(1.0 + 1.0 / k) / std::sqrt(k);
+            d.seedScatter = residualError(difference, star.tests.size()) / std::sqrt(1.0 + 1.0 / k) / std::sqrt(k);
         }
     }
 

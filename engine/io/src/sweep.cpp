@@ -110,14 +110,7 @@ std::string SweepCase::label() const {
 
 SweepSpec loadSweep(const std::string& path, const std::vector<std::string>& overrides) {
     const std::string text = readText(path);
-    json doc;
-    try {
-        doc = json::parse(text);
-    } catch (const json::parse_error& e) {
-        const std::size_t upto = std::min<std::size_t>(e.byte, text.size());
-        const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n');
-        throw ConfigError("", path + ":" + std::to_string(line) + ": not valid JSON: " + e.what());
-    }
+    const json doc = parseJsonDocument(text, path);
     auto at = [&](const std::string& key, int occurrence = 0) {
         const int line = lineOfKey(text, key, occurrence);
         std::string where = path;
@@ -403,22 +396,11 @@ void storeSweepCase(const std::string& sweepDir, const json& packed) {
     fs::rename(tmp, dir / "result.json");
 }
 
-json storedSweepCase(const std::string& sweepDir, const std::string& hash) {
-    const fs::path file = fs::path(sweepDir) / "cases" / hash / "result.json";
-    if (!fs::exists(file)) return nullptr;
-    try {
-        json r = json::parse(readText(file.string()));
-        if (r.value("hash", "") != hash) return nullptr;
-        return r;
-    } catch (const std::exception&) {
-        return nullptr;   // a torn or foreign file: the case runs again
-    }
-}
-
 namespace {
 
-json caseSummary(const std::string& sweepDir, const SweepCase& c) {
-    const fs::path file = fs::path(sweepDir) / "cases" / c.hash / "summary.json";
+// A file of a case folder as JSON; null when it is missing, torn or not JSON.
+json caseFile(const std::string& sweepDir, const std::string& hash, const char* name) {
+    const fs::path file = fs::path(sweepDir) / "cases" / hash / name;
     if (!fs::exists(file)) return nullptr;
     try {
         return json::parse(readText(file.string()));
@@ -426,6 +408,18 @@ json caseSummary(const std::string& sweepDir, const SweepCase& c) {
         return nullptr;
     }
 }
+
+json caseSummary(const std::string& sweepDir, const SweepCase& c) { return caseFile(sweepDir, c.hash, "summary.json"); }
+
+}  // namespace
+
+json storedSweepCase(const std::string& sweepDir, const std::string& hash) {
+    json r = caseFile(sweepDir, hash, "result.json");
+    if (r.is_object() && r.value("hash", "") == hash) return r;
+    return nullptr;   // none, or a torn or foreign file: the case runs again
+}
+
+namespace {
 
 // The quantities of one test row, in summary.json order (the outputs, or all of them).
 std::vector<std::string> tableQuantities(const SweepSpec& spec, const json& anyTest) {
@@ -454,10 +448,7 @@ bool sweepValue(const SweepCase& sweepCase, const json& testSummary, const std::
     }
     // A config field held fixed in this sweep.
     const json doc = toJson(sweepCase.config);
-    std::string pointer;
-    std::stringstream ss(key);
-    for (std::string part; std::getline(ss, part, '.');) pointer += "/" + part;
-    const json::json_pointer ptr(pointer);
+    const json::json_pointer ptr = fieldPointer(key);
     if (!doc.contains(ptr)) return false;
     const json& v = doc[ptr];
     out.isNumber = v.is_number();

@@ -20,6 +20,12 @@ nlohmann::json toJson(const SimulationConfig& config);
 /// 16 hex digits identifying the configuration: FNV-1a of the canonical JSON of the fields
 /// that differ from their defaults (so adding a field with a neutral default keeps hashes).
 std::string configHash(const SimulationConfig& config);
+/// A JSON document; a syntax error throws ConfigError "SOURCE:LINE: not valid JSON: ...".
+nlohmann::json parseJsonDocument(const std::string& text, const std::string& source);
+/// The JSON pointer of a dotted field path ("material.friction" -> /material/friction).
+nlohmann::json::json_pointer fieldPointer(const std::string& dotted);
+/// The value of a `--set path=value`: JSON when it parses, else plain text ("segmented").
+nlohmann::json parseOverrideValue(const std::string& text);
 /// One line per field: path, unit, range, default, help (for `triaxlab-cli params`).
 std::string describeFields();
 

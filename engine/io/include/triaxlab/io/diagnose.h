@@ -44,6 +44,10 @@ const EffectInfo* findEffect(const std::string& name);
 /// The `--set` overrides that enable an effect at a strength.
 std::vector<std::string> effectOverrides(const EffectInfo& effect, double strength);
 
+/// The config's calibration specimen: calibration.upscaling and .final_axial_strain_pct put
+/// in place where set (same physics, fewer larger grains), checked with validate().
+SimulationConfig calibrationSpecimen(SimulationConfig config);
+
 /// A free parameter of the calibration: a config field with bounds (log scale for moduli).
 struct FreeParameter {
     std::string path;
