@@ -5,6 +5,7 @@ add_library(triaxlab_engine
   src/contact_laws.cpp
   src/grain_size.cpp
   src/local_strain.cpp
+  src/membrane.cpp
   src/shear_band.cpp
   src/generator.cpp
   src/neighbour_list.cpp

@@ -35,13 +35,15 @@ struct SpecimenConfig {
 };
 
 struct BoundaryConfig {
-    std::string lateral = "rigid";      ///< "rigid" (one servo cylinder) or "segmented"
+    std::string lateral = "rigid";      ///< "rigid" (one servo cylinder), "segmented" or "membrane"
     int segments = 11;                  ///< number of stacked servo segments (segmented only)
     std::string wallContact = "linear"; ///< "linear" spring or "hertz" for particle-wall contacts
     double wallStiffness = 1.0e5;       ///< linear wall normal stiffness [N/m]
     double platenFriction = 0.0;        ///< particle-platen friction coefficient [-]
     double servoGain = 0.5;             ///< servo relaxation factor alpha, 0 < alpha < 1 [-]
     double maxWallSpeed = 0.2;          ///< servo speed clamp [m/s]
+    double membraneModulus = 420.0;     ///< membrane E t: latex, E 1.4 MPa, t 0.3 mm [N/m]
+    double membraneSpacing_mm = 0.0;    ///< node spacing of the membrane; 0 = the smallest grain radius [mm]
 };
 
 struct ContactConfig {
@@ -77,6 +79,7 @@ struct ProtocolConfig {
 struct OutputConfig {
     double interval_pct = 0.05;     ///< axial strain between output rows [%]
     bool writeVtk = true;           ///< write the final particle state as .vtp
+    double bandInterval_pct = 0.5;  ///< axial strain between shear band evaluations; 0 = none [%]
     int threads = 0;                ///< threads per test; 0 = share the machine's cores
 };
 
@@ -147,13 +150,15 @@ void visitFields(Config& c, Visitor&& v) {
     v(FieldSpec{"specimen.height_mm", "mm", 1, 4000, "specimen height"}, c.specimen.height_mm);
     v(FieldSpec{"specimen.porosity", "-", 0.30, 0.80, "target porosity of the generated specimen"}, c.specimen.porosity);
     v(FieldSpec{"specimen.seed", "-", 0, 4e18, "random seed of the placement"}, c.specimen.seed);
-    v(FieldSpec{"boundary.lateral", "", 0, 0, "lateral boundary", {"rigid", "segmented"}}, c.boundary.lateral);
+    v(FieldSpec{"boundary.lateral", "", 0, 0, "lateral boundary", {"rigid", "segmented", "membrane"}}, c.boundary.lateral);
     v(FieldSpec{"boundary.segments", "-", 1, 200, "stacked servo segments (segmented)"}, c.boundary.segments);
     v(FieldSpec{"boundary.wall_contact", "", 0, 0, "particle-wall normal law", {"linear", "hertz"}}, c.boundary.wallContact);
     v(FieldSpec{"boundary.wall_stiffness_N_m", "N/m", 1, 1e12, "linear wall normal stiffness"}, c.boundary.wallStiffness);
     v(FieldSpec{"boundary.platen_friction", "-", 0, 10, "particle-platen friction coefficient"}, c.boundary.platenFriction);
     v(FieldSpec{"boundary.servo_gain", "-", 1e-3, 0.99, "servo relaxation factor alpha"}, c.boundary.servoGain);
     v(FieldSpec{"boundary.max_wall_speed_m_s", "m/s", 1e-6, 100, "servo wall speed clamp"}, c.boundary.maxWallSpeed);
+    v(FieldSpec{"boundary.membrane_modulus_N_m", "N/m", 1e-3, 1e7, "membrane stiffness E t (membrane)"}, c.boundary.membraneModulus);
+    v(FieldSpec{"boundary.membrane_spacing_mm", "mm", 0, 100, "membrane node spacing; 0 = smallest grain radius"}, c.boundary.membraneSpacing_mm);
     v(FieldSpec{"contact.normal", "", 0, 0, "normal contact law", {"hertz", "linear"}}, c.contact.normal);
     v(FieldSpec{"contact.tangential", "", 0, 0, "tangential contact law", {"mindlin", "none"}}, c.contact.tangential);
     v(FieldSpec{"contact.rolling", "", 0, 0, "rolling resistance", {"free", "blocked", "rf", "rrlinear"}}, c.contact.rolling);
@@ -192,6 +197,7 @@ void visitFields(Config& c, Visitor&& v) {
     v(FieldSpec{"protocol.max_inertial_number", "-", 1e-8, 1, "quasi-static limit of the inertial number"}, c.protocol.maxInertialNumber);
     v(FieldSpec{"output.interval_pct", "%", 1e-4, 10, "axial strain between output rows"}, c.output.interval_pct);
     v(FieldSpec{"output.write_vtk", "", 0, 0, "write the final particle state (.vtp)"}, c.output.writeVtk);
+    v(FieldSpec{"output.band_interval_pct", "%", 0, 100, "axial strain between shear band evaluations (0 = none)"}, c.output.bandInterval_pct);
     v(FieldSpec{"output.threads", "-", 0, 256, "threads per test (0 = share the cores)"}, c.output.threads);
     v(FieldSpec{"calibration.upscaling", "-", 0, 1000, "grain multiplier of the calibration specimen of diagnose/calibrate (0 = the specimen's)"},
       c.calibration.upscaling);

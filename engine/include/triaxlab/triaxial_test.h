@@ -13,6 +13,7 @@
 #include "triaxlab/analysis.h"
 #include "triaxlab/config.h"
 #include "triaxlab/grain_size.h"
+#include "triaxlab/shear_band.h"
 #include "triaxlab/world.h"
 
 namespace triaxlab {
@@ -37,6 +38,10 @@ struct Measurement {
     double inertialNumber = 0;   ///< eps_rate d50 sqrt(rho / p) [-]
     double porosity = 0;         ///< 1 - V_solid / V [-]
     double particleStress[6] = {0, 0, 0, 0, 0, 0};  ///< (1/V) sum f (x) l: xx yy zz xy xz yz [Pa]
+    /// The shear band from the local shear strain since the start of shearing (PHYSICS.md
+    /// section 10), evaluated every output.band_interval_pct of axial strain; rows between
+    /// evaluations repeat the last one. localisationIndex 0 before the first.
+    ShearBand band;
 };
 
 /// Immutable picture of the test for viewers; shared, never copied per step.

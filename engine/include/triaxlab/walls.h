@@ -3,6 +3,8 @@
 // N stacked segments (N = 1: the paper's single rigid wall), each with its own servo.
 #include <vector>
 
+#include "triaxlab/membrane.h"
+
 namespace triaxlab {
 
 enum class WallMode { Fixed, Velocity, Servo };
@@ -28,6 +30,11 @@ struct WallSystem {
     std::vector<double> segmentForce;      ///< summed radial force on each segment [N]
     std::vector<double> segmentStiffness;  ///< summed contact stiffness [N/m]
     std::vector<int> segmentContacts;
+    /// The flexible membrane of boundary.lateral = "membrane", attached at the end of
+    /// consolidation. While it is active, the single segment makes no contact: its radius is
+    /// the membrane's equivalent radius sqrt(V / (pi H)) and its force the grains' radial push
+    /// on the membrane, so volume(), crossSection() and lateralStress() keep their meaning.
+    Membrane membrane;
 
     int segments() const { return static_cast<int>(radius.size()); }
     double height() const { return top - bottom; }
