@@ -18,7 +18,7 @@ if(TRIAXLAB_BUILD_RENDER)
   # Headless snapshots through OSMesa: libOSMesa first in the link so that plain gl* calls
   # resolve to it, and the glX/glew overrides exported from the executable (RENDERING.md).
   target_sources(triaxlab-cli PRIVATE cli/headless/osmesa_glue.cpp cli/headless/offscreen_renderer.cpp
-                                      cli/headless/snapshot_command.cpp)
+                                      cli/headless/snapshot_command.cpp cli/headless/band_command.cpp)
   target_compile_definitions(triaxlab-cli PRIVATE TRIAXLAB_HAVE_RENDER)
   set_target_properties(triaxlab-cli PROPERTIES ENABLE_EXPORTS ON)
   target_link_libraries(triaxlab-cli PRIVATE -Wl,--no-as-needed ${OSMESA_LIBRARY} -Wl,--as-needed

@@ -115,6 +115,14 @@ struct SnapshotOptions {
 };
 /// Only in builds with rendering (TRIAXLAB_BUILD_RENDER).
 int snapshotCommand(const SnapshotOptions& options);
+
+struct BandCommandOptions {
+    std::string state;               ///< *_particles.vtp of a run
+    std::string reference;           ///< another state as the reference (default: start of shearing)
+    double cutoffDiameters = 1.5, smoothDiameters = 2.0, marginDiameters = 1.0;
+};
+/// Only with rendering (reads .vtp through VTK): prints the shear band of a state.
+int bandCommand(const BandCommandOptions& options);
 /// Only with rendering: a frame writer for `run --snapshot-every`, PNGs under outDir/frames_<s3>kPa/.
 std::function<void(int, const Snapshot&, std::int64_t)> makeFrameWriter(const std::string& outDir,
     const std::vector<double>& confining_kPa, const std::string& colorBy);

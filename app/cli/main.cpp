@@ -48,6 +48,14 @@ int main(int argc, char** argv) {
     snapCmd->add_flag("--force-chains", snap.forceChains, "Draw contact force chains");
     snapCmd->add_option("--exaggerate", snap.exaggeration, "Exaggeration of the wall bulging [-]");
 
+    BandCommandOptions band;
+    auto* bandCmd = app.add_subcommand("band", "Shear band of a saved state: localisation index, inclination, thickness");
+    bandCmd->add_option("state", band.state, "State (*_particles.vtp of a run)")->required()->check(CLI::ExistingFile);
+    bandCmd->add_option("--reference", band.reference, "Reference state (default: the start of shearing)")->check(CLI::ExistingFile);
+    bandCmd->add_option("--cutoff", band.cutoffDiameters, "Local strain neighbourhood [mean diameters]")->capture_default_str();
+    bandCmd->add_option("--smooth", band.smoothDiameters, "Coarse-graining radius [mean diameters]")->capture_default_str();
+    bandCmd->add_option("--margin", band.marginDiameters, "Boundary layer left out [mean diameters]")->capture_default_str();
+
     SynthOptions synth;
     auto* synthCmd = app.add_subcommand("synth", "Write a synthetic measurement set (lab CSV) from a simulation, with noise");
     synthCmd->add_option("config", synth.config, "JSON configuration")->required()->check(CLI::ExistingFile);
@@ -117,6 +125,14 @@ int main(int argc, char** argv) {
         if (*snapCmd) {
 #ifdef TRIAXLAB_HAVE_RENDER
             return snapshotCommand(snap);
+#else
+            std::cerr << "error: this triaxlab-cli was built without rendering (configure with -DTRIAXLAB_BUILD_RENDER=ON)\n";
+            return 2;
+#endif
+        }
+        if (*bandCmd) {
+#ifdef TRIAXLAB_HAVE_RENDER
+            return bandCommand(band);
 #else
             std::cerr << "error: this triaxlab-cli was built without rendering (configure with -DTRIAXLAB_BUILD_RENDER=ON)\n";
             return 2;

@@ -52,7 +52,8 @@ TriaxialTest::TriaxialTest(const TriaxialTest& o)
       m_stageSteps(o.m_stageSteps), m_consolidationSteps(o.m_consolidationSteps),
       m_consolidatedChecks(o.m_consolidatedChecks), m_height0(o.m_height0), m_volume0(o.m_volume0),
       m_nextOutput(o.m_nextOutput), m_consolidatedPorosity(o.m_consolidatedPorosity), m_maxInertial(o.m_maxInertial),
-      m_platenSpeed(o.m_platenSpeed), m_referencePosition(o.m_referencePosition), m_measurements(o.m_measurements) {}
+      m_platenSpeed(o.m_platenSpeed), m_nextBand(o.m_nextBand), m_band(o.m_band), m_bandStates(o.m_bandStates), m_referencePosition(o.m_referencePosition),
+      m_measurements(o.m_measurements) {}
 
 TriaxialTest TriaxialTest::withConfiningStress(double confining) const {
     TriaxialTest copy(*this);
@@ -73,7 +74,9 @@ void TriaxialTest::reset() {
     m_consolidationSteps = 0;
     m_consolidatedChecks = 0;
     m_maxInertial = 0;
-    m_height0 = m_volume0 = m_platenSpeed = m_nextOutput = m_consolidatedPorosity = 0;
+    m_height0 = m_volume0 = m_platenSpeed = m_nextOutput = m_consolidatedPorosity = m_nextBand = 0;
+    m_band = ShearBand{};
+    m_bandStates.clear();
     m_snapshot.reset();
     m_world.setRadiiChanging(true);
     auto& s = m_world.settings();
@@ -144,7 +147,13 @@ void TriaxialTest::stepConsolidation() {
     const double unbalanced = unbalancedRatio();
     const bool converged = worst < m_config.protocol.stressTolerance && unbalanced < m_config.protocol.unbalancedTolerance;
     m_consolidatedChecks = converged ? m_consolidatedChecks + 1 : 0;
-    if (m_consolidatedChecks >= kConvergedChecks) {
+    if (m_consolidatedChecks >= kConvergedChecks && m_config.boundary.lateral == "membrane" && !w.membrane.active()) {
+        // Consolidated inside the rigid cylinder: the membrane takes over at its radius, under
+        // the same pressure, and the specimen settles again (the sleeve presses into the
+        // surface voids) before shearing starts from the new equilibrium.
+        attachMembrane();
+        m_consolidatedChecks = 0;
+    } else if (m_consolidatedChecks >= kConvergedChecks) {
         beginShearing();
     } else if (m_stageSteps >= m_config.protocol.consolidationMaxSteps) {
         std::ostringstream msg;
@@ -153,6 +162,17 @@ void TriaxialTest::stepConsolidation() {
             << "); raise protocol.consolidation_max_steps or the tolerances";
         fail(msg.str());
     }
+}
+
+void TriaxialTest::attachMembrane() {
+    double rMin = 1e300;
+    for (double r : m_world.particles().radius) rMin = std::min(rMin, r);
+    // Nodes as large as the smallest grain: the pocket between three nodes holds it.
+    const double spacing = m_config.boundary.membraneSpacing_mm > 0 ? 1e-3 * m_config.boundary.membraneSpacing_mm : 2.0 * rMin;
+    // The sleeve spans the surface voids between grains: with grains upscaled by U, E t times U
+    // keeps the real membrane's penetration (p d / E t) and so its share of the volume change.
+    const double modulus = m_config.boundary.membraneModulus * m_config.grainSize.upscaling;
+    m_world.attachMembrane(m_confining, modulus, spacing, m_config.boundary.wallStiffness);
 }
 
 void TriaxialTest::beginShearing() {
@@ -178,8 +198,31 @@ void TriaxialTest::beginShearing() {
     w.bottomVelocity = m_platenSpeed;
     w.topVelocity = -m_platenSpeed;
     m_nextOutput = 0;
+    m_band = ShearBand{};
+    m_bandStates.clear();
+    m_nextBand = m_config.output.bandInterval_pct / 100.0;
     m_measurements.push_back(measure());
     m_nextOutput += m_config.output.interval_pct / 100.0;
+}
+
+ShearBand TriaxialTest::shearBand(const std::vector<Vec3>* reference) const {
+    const auto& p = m_world.particles();
+    const auto& w = m_world.walls();
+    const std::vector<Vec3>& from = reference ? *reference : m_referencePosition;
+    if (from.size() != p.size() || p.size() == 0) return {};
+    return analyseShearBand(from, p.position, p.radius, w.bottom, w.top, w.radius.front());
+}
+
+void TriaxialTest::evaluateBand(double eps) {
+    // The reference is the latest kept state at least a window back (the start of shearing
+    // until the window has passed).
+    const double window = m_config.output.bandWindow_pct / 100.0;
+    const std::vector<Vec3>* reference = &m_referencePosition;
+    for (const auto& [at, positions] : m_bandStates)
+        if (at <= eps - window + 1e-12) reference = &positions;
+    m_band = shearBand(reference);
+    m_bandStates.emplace_back(eps, m_world.particles().position);
+    while (m_bandStates.size() > 1 && m_bandStates[1].first <= eps - window + 1e-12) m_bandStates.erase(m_bandStates.begin());
 }
 
 void TriaxialTest::stepShearing() {
@@ -188,6 +231,11 @@ void TriaxialTest::stepShearing() {
     const double eps = axialStrain();
     const double final = m_config.protocol.finalAxialStrain_pct / 100.0;
     if (eps >= m_nextOutput || eps >= final) {
+        const double bandEvery = m_config.output.bandInterval_pct / 100.0;
+        if (bandEvery > 0 && (eps >= m_nextBand || eps >= final)) {
+            evaluateBand(eps);
+            while (m_nextBand <= eps) m_nextBand += bandEvery;
+        }
         m_measurements.push_back(measure());
         m_maxInertial = std::max(m_maxInertial, m_measurements.back().inertialNumber);
         while (m_nextOutput <= eps) m_nextOutput += m_config.output.interval_pct / 100.0;
@@ -211,7 +259,15 @@ void TriaxialTest::fail(const std::string& message) {
 bool TriaxialTest::checkHealth() {
     const auto& p = m_world.particles();
     const auto& w = m_world.walls();
-    const double rWall = *std::max_element(w.radius.begin(), w.radius.end());
+    const double rWall = w.membrane.active() ? w.membrane.maxRadius() - w.membrane.nodeRadius
+                                             : *std::max_element(w.radius.begin(), w.radius.end());
+    if (w.membrane.active() && w.membrane.maxStretch() > 3.0) {
+        std::ostringstream msg;
+        msg << "the membrane tore: a bond stretched to " << w.membrane.maxStretch() << " times its length at step "
+            << m_world.stepCount() << " (" << stageName(m_stage) << ")" << "; lower the confining pressure or raise boundary.membrane_modulus_N_m";
+        fail(msg.str());
+        return false;
+    }
     for (std::size_t i = 0; i < p.size(); ++i) {
         const Vec3& x = p.position[i];
         const double r = p.radius[i];
@@ -321,6 +377,7 @@ Measurement TriaxialTest::measure() const {
         m.inertialNumber = m_config.protocol.strainRate * m_distribution.d50 * std::sqrt(p.density / m.p);
     m.porosity = 1.0 - solidVolume() / w.volume();
     m_world.particleStress(m.particleStress);
+    m.band = m_band;
     return m;
 }
 

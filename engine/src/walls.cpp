@@ -55,12 +55,20 @@ void WallSystem::control(double dt) {
     } else if (platenMode == WallMode::Fixed) {
         bottomVelocity = topVelocity = 0;
     }
+    if (membrane.active() && lateralMode == WallMode::Servo && lateralTarget > 0) {
+        // The stretched sleeve confines the grains beyond its pressure (its hoop tension over
+        // the radius): the pressure follows the grains' mean radial stress to the target, the
+        // live form of the laboratory's membrane correction. Time constant 1 / kPressureGain steps.
+        constexpr double kPressureGain = 1e-3;
+        membrane.pressure = std::clamp(membrane.pressure + kPressureGain * (lateralTarget - segmentStress(0)),
+                                       0.2 * lateralTarget, 2.0 * lateralTarget);
+    }
     const double h = segmentHeight();
     for (int i = 0; i < segments(); ++i) {
-        if (lateralMode == WallMode::Servo) {
+        if (lateralMode == WallMode::Servo && !membrane.active()) {
             const double target = lateralTarget * 2.0 * std::numbers::pi * radius[i] * h;
             radialVelocity[i] = servoSpeed(segmentForce[i], target, segmentStiffness[i], segmentContacts[i], servoGain, maxSpeed, dt);
-        } else if (lateralMode == WallMode::Fixed) {
+        } else {
             radialVelocity[i] = 0;
         }
         radius[i] += radialVelocity[i] * dt;

@@ -97,6 +97,7 @@ double World::stableTimeStep(double safety) const {
 void World::invalidateNeighbours(bool dropHistory) {
     m_needRebuild = true;
     m_dropHistory = m_dropHistory || dropHistory;
+    m_membraneCoupling.invalidate();
 }
 
 void World::step() {
@@ -123,6 +124,7 @@ void World::step() {
 
 void World::updateNeighbours() {
     const std::size_t n = m_particles.size();
+    m_rebuiltThisStep = false;
     if (m_skin <= 0) {
         double rMin = 1e300;
         for (double r : m_particles.radius) rMin = std::min(rMin, r);
@@ -143,6 +145,7 @@ void World::updateNeighbours() {
     m_radiusAtBuild = m_particles.radius;
     m_maxDisplacement2 = 0;
     m_needRebuild = m_dropHistory = false;
+    m_rebuiltThisStep = true;
     const std::size_t pairs = m_neighbours.pairCount();
     m_pairForce.assign(pairs, Vec3::Zero());
     m_pairTorqueI.assign(pairs, Vec3::Zero());
@@ -338,7 +341,8 @@ void World::wallContacts(const WallLaw& law, std::int64_t i, Vec3& force, Vec3& 
     const double rho = std::sqrt(rho2);
     const int nSeg = m_walls.segments();
     const double h = m_walls.segmentHeight();
-    const int first = m_walls.segmentAt(x.z() - r), last = m_walls.segmentAt(x.z() + r);
+    const bool membrane = m_walls.membrane.active();   // the membrane's contacts come later, serially
+    const int first = m_walls.segmentAt(x.z() - r), last = membrane ? first - 1 : m_walls.segmentAt(x.z() + r);
     int slot = 0;
     for (int seg = first; seg <= last && slot < kSegmentSlots; ++seg) {
         const double R = m_walls.radius[seg];
@@ -403,8 +407,10 @@ void World::assembleForces(const WallLaw& law) {
         p.force[i] = f;
         p.torque[i] = t;
     }
-    // Serial reduction in particle order: wall forces do not depend on the thread count.
     auto& w = m_walls;
+    if (w.membrane.active())
+        m_membraneCoupling.computeForces(w.membrane, p, m_skin, m_rebuiltThisStep, p.force, m_wallForce);
+    // Serial reduction in particle order: wall forces do not depend on the thread count.
     w.bottomForce = w.topForce = w.bottomStiffness = w.topStiffness = 0;
     w.bottomContacts = w.topContacts = 0;
     std::fill(w.segmentForce.begin(), w.segmentForce.end(), 0.0);
@@ -423,6 +429,11 @@ void World::assembleForces(const WallLaw& law) {
             w.segmentStiffness[s] += m_lateralK[k];
             ++w.segmentContacts[s];
         }
+    }
+    if (w.membrane.active()) {
+        w.segmentForce[0] = m_membraneCoupling.radialForce();
+        w.segmentStiffness[0] = m_membraneCoupling.stiffness();
+        w.segmentContacts[0] = static_cast<int>(m_membraneCoupling.contacts().size());
     }
 }
 
@@ -464,6 +475,7 @@ void World::integrate() {
         if (!(step2 < 0.01 * p.radius[i] * p.radius[i])) ++unstable;
     }
     m_maxDisplacement2 = maxDisp2;
+    if (m_walls.membrane.active()) integrateMembrane(m_walls.membrane, dt, alpha, m_walls.bottom, m_walls.top);
     if (unstable > 0 && !m_instability.detected) {
         for (std::int64_t i = 0; i < n && badParticle < 0; ++i)
             if (!(p.velocity[i].norm() * dt < 0.1 * p.radius[i])) badParticle = i;
@@ -521,13 +533,47 @@ void World::particleStress(double out[6]) const {
             }
         }
     }
+    for (const MembraneContact& c : m_membraneCoupling.contacts())
+        if (m_walls.membrane.active()) sigma += c.force * c.arm * c.normal * c.normal.transpose();
     sigma /= m_walls.volume();
     sigma = 0.5 * (sigma + sigma.transpose()).eval();
     out[0] = sigma(0, 0); out[1] = sigma(1, 1); out[2] = sigma(2, 2);
     out[3] = sigma(0, 1); out[4] = sigma(0, 2); out[5] = sigma(1, 2);
 }
 
-void World::controlWalls() { m_walls.control(m_dt); }
+void World::controlWalls() {
+    m_walls.control(m_dt);
+    Membrane& m = m_walls.membrane;
+    if (!m.active()) return;
+    // The end rings ride with the platens; the cylinder's radius is the membrane's equivalent.
+    for (std::size_t a = 0; a < m.nodes(); ++a)
+        if (m.pinned(a)) m.position[a].z() = a < std::size_t(m.columns) ? m_walls.bottom : m_walls.top;
+    m_walls.radius[0] = std::sqrt(std::max(0.0, m.enclosedVolume()) / (std::numbers::pi * m_walls.height()));
+}
+
+void World::attachMembrane(double pressure, double modulus, double spacing, double contactStiffness) {
+    WallSystem& w = m_walls;
+    w.setup(w.radius.empty() ? 0.0 : *std::max_element(w.radius.begin(), w.radius.end()), w.bottom, w.top, 1);
+    w.lateralMode = WallMode::Servo;   // the membrane's pressure follows the target (WallSystem::control)
+    Membrane& m = w.membrane;
+    const double inner = w.radius[0];
+    m.build(inner + 0.5 * spacing, w.bottom, w.top, spacing);
+    // build() rounds the spacing: put the inner surface back on the cylinder.
+    const double centre = inner + m.nodeRadius;
+    for (Vec3& x : m.position) x.head<2>() *= centre / x.head<2>().norm();
+    for (std::size_t b = 0; b < m.bonds.size(); ++b) m.restLength[b] = (m.position[m.bonds[b][1]] - m.position[m.bonds[b][0]]).norm();
+    m.pressure = pressure;
+    m.pressureScale = inner / centre;
+    // A triangular lattice of springs k has the sheet stiffness E t = 2 k / sqrt(3).
+    m.bondStiffness = 0.5 * std::sqrt(3.0) * modulus;
+    m.contactStiffness = contactStiffness;
+    // Stable for this step with margin: dt = 0.5 sqrt(m / k) for a node held by its six bonds
+    // and up to three grains.
+    const double k = 6.0 * m.bondStiffness + 3.0 * m.contactStiffness;
+    m.nodeMass = 4.0 * k * m_dt * m_dt;
+    m_membraneCoupling.invalidate();
+    controlWalls();   // equivalent radius and segment force from the start
+}
 
 double World::wetContacts(double waterVolume) {
     // Equal shares over the touching pairs: the pair list is current (steps ran since the last

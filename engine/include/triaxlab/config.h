@@ -42,8 +42,8 @@ struct BoundaryConfig {
     double platenFriction = 0.0;        ///< particle-platen friction coefficient [-]
     double servoGain = 0.5;             ///< servo relaxation factor alpha, 0 < alpha < 1 [-]
     double maxWallSpeed = 0.2;          ///< servo speed clamp [m/s]
-    double membraneModulus = 420.0;     ///< membrane E t: latex, E 1.4 MPa, t 0.3 mm [N/m]
-    double membraneSpacing_mm = 0.0;    ///< node spacing of the membrane; 0 = the smallest grain radius [mm]
+    double membraneModulus = 420.0;     ///< membrane E t: latex, E 1.4 MPa, t 0.3 mm; the model uses E t x upscaling [N/m]
+    double membraneSpacing_mm = 0.0;    ///< node spacing of the membrane; 0 = the smallest grain diameter [mm]
 };
 
 struct ContactConfig {
@@ -80,6 +80,7 @@ struct OutputConfig {
     double interval_pct = 0.05;     ///< axial strain between output rows [%]
     bool writeVtk = true;           ///< write the final particle state as .vtp
     double bandInterval_pct = 0.5;  ///< axial strain between shear band evaluations; 0 = none [%]
+    double bandWindow_pct = 2.0;    ///< band detection from the strain of this last axial strain increment [%]
     int threads = 0;                ///< threads per test; 0 = share the machine's cores
 };
 
@@ -157,8 +158,8 @@ void visitFields(Config& c, Visitor&& v) {
     v(FieldSpec{"boundary.platen_friction", "-", 0, 10, "particle-platen friction coefficient"}, c.boundary.platenFriction);
     v(FieldSpec{"boundary.servo_gain", "-", 1e-3, 0.99, "servo relaxation factor alpha"}, c.boundary.servoGain);
     v(FieldSpec{"boundary.max_wall_speed_m_s", "m/s", 1e-6, 100, "servo wall speed clamp"}, c.boundary.maxWallSpeed);
-    v(FieldSpec{"boundary.membrane_modulus_N_m", "N/m", 1e-3, 1e7, "membrane stiffness E t (membrane)"}, c.boundary.membraneModulus);
-    v(FieldSpec{"boundary.membrane_spacing_mm", "mm", 0, 100, "membrane node spacing; 0 = smallest grain radius"}, c.boundary.membraneSpacing_mm);
+    v(FieldSpec{"boundary.membrane_modulus_N_m", "N/m", 1e-3, 1e7, "membrane stiffness E t of the real sleeve, times grain_size.upscaling in the model (membrane)"}, c.boundary.membraneModulus);
+    v(FieldSpec{"boundary.membrane_spacing_mm", "mm", 0, 100, "membrane node spacing; 0 = smallest grain diameter"}, c.boundary.membraneSpacing_mm);
     v(FieldSpec{"contact.normal", "", 0, 0, "normal contact law", {"hertz", "linear"}}, c.contact.normal);
     v(FieldSpec{"contact.tangential", "", 0, 0, "tangential contact law", {"mindlin", "none"}}, c.contact.tangential);
     v(FieldSpec{"contact.rolling", "", 0, 0, "rolling resistance", {"free", "blocked", "rf", "rrlinear"}}, c.contact.rolling);
@@ -198,6 +199,7 @@ void visitFields(Config& c, Visitor&& v) {
     v(FieldSpec{"output.interval_pct", "%", 1e-4, 10, "axial strain between output rows"}, c.output.interval_pct);
     v(FieldSpec{"output.write_vtk", "", 0, 0, "write the final particle state (.vtp)"}, c.output.writeVtk);
     v(FieldSpec{"output.band_interval_pct", "%", 0, 100, "axial strain between shear band evaluations (0 = none)"}, c.output.bandInterval_pct);
+    v(FieldSpec{"output.band_window_pct", "%", 0.05, 100, "band detection from the strain increment over this last axial strain"}, c.output.bandWindow_pct);
     v(FieldSpec{"output.threads", "-", 0, 256, "threads per test (0 = share the cores)"}, c.output.threads);
     v(FieldSpec{"calibration.upscaling", "-", 0, 1000, "grain multiplier of the calibration specimen of diagnose/calibrate (0 = the specimen's)"},
       c.calibration.upscaling);

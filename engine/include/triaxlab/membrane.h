@@ -35,12 +35,54 @@ struct Membrane {
     /// spaced about `spacing` [m] (node radius = spacing / 2).
     void build(double radius, double bottom, double top, double spacing);
     /// Volume inside the inner surface (node centres less one node radius), between the end
-    /// rings [m^3]: the flux of (x, y, 0) / 2 through the triangles, so the flat ends add nothing.
+    /// rings [m^3]: the flux of (x, y, 0) / 2 through the triangles (the flat ends add
+    /// nothing), offset inwards by the node radius.
     double enclosedVolume() const;
     /// Largest distance of a node centre from the axis [m].
     double maxRadius() const;
     /// Largest bond length over its rest length [-] (a torn membrane is reported).
     double maxStretch() const;
 };
+
+/// A node-grain contact of the last step.
+struct MembraneContact {
+    std::int32_t node = 0, sphere = 0;
+    double force = 0;         ///< normal force [N]
+    double arm = 0;           ///< sphere centre to contact point [m]
+    Vec3 normal = Vec3::Zero();   ///< from the node into the sphere
+};
+
+/// The membrane's forces in the step: bonds, pressure and node-grain contacts (linear,
+/// frictionless: a lubricated latex sleeve), with candidate pairs kept in a Verlet list over
+/// a grid of the spheres. Serial and in a fixed order, so runs are bit-identical for any
+/// thread count.
+class MembraneCoupling {
+public:
+    /// Forgets the candidate pairs (spheres added or resized).
+    void invalidate() { m_valid = false; }
+    /// Computes every node's force and adds the contact forces to `sphereForce`, their
+    /// magnitudes to `sphereWallForce` (both per sphere). Rebuilds the candidates when
+    /// `spheresMoved` (the grains' pair list was rebuilt, so they moved under skin / 2 since)
+    /// or a node moved more than skin / 2.
+    void computeForces(Membrane& membrane, const ParticleStore& particles, double skin, bool spheresMoved,
+                       std::vector<Vec3>& sphereForce, std::vector<double>& sphereWallForce);
+    const std::vector<MembraneContact>& contacts() const { return m_contacts; }
+    /// Sum of the radial (outward) parts of the grains' forces on the membrane [N], the
+    /// contact stiffness sum [N/m] and the number of contacts, for the lateral stress.
+    double radialForce() const { return m_radialForce; }
+    double stiffness() const { return m_stiffness; }
+
+private:
+    void rebuild(const Membrane& membrane, const ParticleStore& particles, double skin);
+    bool m_valid = false;
+    std::vector<std::int32_t> m_start, m_candidate;
+    std::vector<Vec3> m_nodeAtBuild;
+    std::vector<MembraneContact> m_contacts;
+    double m_radialForce = 0, m_stiffness = 0;
+};
+
+/// One explicit step of the nodes with Cundall local damping `alpha`; the end rings stay
+/// sealed to the platens at `bottom` and `top` [m] (their x, y fixed).
+void integrateMembrane(Membrane& membrane, double dt, double alpha, double bottom, double top);
 
 }  // namespace triaxlab

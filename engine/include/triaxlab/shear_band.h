@@ -30,6 +30,25 @@ struct ShearBand {
 /// as `positions`.
 ShearBand detectShearBand(const std::vector<Vec3>& positions, const std::vector<double>& shearStrain, const BandOptions& options = {});
 
+/// Per-sphere field averaged over the spheres within `radius` [m] of each (Gaussian weights of
+/// standard deviation radius / 2): the coarse-grained field, in which a band is a continuous
+/// zone rather than scattered strained grains.
+std::vector<double> coarseGrain(const std::vector<Vec3>& positions, const std::vector<double>& field, double radius);
+
+/// The whole analysis of a state: local strain from `reference` to `current` over
+/// cutoffDiameters mean diameters, coarse-grained over smoothDiameters, spheres within
+/// marginDiameters of the platens (`bottom`, `top`) or of the side (`sideRadius`) left out,
+/// then detectShearBand.
+struct BandAnalysis {
+    double cutoffDiameters = 1.5;
+    double smoothDiameters = 2.0;
+    double marginDiameters = 1.0;
+    BandOptions band;
+};
+ShearBand analyseShearBand(const std::vector<Vec3>& reference, const std::vector<Vec3>& current,
+                           const std::vector<double>& radius, double bottom, double top, double sideRadius,
+                           const BandAnalysis& options = {});
+
 /// Classical band inclinations to the horizontal [deg]: Coulomb 45 + phi/2, Roscoe 45 + psi/2,
 /// Arthur 45 + (phi + psi)/4.
 struct BandTheories {

@@ -38,9 +38,10 @@ struct Measurement {
     double inertialNumber = 0;   ///< eps_rate d50 sqrt(rho / p) [-]
     double porosity = 0;         ///< 1 - V_solid / V [-]
     double particleStress[6] = {0, 0, 0, 0, 0, 0};  ///< (1/V) sum f (x) l: xx yy zz xy xz yz [Pa]
-    /// The shear band from the local shear strain since the start of shearing (PHYSICS.md
-    /// section 10), evaluated every output.band_interval_pct of axial strain; rows between
-    /// evaluations repeat the last one. localisationIndex 0 before the first.
+    /// The shear band from the local shear strain of the last output.band_window_pct of axial
+    /// strain (the band that is active; since the start of shearing until then; PHYSICS.md
+    /// section 10), evaluated every output.band_interval_pct; rows between evaluations repeat
+    /// the last one. localisationIndex 0 before the first.
     ShearBand band;
 };
 
@@ -98,10 +99,17 @@ public:
     bool quasiStatic() const { return m_maxInertial <= m_config.protocol.maxInertialNumber; }
     /// Shearing curve of the recorded measurements, for deriveFeatures().
     TestCurve curve() const { return curveOf(m_measurements); }
+    /// The shear band now, from the local shear strain since `reference` positions (default:
+    /// the start of shearing; empty before shearing).
+    ShearBand shearBand(const std::vector<Vec3>* reference = nullptr) const;
+    /// Positions at the start of shearing, the reference of displacements and local strain [m].
+    const std::vector<Vec3>& referencePositions() const { return m_referencePosition; }
 
 private:
     void beginGrowthStage(int index);
     void beginConsolidation();
+    void attachMembrane();
+    void evaluateBand(double eps);
     void beginShearing();
     void stepGeneration();
     void stepConsolidation();
@@ -130,6 +138,9 @@ private:
     double m_consolidatedPorosity = 0;
     double m_maxInertial = 0;
     double m_platenSpeed = 0;
+    double m_nextBand = 0;
+    ShearBand m_band;
+    std::vector<std::pair<double, std::vector<Vec3>>> m_bandStates;   ///< (eps_a, positions) of recent evaluations
     std::vector<Vec3> m_referencePosition;
     std::vector<Measurement> m_measurements;
     std::atomic<bool> m_stopRequested{false};

@@ -101,6 +101,12 @@ public:
     /// Live liquid bridges and their total volume [m^3].
     std::int64_t bridgeCount() const;
     double bridgeWaterVolume() const;
+    /// Replaces the lateral cylinder by a flexible membrane (membrane.h) at its radius, under
+    /// `pressure` [Pa]: membrane E t `modulus` [N/m], nodes `spacing` [m] apart. Node masses
+    /// are raised where needed so the current time step stays stable (a massless sleeve in
+    /// reality; the dynamics only has to follow the grains).
+    void attachMembrane(double pressure, double modulus, double spacing, double contactStiffness);
+    const std::vector<MembraneContact>& membraneContacts() const { return m_membraneCoupling.contacts(); }
     /// Verlet skin [m].
     double skin() const { return m_skin; }
     void setSkin(double skin) { m_skin = skin; }
@@ -124,6 +130,8 @@ private:
     NormalLaw m_normalLaw;
     WallNormalLaw m_wallLaw;
     CapillaryBridge m_capillary;
+    MembraneCoupling m_membraneCoupling;
+    bool m_rebuiltThisStep = false;
     double m_bridgeVolume = 0;
     StepSettings m_settings;
     StepProfile m_profile;

@@ -11,7 +11,8 @@ void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement
     std::ofstream out(path);
     if (!out) throw std::runtime_error(path + ": cannot write");
     out << "eps_a_pct,q_kPa,eps_v_pct,p_kPa,sigma1_kPa,sigma3_kPa,time_s,step,coordination,unbalanced,"
-           "kinetic_J,inertial,porosity,sxx_particle_kPa,syy_particle_kPa,szz_particle_kPa";
+           "kinetic_J,inertial,porosity,sxx_particle_kPa,syy_particle_kPa,szz_particle_kPa,localisation_index,"
+           "band_inclination_deg,band_thickness_mm";
     const std::size_t segments = rows.empty() ? 0 : rows.front().segmentSigma3.size();
     if (segments > 1)
         for (std::size_t s = 0; s < segments; ++s) out << ",sigma3_seg" << s << "_kPa";
@@ -20,7 +21,8 @@ void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement
         out << 100 * m.axialStrain << ',' << m.q / 1e3 << ',' << 100 * m.volumetricStrain << ',' << m.p / 1e3 << ','
             << m.sigma1 / 1e3 << ',' << m.sigma3 / 1e3 << ',' << m.time << ',' << m.step << ',' << m.coordination << ','
             << m.unbalanced << ',' << m.kineticEnergy << ',' << m.inertialNumber << ',' << m.porosity << ','
-            << m.particleStress[0] / 1e3 << ',' << m.particleStress[1] / 1e3 << ',' << m.particleStress[2] / 1e3;
+            << m.particleStress[0] / 1e3 << ',' << m.particleStress[1] / 1e3 << ',' << m.particleStress[2] / 1e3 << ','
+            << m.band.localisationIndex << ',' << m.band.inclination_deg << ',' << 1e3 * m.band.thickness;
         if (segments > 1)
             for (double s : m.segmentSigma3) out << ',' << s / 1e3;
         out << "\n";
@@ -45,6 +47,13 @@ std::vector<Measurement> readMeasurementsCsv(const std::string& path) {
     };
     const int ea = column("eps_a_pct"), q = column("q_kPa"), ev = column("eps_v_pct"), pp = column("p_kPa"),
               s1 = column("sigma1_kPa"), s3 = column("sigma3_kPa"), t = column("time_s"), st = column("step");
+    // Band columns are optional: runs written before they existed still open.
+    auto optional = [&](const std::string& name) {
+        for (std::size_t k = 0; k < header.size(); ++k)
+            if (header[k] == name) return static_cast<int>(k);
+        return -1;
+    };
+    const int li = optional("localisation_index"), bi = optional("band_inclination_deg");
     std::vector<Measurement> rows;
     for (int number = 2; std::getline(in, line); ++number) {
         if (line.empty()) continue;
@@ -70,6 +79,8 @@ std::vector<Measurement> readMeasurementsCsv(const std::string& path) {
         m.sigma3 = 1e3 * v[s3];
         m.time = v[t];
         m.step = static_cast<std::int64_t>(v[st]);
+        if (li >= 0) m.band.localisationIndex = v[li];
+        if (bi >= 0) m.band.inclination_deg = v[bi];
         rows.push_back(m);
     }
     return rows;

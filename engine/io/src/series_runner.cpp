@@ -160,6 +160,27 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
         t["quasi_static"] = r.quasiStatic;
         t["porosity_consolidated"] = r.consolidatedPorosity;
         t["sigma3_measured_kPa"] = f.sigma3_kPa;
+        // The shear band (PHYSICS.md section 10): onset at the first localised evaluation,
+        // geometry at the end, against the classical inclinations of this test.
+        const ShearBand* onset = nullptr;
+        for (const Measurement& m : r.measurements)
+            if (m.band.localised) {
+                t["band_onset_eps_a_pct"] = 100.0 * m.axialStrain;
+                onset = &m.band;
+                break;
+            }
+        if (!r.measurements.empty() && r.measurements.back().band.spheres > 0) {
+            const ShearBand& b = r.measurements.back().band;
+            const BandTheories theory = bandTheories(f.phi_peak_deg, f.psi_max_deg);
+            t["band_localised"] = b.localised;
+            t["band_index"] = b.localisationIndex;
+            t["band_inclination_deg"] = b.inclination_deg;
+            t["band_thickness_d50"] = result.d50 > 0 ? b.thickness / result.d50 : 0.0;
+            t["band_coulomb_deg"] = theory.coulomb_deg;
+            t["band_roscoe_deg"] = theory.roscoe_deg;
+            t["band_arthur_deg"] = theory.arthur_deg;
+            if (!onset) t["band_onset_eps_a_pct"] = nullptr;
+        }
         t["steps"] = r.steps;
         t["consolidation_steps"] = r.consolidationSteps;
         t["time_step_s"] = r.timeStep;
