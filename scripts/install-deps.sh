@@ -3,7 +3,8 @@
 set -euo pipefail
 packages=(g++ cmake ninja-build pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev libgtest-dev
           libvtk9-dev libvtk9-qt-dev qtbase5-dev libqt5charts5-dev libqt5svg5-dev libqt5opengl5-dev
-          libosmesa6-dev xvfb xauth libboost-dev libopenmpi-dev openmpi-bin python3)
+          libosmesa6-dev xvfb xauth libboost-dev libopenmpi-dev openmpi-bin python3
+          ffmpeg)   # ffmpeg: triaxlab-cli animate (optional at run time; its test is skipped without it)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

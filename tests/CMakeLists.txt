@@ -35,7 +35,7 @@ add_test(NAME cli_presets_load
 
 if(TRIAXLAB_BUILD_RENDER)
   add_executable(triaxlab_render_tests ui/render_adapter_test.cpp)
-  target_link_libraries(triaxlab_render_tests PRIVATE triaxlab_render GTest::gtest GTest::gtest_main triaxlab_warnings)
+  target_link_libraries(triaxlab_render_tests PRIVATE triaxlab_render triaxlab_io GTest::gtest GTest::gtest_main triaxlab_warnings)
   gtest_discover_tests(triaxlab_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   add_executable(image_compare ui/image_compare.cpp)
   target_link_libraries(image_compare PRIVATE VTK::IOImage VTK::CommonCore)
@@ -44,6 +44,17 @@ if(TRIAXLAB_BUILD_RENDER)
             -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
             -DREFERENCE=${CMAKE_CURRENT_SOURCE_DIR}/ui/reference/snapshot_small.png
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/snapshot_small.png -P ${CMAKE_CURRENT_SOURCE_DIR}/ui/snapshot_check.cmake)
+  # Hand-made states with a planted band, in a membrane and not (issue 5).
+  add_executable(make_band_state ui/make_band_state.cpp)
+  target_link_libraries(make_band_state PRIVATE triaxlab_io triaxlab_warnings)
+  add_test(NAME headless_snapshot_draws_membrane_and_band_plane
+    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DCOMPARE=$<TARGET_FILE:image_compare>
+            -DMAKE_STATE=$<TARGET_FILE:make_band_state> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/membrane_snapshot
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/ui/membrane_snapshot_check.cmake)
+  add_test(NAME cli_animate_encodes_frames
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/animate_check.sh $<TARGET_FILE:triaxlab-cli> $<TARGET_FILE:make_band_state>
+            ${CMAKE_CURRENT_BINARY_DIR}/animate)
+  set_tests_properties(cli_animate_encodes_frames PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
 if(TRIAXLAB_BUILD_GUI)

@@ -17,6 +17,7 @@ struct RunOptions {
     bool quiet = false;
     std::int64_t snapshotEvery = 0;   ///< steps between PNG frames (0 = none)
     std::string colorBy = "displacement";
+    bool bandPlane = false;           ///< draw the fitted shear band plane on the frames
 };
 int runCommand(const RunOptions& options);
 
@@ -112,11 +113,21 @@ struct SnapshotOptions {
     double cutAngle_deg = 0;
     bool forceChains = false;
     double exaggeration = 1;
+    bool bandPlane = false;          ///< draw the fitted shear band plane when it is localised
 };
 /// Only in builds with rendering (TRIAXLAB_BUILD_RENDER).
 int snapshotCommand(const SnapshotOptions& options);
 /// Only with rendering: a frame writer for `run --snapshot-every`, PNGs under outDir/frames_<s3>kPa/.
 std::function<void(int, const Snapshot&, std::int64_t)> makeFrameWriter(const std::string& outDir,
-    const std::vector<double>& confining_kPa, const std::string& colorBy);
+    const std::vector<double>& confining_kPa, const std::string& colorBy, bool bandPlane = false);
+
+struct AnimateOptions {
+    std::string framesDir;           ///< folder of frame_*.png (run --snapshot-every)
+    std::string out = "animation.mp4";
+    double fps = 10;
+};
+/// Encodes the frames into a video with ffmpeg (a subprocess, found on PATH); throws
+/// ConfigError when the folder has no frames, std::runtime_error when ffmpeg is missing or fails.
+int animateCommand(const AnimateOptions& options);
 
 }  // namespace triaxlab::cli

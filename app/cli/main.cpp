@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
     runCmd->add_flag("--quiet", run.quiet, "No progress bars");
     runCmd->add_option("--snapshot-every", run.snapshotEvery, "Write a PNG frame every N steps (headless rendering)");
     runCmd->add_option("--color-by", run.colorBy, "Colour field of the frames")->capture_default_str();
+    runCmd->add_flag("--band-plane", run.bandPlane, "Draw the fitted shear band plane on the frames");
 
     BenchOptions bench;
     auto* benchCmd = app.add_subcommand("bench", "Time the step loop on dense packings");
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
     auto* snapCmd = app.add_subcommand("snapshot", "Render the 3D scene to PNG, headless (OSMesa, no display)");
     snapCmd->add_option("input", snap.input, "Config (.json) or state (*_particles.vtp of a run)")->required()->check(CLI::ExistingFile);
     snapCmd->add_option("--out", snap.out, "PNG file")->capture_default_str();
-    snapCmd->add_option("--color-by", snap.colorBy, "radius, displacement, rotation, velocity, contact_force, shear_strain")->capture_default_str();
+    snapCmd->add_option("--color-by", snap.colorBy, "radius, displacement, rotation, velocity, contact_force, shear_strain, d2min")->capture_default_str();
     snapCmd->add_option("--view", snap.view, "front, top, iso")->capture_default_str();
     snapCmd->add_option("--size", snap.size, "WIDTHxHEIGHT")->capture_default_str();
     snapCmd->add_option("--set", snap.overrides, "Override a config field (config input)");
@@ -47,6 +48,13 @@ int main(int argc, char** argv) {
     snapCmd->add_option("--cut-angle", snap.cutAngle_deg, "Orientation of the cut plane about the axis [deg]");
     snapCmd->add_flag("--force-chains", snap.forceChains, "Draw contact force chains");
     snapCmd->add_option("--exaggerate", snap.exaggeration, "Exaggeration of the wall bulging [-]");
+    snapCmd->add_flag("--band-plane", snap.bandPlane, "Draw the fitted shear band plane when the band is localised");
+
+    AnimateOptions animate;
+    auto* animateCmd = app.add_subcommand("animate", "Encode the PNG frames of run --snapshot-every into a video (ffmpeg)");
+    animateCmd->add_option("frames", animate.framesDir, "Folder of frame_*.png (OUT/frames_<s3>kPa)")->required()->check(CLI::ExistingDirectory);
+    animateCmd->add_option("--out", animate.out, "Video file (.mp4, .mkv, .webm, .gif ...)")->capture_default_str();
+    animateCmd->add_option("--fps", animate.fps, "Frames per second")->capture_default_str()->check(CLI::Range(0.1, 240.0));
 
     SynthOptions synth;
     auto* synthCmd = app.add_subcommand("synth", "Write a synthetic measurement set (lab CSV) from a simulation, with noise");
@@ -122,6 +130,7 @@ int main(int argc, char** argv) {
             return 2;
 #endif
         }
+        if (*animateCmd) return animateCommand(animate);
         if (*diagCmd) return diagnoseCommand(diag);
         if (*calCmd) return calibrateCommand(cal);
         if (*sweepCmd) return sweepCommand(sweep);

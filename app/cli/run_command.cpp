@@ -30,7 +30,7 @@ int runCommand(const RunOptions& options) {
     if (options.snapshotEvery > 0) {
 #ifdef TRIAXLAB_HAVE_RENDER
         series.frameEvery = options.snapshotEvery;
-        series.frame = makeFrameWriter(options.outDir, config.protocol.confining_kPa, options.colorBy);
+        series.frame = makeFrameWriter(options.outDir, config.protocol.confining_kPa, options.colorBy, options.bandPlane);
 #else
         throw ConfigError("--snapshot-every", "this triaxlab-cli was built without rendering (-DTRIAXLAB_BUILD_RENDER=ON)");
 #endif

@@ -1,14 +1,28 @@
 // The desktop lab under Xvfb: the window opens, a small specimen runs, the plots receive
-// points, a colour-field switch changes the picture, a screenshot of the window is kept.
+// points, a colour-field switch changes the picture, a screenshot of the window is kept; the
+// localisation index plot, the band plane and the strain reference on hand-made states.
 #include <QApplication>
+#include <QComboBox>
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QLabel>
+#include <QRegularExpression>
 #include <QSignalSpy>
 #include <QSurfaceFormat>
 #include <QTest>
 #include <QVTKOpenGLNativeWidget.h>
 
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "band_specimen.h"
 #include "main_window.h"
 #include "plot_panel.h"
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/writers.h"
 
 using triaxlab::gui::MainWindow;
 
@@ -63,6 +77,84 @@ private slots:
         QVERIFY(reopened.replayFrameCount() > 0);
         const QImage first = reopened.grabView();
         QVERIFY(!first.isNull());
+    }
+
+    void plotsTheLocalisationIndex() {
+        triaxlab::gui::PlotPanel panel;
+        panel.resize(900, 800);
+        panel.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&panel));
+        auto rows = std::make_shared<std::vector<triaxlab::Measurement>>();
+        for (int k = 0; k <= 40; ++k) {
+            triaxlab::Measurement m;
+            m.axialStrain = 0.001 * k;
+            m.q = 1e5 * std::min(1.0, 0.1 * k);
+            m.p = 1e5 + m.q / 3;
+            m.sigma3 = 1e5;
+            m.band.localisationIndex = k < 5 ? 0.0 : 0.1 + 0.012 * (k - 5);   // 0 = not evaluated yet
+            rows->push_back(m);
+        }
+        panel.setCurves({rows}, {100});
+        QCOMPARE(panel.localisationPointCount(), 36);
+        const QString stem = QString(TRIAXLAB_SCREENSHOT) + ".plots/lab";
+        QDir().mkpath(QFileInfo(stem).path());
+        const QStringList files = panel.exportAll(stem);
+        QVERIFY(files.contains(stem + "_localisation.png"));
+        QVERIFY(QFile::exists(stem + "_localisation.png"));
+        QFile csv(stem + "_localisation.csv");
+        QVERIFY(csv.open(QIODevice::ReadOnly));
+        const QStringList lines = QString(csv.readAll()).trimmed().split('\n');
+        QCOMPARE(lines.size(), 1 + 2 + 36);   // header, threshold line, the test's points
+        QVERIFY(lines.last().endsWith(",0.52"));
+    }
+
+    void drawsTheBandPlaneFromTheChosenReference() {
+        // A saved run of one frame: a planted 60 deg band inside a membrane.
+        const std::string dir = std::string(TRIAXLAB_SCREENSHOT) + ".band_run";
+        std::filesystem::remove_all(dir);
+        std::filesystem::create_directories(dir + "/test_100kPa_frames");
+        const auto config = triaxlab::io::loadConfig(TRIAXLAB_PRESET, {"protocol.confining_kPa=[100]"});
+        std::ofstream(dir + "/config.json") << triaxlab::io::toJson(config).dump(2) << "\n";
+        triaxlab::Snapshot s = triaxlab::test::latticeSpecimen();
+        const double a = 60 * std::numbers::pi / 180;
+        triaxlab::test::plantBand(s, triaxlab::Vec3(0, 0, 0.020), triaxlab::Vec3(std::sin(a), 0, std::cos(a)), 0.004, 0.002);
+        s.walls.membrane.build(0.0105, 0.0, 0.040, 0.002);
+        s.step = 1234;
+        triaxlab::io::writeParticlesVtp(dir + "/test_100kPa_frames/frame_0000.vtp", s);
+
+        MainWindow window;
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        window.openRun(QString::fromStdString(dir));
+        QCOMPARE(window.replayFrameCount(), 1);   // the membrane file is not a frame
+        window.setColorField("shear_strain");
+        QTest::qWait(200);
+        const QImage plain = window.grabView();
+        window.setBandPlaneShown(true);
+        QTest::qWait(200);
+        const QImage banded = window.grabView();
+        auto* label = window.findChild<QLabel*>("bandLabel");
+        QVERIFY(label);
+        const auto match = QRegularExpression("^band ([0-9.]+) deg").match(label->text());
+        QVERIFY2(match.hasMatch(), qPrintable(label->text()));
+        QVERIFY(std::abs(match.captured(1).toDouble() - 60.0) < 3.0);
+        long changed = 0;
+        for (int y = 0; y < plain.height(); y += 2)
+            for (int x = 0; x < plain.width(); x += 2) changed += plain.pixel(x, y) != banded.pixel(x, y);
+        qInfo("band plane changed %ld of %d sampled pixels", changed, plain.width() * plain.height() / 4);
+        QVERIFY(changed > plain.width() * plain.height() / 4 / 100);
+
+        // Measured from the state itself nothing has moved: no band.
+        window.setStrainReferenceToCurrent();
+        QVERIFY(window.sceneOptions().reference);
+        auto* box = window.findChild<QComboBox*>("strainReference");
+        QVERIFY(box);
+        QCOMPARE(box->count(), 3);
+        QVERIFY2(box->currentText().contains("step 1234"), qPrintable(box->currentText()));
+        QVERIFY2(label->text().startsWith("no band"), qPrintable(label->text()));
+        window.clearStrainReference();
+        QCOMPARE(box->currentIndex(), 0);
+        QVERIFY(label->text().startsWith("band "));
     }
 
     void badConfigIsMarkedNotRun() {

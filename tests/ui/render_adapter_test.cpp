@@ -6,10 +6,17 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <memory>
 
 #include "../engine/test_support.h"
+#include "band_specimen.h"
+#include "triaxlab/io/writers.h"
 #include "triaxlab/render/snapshot_adapter.h"
+#include "triaxlab/render/state_io.h"
 
 namespace triaxlab {
 namespace {
@@ -112,6 +119,197 @@ TEST(SnapshotAdapter, ColourFieldsHaveTheirMeaning) {
     EXPECT_LT(meanStrain, 5.0 * eps);
     for (render::ColorField f : render::allColorFields())
         EXPECT_EQ(render::colorFieldFromName(render::colorFieldName(f)), f);
+}
+
+double maxOf(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
+double meanOf(const std::vector<double>& v) {
+    double m = 0;
+    for (double x : v) m += x / v.size();
+    return m;
+}
+
+TEST(SnapshotAdapter, D2minIsZeroForAnAffineDeformationAndPositiveOtherwise) {
+    Snapshot s = test::latticeSpecimen();
+    Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+    F(0, 0) = F(1, 1) = 1.01;
+    F(2, 2) = 0.98;
+    F(0, 2) = 0.005;
+    test::deformAffine(s, F);
+    const auto d2min = render::colorValues(s, render::ColorField::D2min);
+    const auto gamma = render::colorValues(s, render::ColorField::ShearStrain);
+    ASSERT_EQ(d2min.size(), s.position.size());
+    EXPECT_LT(maxOf(d2min), 1e-20);
+    // gamma = eps_max - eps_min of the small strain -(H + H^T) / 2, H = F - I [%].
+    const Eigen::Matrix3d H = F - Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d e = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(-0.5 * (H + H.transpose())).eigenvalues();
+    for (std::size_t i = 0; i < gamma.size(); i += 53) EXPECT_NEAR(gamma[i], 100 * (e.maxCoeff() - e.minCoeff()), 1e-6);
+
+    test::jiggle(s, 0.02 * s.radius[0]);
+    const auto jiggled = render::colorValues(s, render::ColorField::D2min);
+    EXPECT_GT(meanOf(jiggled), 1e-6);
+    std::size_t positive = 0;
+    for (double d : jiggled) positive += d > 0;
+    EXPECT_GT(positive, 0.95 * jiggled.size());
+    EXPECT_EQ(render::colorFieldFromName("d2min"), render::ColorField::D2min);
+}
+
+TEST(SnapshotAdapter, StrainReferenceIsSelectable) {
+    Snapshot s = test::latticeSpecimen();
+    Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+    F(2, 2) = 0.99;
+    test::deformAffine(s, F);
+    for (Vec3& w : s.rotation) w = Vec3(0, 0.1, 0);   // accumulated [rad]
+    auto halfway = std::make_shared<Snapshot>(s);
+    test::deformAffine(s, F);
+    test::jiggle(s, 0.002 * s.radius[0]);
+    for (Vec3& w : s.rotation) w = Vec3(0, 0.3, 0);
+    auto current = std::make_shared<const Snapshot>(s);
+
+    // From the start of shearing: eps_z = 2 %, gamma 2 %; rotation as accumulated, 0.3 rad.
+    const double fromStart = meanOf(render::colorValues(s, render::ColorField::ShearStrain));
+    EXPECT_NEAR(fromStart, 2.0, 0.3);
+    EXPECT_NEAR(meanOf(render::colorValues(s, render::ColorField::Rotation)), 0.3 * 180 / M_PI, 1e-9);
+    // From the state itself: nothing happened.
+    for (render::ColorField f : {render::ColorField::ShearStrain, render::ColorField::D2min, render::ColorField::Rotation})
+        EXPECT_LT(maxOf(render::colorValues(s, f, current.get())), 1e-9) << render::colorFieldName(f);
+    // From half way: half the strain, rotation since then 0.2 rad.
+    EXPECT_NEAR(meanOf(render::colorValues(s, render::ColorField::ShearStrain, halfway.get())), 0.5 * fromStart, 0.2);
+    EXPECT_NEAR(meanOf(render::colorValues(s, render::ColorField::Rotation, halfway.get())), 0.2 * 180 / M_PI, 1e-9);
+    // Another specimen cannot be the reference: back to the start of shearing.
+    Snapshot other = test::latticeSpecimen(0.008);
+    EXPECT_FALSE(render::referenceApplies(s, &other));
+    EXPECT_DOUBLE_EQ(meanOf(render::colorValues(s, render::ColorField::ShearStrain, &other)), fromStart);
+    // Through the options, as the scene uses them.
+    render::SceneOptions o;
+    o.color = render::ColorField::ShearStrain;
+    o.reference = current;
+    auto poly = render::spherePolyData(s, o);
+    double range[2];
+    poly->GetPointData()->GetArray("color")->GetRange(range);
+    EXPECT_LT(range[1], 1e-6);
+}
+
+TEST(SnapshotAdapter, BandPlaneIsTheBandsPlaneInsideTheSpecimen) {
+    const Snapshot s = test::latticeSpecimen();
+    for (double inclination : {0.0, 30.0, 60.0, 80.0}) {
+        const double a = inclination * M_PI / 180;
+        ShearBand band;
+        band.localised = true;
+        band.centre = Vec3(0.001, -0.002, 0.021);
+        band.normal = Vec3(std::sin(a) * std::cos(0.7), std::sin(a) * std::sin(0.7), std::cos(a));
+        auto poly = render::bandPlanePolyData(band, s.walls);
+        ASSERT_EQ(poly->GetNumberOfCells(), 1) << inclination;
+        auto* normal = poly->GetCellData()->GetArray("normal");
+        ASSERT_NE(normal, nullptr);
+        const double* n = normal->GetTuple3(0);
+        EXPECT_NEAR(Vec3(n[0], n[1], n[2]).dot(band.normal), 1.0, 1e-12);
+        // The polygon's own normal (Newell) is the band's, its points on the plane, in the specimen.
+        Vec3 newell = Vec3::Zero();
+        const vtkIdType m = poly->GetNumberOfPoints();
+        ASSERT_GE(m, 3);
+        double zMin = 1, zMax = -1;
+        for (vtkIdType k = 0; k < m; ++k) {
+            double p[3], q[3];
+            poly->GetPoint(k, p);
+            poly->GetPoint((k + 1) % m, q);
+            const Vec3 x(p[0], p[1], p[2]), y(q[0], q[1], q[2]);
+            newell += x.cross(y);
+            EXPECT_NEAR((x - band.centre).dot(band.normal), 0.0, 1e-12);
+            EXPECT_LE(std::hypot(x.x(), x.y()), 0.010 / std::cos(M_PI / 96) + 1e-12);
+            zMin = std::min(zMin, x.z());
+            zMax = std::max(zMax, x.z());
+        }
+        EXPECT_NEAR(std::abs(newell.normalized().dot(band.normal)), 1.0, 1e-9) << inclination;
+        EXPECT_GE(zMin, -1e-12);
+        EXPECT_LE(zMax, 0.040 + 1e-12);
+        if (inclination == 80.0) {   // steep: cut by both platens
+            EXPECT_NEAR(zMin, 0.0, 1e-12);
+            EXPECT_NEAR(zMax, 0.040, 1e-12);
+        }
+    }
+    // A half cut keeps the back half of the disc, as it does the spheres.
+    ShearBand band;
+    band.localised = true;
+    band.centre = Vec3(0, 0, 0.020);
+    band.normal = Vec3(std::sin(M_PI / 3), 0, std::cos(M_PI / 3));
+    render::SceneOptions o;
+    o.halfCut = true;
+    o.cutAngle_deg = 90;   // keeps y <= 0
+    auto half = render::bandPlanePolyData(band, s.walls, o);
+    ASSERT_EQ(half->GetNumberOfCells(), 1);
+    double bounds[6];
+    half->GetBounds(bounds);
+    EXPECT_NEAR(bounds[3], 0.0, 1e-12);
+    EXPECT_NEAR(bounds[2], -0.010, 1e-4);
+    ShearBand diffuse;
+    diffuse.localisationIndex = 0.12;
+    EXPECT_EQ(render::bandPlanePolyData(diffuse, s.walls)->GetNumberOfCells(), 0);
+}
+
+TEST(SnapshotAdapter, ShownBandIsTheEnginesOrDetectedFromTheField) {
+    Snapshot s = test::latticeSpecimen();
+    const double a = 60 * M_PI / 180;
+    const Vec3 planted(std::sin(a), 0, std::cos(a));
+    test::plantBand(s, Vec3(0, 0, 0.020), planted, 0.004, 0.002);
+    render::SceneOptions o;
+    const ShearBand detected = render::shownBand(s, o);
+    EXPECT_TRUE(detected.localised) << detected.localisationIndex;
+    EXPECT_NEAR(detected.inclination_deg, 60.0, 3.0);
+    EXPECT_GT(std::abs(detected.normal.dot(planted)), std::cos(3 * M_PI / 180));
+    // The engine's band, when it has one, is drawn as it is.
+    s.latest.band.spheres = 10;
+    s.latest.band.localised = true;
+    s.latest.band.inclination_deg = 55;
+    EXPECT_EQ(render::shownBand(s, o).inclination_deg, 55);
+    // ... unless another reference is chosen (the engine measures from the start of shearing).
+    o.reference = std::make_shared<const Snapshot>(s);
+    EXPECT_FALSE(render::shownBand(s, o).localised);
+}
+
+TEST(SnapshotAdapter, MembraneIsDrawnAsItsTrianglesInsteadOfTheWall) {
+    Snapshot s = test::latticeSpecimen();
+    s.walls.membrane.build(0.0105, 0.0, 0.040, 0.002);
+    const Membrane& m = s.walls.membrane;
+    render::SceneOptions o;
+    auto full = render::membranePolyData(s, o);
+    EXPECT_EQ(full->GetNumberOfPolys(), static_cast<vtkIdType>(m.triangles.size()));
+    EXPECT_EQ(full->GetNumberOfPoints(), static_cast<vtkIdType>(m.nodes()));
+    EXPECT_EQ(render::wallPolyData(s, o)->GetNumberOfCells(), 2);   // platens only
+    for (double angle : {0.0, 45.0, 100.0}) {
+        o.halfCut = true;
+        o.cutAngle_deg = angle;
+        const double share = double(render::membranePolyData(s, o)->GetNumberOfPolys()) / m.triangles.size();
+        EXPECT_NEAR(share, 0.5, 0.05) << angle;
+    }
+    Snapshot rigid = test::latticeSpecimen();
+    EXPECT_EQ(render::membranePolyData(rigid, o)->GetNumberOfPolys(), 0);
+}
+
+TEST(StateIo, MembraneTravelsWithTheParticleState) {
+    Snapshot s = test::latticeSpecimen();
+    s.walls.membrane.build(0.0105, 0.0, 0.040, 0.002);
+    s.walls.membrane.position[7].x() += 0.0003;   // a bulge
+    const std::string dir = ::testing::TempDir() + "/triaxlab_membrane_state";
+    std::filesystem::create_directories(dir);
+    const std::string path = dir + "/test_100kPa_particles.vtp";
+    io::writeParticlesVtp(path, s);
+    EXPECT_EQ(io::membraneVtpPath(path), dir + "/test_100kPa_membrane.vtp");
+    EXPECT_EQ(io::membraneVtpPath(dir + "/frame_0003.vtp"), dir + "/frame_0003_membrane.vtp");
+    ASSERT_TRUE(std::filesystem::exists(io::membraneVtpPath(path)));
+    const Snapshot back = render::readSnapshotVtp(path);
+    const Membrane& m = back.walls.membrane;
+    ASSERT_TRUE(m.active());
+    EXPECT_EQ(m.rings, s.walls.membrane.rings);
+    EXPECT_EQ(m.columns, s.walls.membrane.columns);
+    EXPECT_DOUBLE_EQ(m.nodeRadius, s.walls.membrane.nodeRadius);
+    ASSERT_EQ(m.triangles.size(), s.walls.membrane.triangles.size());
+    EXPECT_EQ(m.triangles[11], s.walls.membrane.triangles[11]);
+    EXPECT_NEAR((m.position[7] - s.walls.membrane.position[7]).norm(), 0.0, 1e-9);
+    // A state without a membrane leaves no membrane file and reads back without one.
+    std::filesystem::remove(io::membraneVtpPath(path));
+    io::writeParticlesVtp(path, test::latticeSpecimen());
+    EXPECT_FALSE(std::filesystem::exists(io::membraneVtpPath(path)));
+    EXPECT_FALSE(render::readSnapshotVtp(path).walls.membrane.active());
 }
 
 }  // namespace

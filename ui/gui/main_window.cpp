@@ -146,6 +146,7 @@ QWidget* MainWindow::buildViewPanel() {
     bar->addWidget(bulge);
     bar->addWidget(chains);
     layout->addLayout(bar);
+    layout->addLayout(buildBandBar());
     m_view = new QVTKOpenGLNativeWidget;
     vtkNew<vtkGenericOpenGLRenderWindow> window;
     window->SetMultiSamples(0);   // RENDERING.md: black grabs and 3x slower with multisampling
@@ -166,6 +167,54 @@ QWidget* MainWindow::buildViewPanel() {
     connect(m_replay, &QSlider::valueChanged, this, [this](int v) { showFrame(v); });
     return panel;
 }
+
+QLayout* MainWindow::buildBandBar() {
+    auto* bar = new QHBoxLayout;
+    m_referenceBox = new QComboBox;
+    m_referenceBox->setObjectName("strainReference");
+    m_referenceBox->setToolTip("State that the local shear strain, D2min and rotation are measured from");
+    updateReferenceBox();
+    connect(m_referenceBox, qOverload<int>(&QComboBox::activated), this, [this](int index) {
+        if (index == 0) clearStrainReference();
+        else if (index == m_referenceBox->count() - 1) setStrainReferenceToCurrent();
+    });
+    m_bandBox = new QCheckBox("band plane");
+    m_bandBox->setObjectName("bandPlane");
+    m_bandBox->setToolTip("Draw the fitted shear band plane when the band is localised");
+    connect(m_bandBox, &QCheckBox::toggled, this, [this](bool on) { m_options.showBandPlane = on; redraw(); });
+    m_bandLabel = new QLabel;
+    m_bandLabel->setObjectName("bandLabel");
+    bar->addWidget(new QLabel("strain reference"));
+    bar->addWidget(m_referenceBox, 1);
+    bar->addWidget(m_bandBox);
+    bar->addWidget(m_bandLabel, 1);
+    return bar;
+}
+
+void MainWindow::updateReferenceBox() {
+    m_referenceBox->blockSignals(true);
+    m_referenceBox->clear();
+    m_referenceBox->addItem("start of shearing");
+    if (const auto& r = m_options.reference)
+        m_referenceBox->addItem(QString("state at step %1 (eps_a %2 %)").arg(r->step).arg(100 * r->latest.axialStrain, 0, 'f', 2));
+    m_referenceBox->addItem("set to current state");
+    m_referenceBox->setCurrentIndex(m_options.reference ? 1 : 0);
+    m_referenceBox->blockSignals(false);
+}
+
+void MainWindow::setStrainReferenceToCurrent() {
+    m_options.reference = m_shown;
+    updateReferenceBox();
+    redraw();
+}
+
+void MainWindow::clearStrainReference() {
+    m_options.reference.reset();
+    updateReferenceBox();
+    redraw();
+}
+
+void MainWindow::setBandPlaneShown(bool on) { m_bandBox->setChecked(on); }
 
 void MainWindow::buildMenus() {
     QMenu* file = menuBar()->addMenu("&File");
@@ -238,6 +287,7 @@ void MainWindow::applyConfig(const SimulationConfig& config) {
     m_setup->setConfig(config);
     m_plots->clear();
     m_shown.reset();
+    clearStrainReference();   // another specimen
     QMetaObject::invokeMethod(m_engine, "setConfig", Qt::QueuedConnection, Q_ARG(triaxlab::SimulationConfig, config));
 }
 
@@ -318,7 +368,8 @@ void MainWindow::openRun(const QString& dirName) {
         std::vector<std::string> files;
         if (std::filesystem::is_directory(stem + "_frames"))
             for (const auto& e : std::filesystem::directory_iterator(stem + "_frames"))
-                if (e.path().extension() == ".vtp") files.push_back(e.path().string());
+                if (e.path().extension() == ".vtp" && !e.path().string().ends_with("_membrane.vtp"))
+                    files.push_back(e.path().string());   // membrane files are read with their frame
         std::sort(files.begin(), files.end());
         std::vector<std::shared_ptr<const Snapshot>> test;
         for (const auto& f : files) {
@@ -386,6 +437,15 @@ void MainWindow::redraw() {
     m_scene.show(*m_shown, m_options);
     m_view->renderWindow()->Render();
     ++m_frames;
+    if (!m_options.showBandPlane) {
+        m_bandLabel->clear();
+    } else {
+        const ShearBand& b = m_scene.band();
+        m_bandLabel->setText(b.localised ? QString("band %1 deg to horizontal, %2 mm thick, index %3")
+                                               .arg(b.inclination_deg, 0, 'f', 1).arg(1e3 * b.thickness, 0, 'f', 1)
+                                               .arg(b.localisationIndex, 0, 'f', 2)
+                                         : QString("no band: index %1").arg(b.localisationIndex, 0, 'f', 2));
+    }
 }
 
 void MainWindow::poll() {

@@ -15,6 +15,7 @@ class QVTKOpenGLNativeWidget;
 class QLabel;
 class QProgressBar;
 class QComboBox;
+class QLayout;
 class QCheckBox;
 class QDoubleSpinBox;
 class QSlider;
@@ -52,6 +53,13 @@ public:
     QImage grabView();
     /// Picks the colour field by name ("displacement", ...).
     void setColorField(const QString& name);
+    /// Strain reference of shear_strain, d2min and rotation: the state shown now, or (clear)
+    /// the start of shearing.
+    void setStrainReferenceToCurrent();
+    void clearStrainReference();
+    /// Draws the fitted shear band plane when the band is localised.
+    void setBandPlaneShown(bool on);
+    const render::SceneOptions& sceneOptions() const { return m_options; }
     /// Frames drawn by the 3D view since start.
     int framesDrawn() const { return m_frames; }
     std::shared_ptr<const Publication> lastPublication() const { return m_last; }
@@ -66,6 +74,8 @@ protected:
 private:
     void buildMenus();
     QWidget* buildViewPanel();
+    QLayout* buildBandBar();
+    void updateReferenceBox();
     void poll();
     void redraw();
     void saveConfig();
@@ -84,6 +94,9 @@ private:
     render::Scene m_scene;
     render::SceneOptions m_options;
     QComboBox* m_colorBox = nullptr;
+    QComboBox* m_referenceBox = nullptr;
+    QCheckBox* m_bandBox = nullptr;
+    QLabel* m_bandLabel = nullptr;
     QTimer m_poll;
     std::shared_ptr<const Publication> m_last;
     std::shared_ptr<const Snapshot> m_shown;

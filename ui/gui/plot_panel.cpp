@@ -15,6 +15,7 @@
 #include <numbers>
 
 #include "triaxlab/analysis.h"
+#include "triaxlab/shear_band.h"
 
 using namespace QtCharts;
 
@@ -29,6 +30,7 @@ struct PlotPanel::Plot {
 };
 
 namespace {
+constexpr std::size_t kLocalisationPlot = 4;   // index in m_plots (the specs below)
 const QColor kColors[] = {QColor(0x1f77b4), QColor(0xd62728), QColor(0x2ca02c), QColor(0x9467bd),
                           QColor(0xff7f0e), QColor(0x8c564b), QColor(0x17becf)};
 
@@ -54,6 +56,8 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
         {"eps_v_eps_a", "Volumetric strain (compression +)", "axial strain eps_a [%]", "eps_v [%]"},
         {"stress_path", "Stress path", "p [kPa]", "q [kPa]"},
         {"mohr", "Mohr circles at peak, failure envelope", "normal stress [kPa]", "shear stress [kPa]"},
+        {"localisation", "Shear band: localisation index (share of shear in the top 10 % of spheres)",
+         "axial strain eps_a [%]", "localisation index [-]"},
     };
     int k = 0;
     for (const auto& s : specs) {
@@ -81,10 +85,14 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
             menu.addAction("Reset zoom", [raw] { fitAxes(raw->x, raw->y, raw->series, raw->key == "mohr"); });
             menu.exec(raw->view->mapToGlobal(at));
         });
-        grid->addWidget(plot->view, k / 2, k % 2);
+        if (plot->key == "localisation") grid->addWidget(plot->view, 2, 0, 1, 2);   // under q - eps_a, full width
+        else grid->addWidget(plot->view, k / 2, k % 2);
         m_plots.push_back(std::move(plot));
         ++k;
     }
+    grid->setRowStretch(0, 3);
+    grid->setRowStretch(1, 3);
+    grid->setRowStretch(2, 2);
 }
 
 PlotPanel::~PlotPanel() = default;
@@ -133,6 +141,7 @@ void PlotPanel::setCurves(const std::vector<std::shared_ptr<const std::vector<Me
         m_plots[0]->series[i]->replace(a);
         m_plots[1]->series[i]->replace(b);
         m_plots[2]->series[i]->replace(c);
+        updateLocalisation(i, *curves[i]);
     }
     // Mohr circles of tests past their peak, and the envelope through them.
     Plot& mohr = *m_plots[3];
@@ -180,6 +189,47 @@ void PlotPanel::setCurves(const std::vector<std::shared_ptr<const std::vector<Me
     }
     m_curves = curves;
     for (std::size_t k = 0; k < m_plots.size(); ++k) fitAxes(m_plots[k]->x, m_plots[k]->y, m_plots[k]->series, k == 3);
+}
+
+int PlotPanel::localisationPointCount() const {
+    const auto& series = m_plots[kLocalisationPlot]->series;
+    int n = 0;
+    for (std::size_t k = 1; k < series.size(); ++k) n += series[k]->count();
+    return n;
+}
+
+void PlotPanel::updateLocalisation(std::size_t test, const std::vector<Measurement>& rows) {
+    Plot& plot = *m_plots[kLocalisationPlot];
+    auto add = [&](QLineSeries* s) {
+        plot.view->chart()->addSeries(s);
+        s->attachAxis(plot.x);
+        s->attachAxis(plot.y);
+        plot.series.push_back(s);
+    };
+    const double threshold = BandOptions{}.localisedThreshold;
+    if (plot.series.empty()) {
+        auto* line = new QLineSeries;
+        line->setName(QString("localised above %1").arg(threshold, 0, 'f', 2));
+        QPen pen(Qt::gray);
+        pen.setStyle(Qt::DashLine);
+        line->setPen(pen);
+        add(line);
+    }
+    while (plot.series.size() <= test + 1) {
+        const std::size_t i = plot.series.size() - 1;
+        auto* s = new QLineSeries;
+        s->setColor(kColors[i % std::size(kColors)]);
+        if (i < m_confining.size()) s->setName(QString("sigma3 %1 kPa").arg(m_confining[i]));
+        add(s);
+    }
+    QVector<QPointF> points;
+    for (const Measurement& m : rows)
+        if (m.band.localisationIndex > 0) points.append({100 * m.axialStrain, m.band.localisationIndex});
+    plot.series[test + 1]->replace(points);
+    double xMax = 0;
+    for (std::size_t k = 1; k < plot.series.size(); ++k)
+        for (const QPointF& p : plot.series[k]->pointsVector()) xMax = std::max(xMax, p.x());
+    plot.series[0]->replace(QVector<QPointF>{{0.0, threshold}, {std::max(xMax, 1e-3), threshold}});
 }
 
 void PlotPanel::exportPlot(const Plot& plot, const QString& stem) {

@@ -8,6 +8,7 @@
 
 #include "../commands.h"
 #include "offscreen_renderer.h"
+#include "triaxlab/render/snapshot_adapter.h"
 #include "triaxlab/render/state_io.h"
 #include "triaxlab/io/config_json.h"
 
@@ -15,7 +16,7 @@ namespace triaxlab::cli {
 
 int snapshotCommand(const SnapshotOptions& o) {
     const auto color = render::colorFieldFromName(o.colorBy);
-    if (!color) throw ConfigError("--color-by", "'" + o.colorBy + "' is not one of radius, displacement, rotation, velocity, contact_force, shear_strain");
+    if (!color) throw ConfigError("--color-by", "'" + o.colorBy + "' is not one of radius, displacement, rotation, velocity, contact_force, shear_strain, d2min");
     const auto view = render::cameraViewFromName(o.view);
     if (!view) throw ConfigError("--view", "'" + o.view + "' is not one of front, top, iso");
     int width = 0, height = 0;
@@ -42,15 +43,24 @@ int snapshotCommand(const SnapshotOptions& o) {
     options.cutAngle_deg = o.cutAngle_deg;
     options.showForceChains = o.forceChains;
     options.bulgeExaggeration = o.exaggeration;
+    options.showBandPlane = o.bandPlane;
     OffscreenRenderer renderer(width, height);
     renderer.render(*snapshot, options, *view, o.out);
-    std::printf("wrote %s (%dx%d, %zu spheres, colour by %s)\n", o.out.c_str(), width, height, snapshot->position.size(),
-                o.colorBy.c_str());
+    std::printf("wrote %s (%dx%d, %zu spheres, colour by %s%s)\n", o.out.c_str(), width, height, snapshot->position.size(),
+                o.colorBy.c_str(), snapshot->walls.membrane.active() ? ", membrane" : "");
+    if (o.bandPlane) {
+        const ShearBand band = render::shownBand(*snapshot, options);
+        if (band.localised)
+            std::printf("shear band: inclination %.1f deg, localisation index %.3f, thickness %.2f mm\n", band.inclination_deg,
+                        band.localisationIndex, 1e3 * band.thickness);
+        else
+            std::printf("no shear band drawn: localisation index %.3f (not localised)\n", band.localisationIndex);
+    }
     return 0;
 }
 
 std::function<void(int, const Snapshot&, std::int64_t)> makeFrameWriter(const std::string& outDir,
-    const std::vector<double>& confining_kPa, const std::string& colorBy) {
+    const std::vector<double>& confining_kPa, const std::string& colorBy, bool bandPlane) {
     const auto color = render::colorFieldFromName(colorBy);
     if (!color) throw ConfigError("--color-by", "'" + colorBy + "' is not a colour field");
     // One renderer for all tests; render() serialises the worker threads.
@@ -61,6 +71,7 @@ std::function<void(int, const Snapshot&, std::int64_t)> makeFrameWriter(const st
         render::SceneOptions options;
         options.color = *color;
         options.halfCut = true;
+        options.showBandPlane = bandPlane;
         char name[64];
         std::snprintf(name, sizeof name, "/frame_%06lld.png", static_cast<long long>(frame));
         renderer->render(snapshot, options, render::CameraView::Front,

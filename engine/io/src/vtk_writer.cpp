@@ -63,6 +63,36 @@ void writeParticlesVtp(const std::string& path, const Snapshot& s) {
     for (std::size_t i = 0; i < n; ++i) out << i + 1 << '\n';
     out << "</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
     if (!out) throw std::runtime_error(path + ": write failed");
+    if (s.walls.membrane.active()) writeMembraneVtp(membraneVtpPath(path), s.walls.membrane);
+}
+
+std::string membraneVtpPath(const std::string& particlesPath) {
+    const std::string suffix = "_particles.vtp";
+    if (particlesPath.ends_with(suffix))
+        return particlesPath.substr(0, particlesPath.size() - suffix.size()) + "_membrane.vtp";
+    const std::string stem = particlesPath.ends_with(".vtp") ? particlesPath.substr(0, particlesPath.size() - 4) : particlesPath;
+    return stem + "_membrane.vtp";
+}
+
+void writeMembraneVtp(const std::string& path, const Membrane& m) {
+    std::ofstream out(path);
+    if (!out) throw std::runtime_error(path + ": cannot write");
+    out << std::setprecision(9);
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
+        << "<FieldData>\n<DataArray type=\"Int32\" Name=\"membrane_grid\" NumberOfTuples=\"2\" format=\"ascii\">\n"
+        << m.rings << ' ' << m.columns << "\n</DataArray>\n"
+        << "<DataArray type=\"Float64\" Name=\"node_radius\" NumberOfTuples=\"1\" format=\"ascii\">\n"
+        << m.nodeRadius << "\n</DataArray>\n</FieldData>\n"
+        << "<Piece NumberOfPoints=\"" << m.nodes() << "\" NumberOfPolys=\"" << m.triangles.size() << "\">\n<PointData>\n";
+    if (m.force.size() == m.nodes()) vectorArray(out, "force", m.force);
+    out << "</PointData>\n<Points>\n";
+    vectorArray(out, "position", m.position);
+    out << "</Points>\n<Polys>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+    for (const auto& t : m.triangles) out << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+    out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+    for (std::size_t k = 0; k < m.triangles.size(); ++k) out << 3 * (k + 1) << '\n';
+    out << "</DataArray>\n</Polys>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+    if (!out) throw std::runtime_error(path + ": write failed");
 }
 
 void writeWallsVtp(const std::string& path, const WallSystem& w, double platenRadius) {

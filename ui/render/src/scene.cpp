@@ -27,12 +27,17 @@ struct Scene::Impl {
     vtkNew<vtkActor> spheres;
     vtkNew<vtkPolyDataMapper> wallMapper;
     vtkNew<vtkActor> walls;
+    vtkNew<vtkPolyDataMapper> membraneMapper;
+    vtkNew<vtkActor> membrane;
+    vtkNew<vtkPolyDataMapper> bandMapper;
+    vtkNew<vtkActor> bandActor;
     vtkNew<vtkTubeFilter> tubes;
     vtkNew<vtkPolyDataMapper> chainMapper;
     vtkNew<vtkActor> chains;
     vtkNew<vtkLookupTable> lut;
     vtkNew<vtkScalarBarActor> bar;
     std::pair<double, double> range{0, 1};
+    ShearBand band;
     bool cameraSet = false;
     double height = 0.08, radius = 0.02;
 };
@@ -53,6 +58,20 @@ Scene::Scene() : m(std::make_unique<Impl>()) {
     m->walls->GetProperty()->SetOpacity(0.18);
     m->walls->GetProperty()->EdgeVisibilityOn();
     m->walls->GetProperty()->SetEdgeColor(0.4, 0.45, 0.55);
+    m->membraneMapper->ScalarVisibilityOff();
+    m->membrane->SetMapper(m->membraneMapper);
+    m->membrane->GetProperty()->SetColor(0.85, 0.75, 0.55);   // latex
+    m->membrane->GetProperty()->SetOpacity(0.22);
+    m->membrane->GetProperty()->BackfaceCullingOff();
+    m->membrane->SetVisibility(false);
+    m->bandMapper->ScalarVisibilityOff();
+    m->bandActor->SetMapper(m->bandMapper);
+    m->bandActor->GetProperty()->SetColor(0.95, 0.55, 0.05);
+    m->bandActor->GetProperty()->SetOpacity(0.35);
+    m->bandActor->GetProperty()->EdgeVisibilityOn();
+    m->bandActor->GetProperty()->SetEdgeColor(0.6, 0.3, 0.0);
+    m->bandActor->GetProperty()->SetLineWidth(2);
+    m->bandActor->SetVisibility(false);
     m->tubes->SetInputData(vtkNew<vtkPolyData>());   // empty until chains are asked for
     m->tubes->SetVaryRadiusToVaryRadiusByAbsoluteScalar();
     m->tubes->SetNumberOfSides(6);
@@ -74,6 +93,8 @@ Scene::Scene() : m(std::make_unique<Impl>()) {
     m->renderer->AddActor(m->spheres);
     m->renderer->AddActor(m->walls);
     m->renderer->AddActor(m->chains);
+    m->renderer->AddActor(m->membrane);
+    m->renderer->AddActor(m->bandActor);
     m->renderer->AddActor2D(m->bar);
     m->renderer->SetBackground(1.0, 1.0, 1.0);
     m->renderer->SetBackground2(0.82, 0.86, 0.92);
@@ -87,6 +108,8 @@ vtkRenderer* Scene::renderer() { return m->renderer; }
 
 std::pair<double, double> Scene::colorRange() const { return m->range; }
 
+const ShearBand& Scene::band() const { return m->band; }
+
 void Scene::show(const Snapshot& snapshot, const SceneOptions& options) {
     vtkSmartPointer<vtkPolyData> spheres = spherePolyData(snapshot, options);
     double range[2] = {0, 1};
@@ -99,6 +122,12 @@ void Scene::show(const Snapshot& snapshot, const SceneOptions& options) {
     m->bar->SetTitle(colorFieldTitle(options.color).c_str());
     m->wallMapper->SetInputData(wallPolyData(snapshot, options));
     m->walls->SetVisibility(options.showWalls);
+    const bool membrane = options.showWalls && snapshot.walls.membrane.active();
+    if (membrane) m->membraneMapper->SetInputData(membranePolyData(snapshot, options));
+    m->membrane->SetVisibility(membrane);
+    m->band = options.showBandPlane ? shownBand(snapshot, options) : ShearBand{};
+    m->bandActor->SetVisibility(m->band.localised);
+    if (m->band.localised) m->bandMapper->SetInputData(bandPlanePolyData(m->band, snapshot.walls, options));
     if (options.showForceChains && !snapshot.contactPairForce.empty()) {
         vtkSmartPointer<vtkPolyData> chains = forceChainPolyData(snapshot, options);
         const double fMax = *std::max_element(snapshot.contactPairForce.begin(), snapshot.contactPairForce.end());
@@ -116,7 +145,7 @@ void Scene::show(const Snapshot& snapshot, const SceneOptions& options) {
     const auto& w = snapshot.walls;
     if (w.segments() > 0) {
         m->height = w.height();
-        m->radius = *std::max_element(w.radius.begin(), w.radius.end());
+        m->radius = std::max(*std::max_element(w.radius.begin(), w.radius.end()), w.membrane.maxRadius());
     }
     if (!m->cameraSet) {
         setCamera(CameraView::Iso);

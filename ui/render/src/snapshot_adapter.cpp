@@ -25,15 +25,21 @@ const FieldInfo kFields[] = {
     {ColorField::Velocity, "velocity", "speed [mm/s]"},
     {ColorField::ContactForce, "contact_force", "contact force [N]"},
     {ColorField::ShearStrain, "shear_strain", "local shear strain [%]"},
+    {ColorField::D2min, "d2min", "non-affine residual D2min [-]"},
 };
+
+// Normal of the cut plane: points x with cutNormal . x > 0 are in front of it.
+Vec3 cutNormal(const SceneOptions& o) {
+    const double a = o.cutAngle_deg * std::numbers::pi / 180.0;
+    return {std::cos(a), std::sin(a), 0.0};
+}
 
 // Spheres behind the cut plane n . x <= 0 stay; with no cut, all of them.
 std::vector<std::size_t> shownSpheres(const Snapshot& s, const SceneOptions& o) {
     std::vector<std::size_t> shown;
-    const double a = o.cutAngle_deg * std::numbers::pi / 180.0;
-    const double nx = std::cos(a), ny = std::sin(a);
+    const Vec3 n = cutNormal(o);
     for (std::size_t i = 0; i < s.position.size(); ++i)
-        if (!o.halfCut || s.position[i].x() * nx + s.position[i].y() * ny <= 0) shown.push_back(i);
+        if (!o.halfCut || s.position[i].dot(n) <= 0) shown.push_back(i);
     return shown;
 }
 
@@ -73,7 +79,29 @@ std::optional<CameraView> cameraViewFromName(std::string_view name) {
     return std::nullopt;
 }
 
-std::vector<double> colorValues(const Snapshot& s, ColorField field) {
+bool referenceApplies(const Snapshot& s, const Snapshot* reference) {
+    return reference && reference->position.size() == s.position.size() && reference->rotation.size() == s.rotation.size();
+}
+
+LocalStrain localStrainOf(const Snapshot& s, const Snapshot* reference) {
+    const std::size_t n = s.position.size();
+    std::vector<Vec3> from;
+    if (referenceApplies(s, reference)) {
+        from = reference->position;
+    } else if (s.displacement.size() == n) {
+        from.resize(n);
+        for (std::size_t i = 0; i < n; ++i) from[i] = s.position[i] - s.displacement[i];
+    } else {
+        from = s.position;   // no reference at all: no strain
+    }
+    double meanR = 0;
+    for (double r : s.radius) meanR += r;
+    meanR /= static_cast<double>(std::max<std::size_t>(1, s.radius.size()));
+    // The neighbourhood reaches about 1.5 mean diameters.
+    return computeLocalStrain(from, s.position, 3.0 * meanR);
+}
+
+std::vector<double> colorValues(const Snapshot& s, ColorField field, const Snapshot* reference) {
     const std::size_t n = s.position.size();
     std::vector<double> v(n, 0.0);
     switch (field) {
@@ -83,9 +111,12 @@ std::vector<double> colorValues(const Snapshot& s, ColorField field) {
         case ColorField::Displacement:
             for (std::size_t i = 0; i < n && i < s.displacement.size(); ++i) v[i] = 1e3 * s.displacement[i].norm();
             break;
-        case ColorField::Rotation:
-            for (std::size_t i = 0; i < n; ++i) v[i] = s.rotation[i].norm() * 180.0 / std::numbers::pi;
+        case ColorField::Rotation: {
+            const bool since = referenceApplies(s, reference);
+            for (std::size_t i = 0; i < n && i < s.rotation.size(); ++i)
+                v[i] = (since ? s.rotation[i] - reference->rotation[i] : s.rotation[i]).norm() * 180.0 / std::numbers::pi;
             break;
+        }
         case ColorField::Velocity:
             for (std::size_t i = 0; i < n; ++i) v[i] = 1e3 * s.velocity[i].norm();
             break;
@@ -93,18 +124,14 @@ std::vector<double> colorValues(const Snapshot& s, ColorField field) {
             for (std::size_t i = 0; i < n && i < s.contactForce.size(); ++i) v[i] = s.contactForce[i];
             break;
         case ColorField::ShearStrain: {
-            // Reference = the state at the start of shearing (position - displacement); the
-            // neighbourhood reaches about 1.5 mean diameters.
-            if (s.displacement.size() != n || n == 0) break;
-            std::vector<Vec3> reference(n);
-            double meanR = 0;
-            for (std::size_t i = 0; i < n; ++i) {
-                reference[i] = s.position[i] - s.displacement[i];
-                meanR += s.radius[i];
-            }
-            meanR /= static_cast<double>(n);
-            const LocalStrain strain = computeLocalStrain(reference, s.position, 3.0 * meanR);
+            if (n == 0) break;
+            const LocalStrain strain = localStrainOf(s, reference);
             for (std::size_t i = 0; i < n; ++i) v[i] = 100.0 * strain.shearStrain[i];
+            break;
+        }
+        case ColorField::D2min: {
+            if (n == 0) break;
+            v = localStrainOf(s, reference).d2min;
             break;
         }
     }
@@ -113,7 +140,7 @@ std::vector<double> colorValues(const Snapshot& s, ColorField field) {
 
 vtkSmartPointer<vtkPolyData> spherePolyData(const Snapshot& s, const SceneOptions& o) {
     const std::vector<std::size_t> shown = shownSpheres(s, o);
-    const std::vector<double> values = colorValues(s, o.color);
+    const std::vector<double> values = colorValues(s, o.color, o.reference.get());
     auto points = vtkSmartPointer<vtkPoints>::New();
     points->SetDataTypeToDouble();
     points->SetNumberOfPoints(static_cast<vtkIdType>(shown.size()));
@@ -157,7 +184,8 @@ vtkSmartPointer<vtkPolyData> wallPolyData(const Snapshot& s, const SceneOptions&
     for (double r : w.radius) mean += r;
     mean /= w.segments();
     auto drawn = [&](double r) { return mean + o.bulgeExaggeration * (r - mean); };
-    const double platenR = drawn(*std::max_element(w.radius.begin(), w.radius.end())) * 1.05;
+    const double wallR = std::max(*std::max_element(w.radius.begin(), w.radius.end()), w.membrane.maxRadius());
+    const double platenR = drawn(wallR) * 1.05;
     for (int which = 0; which < 2; ++which) {
         const double z = which == 0 ? w.bottom : w.top;
         std::vector<vtkIdType> ids;
@@ -169,11 +197,12 @@ vtkSmartPointer<vtkPolyData> wallPolyData(const Snapshot& s, const SceneOptions&
         wallId->InsertNextValue(-1 - which);
     }
     const double h = w.segmentHeight();
+    const int segments = w.membrane.active() ? 0 : w.segments();   // the membrane replaces them
     // With a half cut, only the back half of each band is drawn.
     const double a0 = o.halfCut ? (o.cutAngle_deg + 90.0) * std::numbers::pi / 180.0 : 0.0;
     const double span = o.halfCut ? std::numbers::pi : 2 * std::numbers::pi;
     const int sides = o.halfCut ? kSides / 2 : kSides;
-    for (int seg = 0; seg < w.segments(); ++seg) {
+    for (int seg = 0; seg < segments; ++seg) {
         const double z0 = w.bottom + seg * h, r = drawn(w.radius[seg]);
         std::vector<vtkIdType> bottom, top;
         for (int k = 0; k <= sides; ++k) {
@@ -193,6 +222,34 @@ vtkSmartPointer<vtkPolyData> wallPolyData(const Snapshot& s, const SceneOptions&
     poly->SetPoints(points);
     poly->SetPolys(polys);
     poly->GetCellData()->AddArray(wallId);
+    return poly;
+}
+
+vtkSmartPointer<vtkPolyData> membranePolyData(const Snapshot& s, const SceneOptions& o) {
+    const Membrane& m = s.walls.membrane;
+    auto points = vtkSmartPointer<vtkPoints>::New();
+    points->SetDataTypeToDouble();
+    auto polys = vtkSmartPointer<vtkCellArray>::New();
+    auto poly = vtkSmartPointer<vtkPolyData>::New();
+    poly->SetPoints(points);
+    poly->SetPolys(polys);
+    if (!m.active()) return poly;
+    double mean = 0;
+    for (const Vec3& x : m.position) mean += x.head<2>().norm();
+    mean /= static_cast<double>(m.nodes());
+    points->SetNumberOfPoints(static_cast<vtkIdType>(m.nodes()));
+    for (std::size_t i = 0; i < m.nodes(); ++i) {
+        const Vec3& x = m.position[i];
+        const double r = x.head<2>().norm();
+        const double scale = r > 0 ? (mean + o.bulgeExaggeration * (r - mean)) / r : 1.0;
+        points->SetPoint(static_cast<vtkIdType>(i), scale * x.x(), scale * x.y(), x.z());
+    }
+    const Vec3 n = cutNormal(o);
+    for (const auto& t : m.triangles) {
+        if (o.halfCut && (m.position[t[0]] + m.position[t[1]] + m.position[t[2]]).dot(n) > 0) continue;
+        const vtkIdType ids[3] = {t[0], t[1], t[2]};
+        polys->InsertNextCell(3, ids);
+    }
     return poly;
 }
 

@@ -1,5 +1,6 @@
 #include "triaxlab/render/state_io.h"
 
+#include <vtkCellArray.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
 #include <vtkNew.h>
@@ -7,7 +8,10 @@
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <filesystem>
 #include <stdexcept>
+
+#include "triaxlab/io/writers.h"
 
 namespace triaxlab::render {
 
@@ -59,7 +63,50 @@ Snapshot readSnapshotVtp(const std::string& path) {
         s.latest.sigma3 = state->GetTuple1(3);
     }
     s.stage = Stage::Finished;
+    if (const std::string membrane = io::membraneVtpPath(path); std::filesystem::exists(membrane))
+        s.walls.membrane = readMembraneVtp(membrane);
     return s;
+}
+
+Membrane readMembraneVtp(const std::string& path) {
+    vtkNew<vtkXMLPolyDataReader> reader;
+    if (!reader->CanReadFile(path.c_str())) throw std::runtime_error(path + ": not a VTK PolyData (.vtp) file");
+    reader->SetFileName(path.c_str());
+    reader->Update();
+    vtkPolyData* poly = reader->GetOutput();
+    vtkFieldData* fd = poly->GetFieldData();
+    vtkDataArray* grid = fd ? fd->GetArray("membrane_grid") : nullptr;
+    vtkDataArray* nodeRadius = fd ? fd->GetArray("node_radius") : nullptr;
+    if (!grid || grid->GetNumberOfTuples() != 2 || !nodeRadius || nodeRadius->GetNumberOfTuples() != 1)
+        throw std::runtime_error(path + ": field data 'membrane_grid' / 'node_radius' missing (write it with triaxlab-cli run)");
+    Membrane m;
+    m.rings = static_cast<int>(grid->GetTuple1(0));
+    m.columns = static_cast<int>(grid->GetTuple1(1));
+    m.nodeRadius = nodeRadius->GetTuple1(0);
+    const vtkIdType n = poly->GetNumberOfPoints();
+    if (n != static_cast<vtkIdType>(m.rings) * m.columns)
+        throw std::runtime_error(path + ": " + std::to_string(n) + " nodes, not rings x columns");
+    for (vtkIdType i = 0; i < n; ++i) {
+        double x[3];
+        poly->GetPoint(i, x);
+        m.position.emplace_back(x[0], x[1], x[2]);
+    }
+    m.velocity.assign(m.position.size(), Vec3::Zero());
+    m.force.assign(m.position.size(), Vec3::Zero());
+    if (vtkDataArray* f = poly->GetPointData()->GetArray("force"); f && f->GetNumberOfComponents() == 3 && f->GetNumberOfTuples() == n)
+        for (vtkIdType i = 0; i < n; ++i) {
+            const double* v = f->GetTuple3(i);
+            m.force[i] = Vec3(v[0], v[1], v[2]);
+        }
+    vtkCellArray* polys = poly->GetPolys();
+    polys->InitTraversal();
+    vtkIdType count = 0;
+    const vtkIdType* ids = nullptr;
+    while (polys->GetNextCell(count, ids)) {
+        if (count != 3) throw std::runtime_error(path + ": a membrane cell is not a triangle");
+        m.triangles.push_back({static_cast<std::int32_t>(ids[0]), static_cast<std::int32_t>(ids[1]), static_cast<std::int32_t>(ids[2])});
+    }
+    return m;
 }
 
 

@@ -18,8 +18,17 @@ void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement
 std::vector<Measurement> readMeasurementsCsv(const std::string& path);
 
 /// Spheres as points with radius, velocity, displacement, rotation (vector and angle) and the
-/// magnitude of the contact forces on each sphere. Binary-free ASCII XML.
+/// magnitude of the contact forces on each sphere. Binary-free ASCII XML. With an active
+/// membrane, also writes it to membraneVtpPath(path).
 void writeParticlesVtp(const std::string& path, const Snapshot& snapshot);
+
+/// The membrane file beside a particle state: <stem>_particles.vtp -> <stem>_membrane.vtp,
+/// any other <name>.vtp -> <name>_membrane.vtp.
+std::string membraneVtpPath(const std::string& particlesPath);
+
+/// The membrane's triangles (outward) at the node centres, with point array "force" [N] and
+/// field data "membrane_grid" (rings, columns) and "node_radius" [m].
+void writeMembraneVtp(const std::string& path, const Membrane& membrane);
 
 /// Platens as discs and each lateral segment as an open cylinder band at its radius.
 void writeWallsVtp(const std::string& path, const WallSystem& walls, double platenRadius);

@@ -26,6 +26,8 @@ public:
     vtkRenderer* renderer();
     /// Range of the colour field of the last show() [unit of the field].
     std::pair<double, double> colorRange() const;
+    /// The band of the last show() with showBandPlane (localised = false when none is drawn).
+    const ShearBand& band() const;
 
 private:
     struct Impl;

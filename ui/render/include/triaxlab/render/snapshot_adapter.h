@@ -1,23 +1,46 @@
 #pragma once
 // Engine snapshot to VTK data: spheres as points with radius and the colour field, walls as
-// polygons, force chains as lines. Needs no display (tested headless).
+// polygons, the membrane as triangles, the fitted shear band as a disc, force chains as lines.
+// Needs no display (tested headless).
 #include <vtkSmartPointer.h>
 
+#include "triaxlab/local_strain.h"
 #include "triaxlab/render/scene_options.h"
+#include "triaxlab/shear_band.h"
 #include "triaxlab/triaxial_test.h"
 
 class vtkPolyData;
 
 namespace triaxlab::render {
 
-/// Per-sphere values of a colour field, in the unit of colorFieldTitle().
-std::vector<double> colorValues(const Snapshot& snapshot, ColorField field);
+/// Per-sphere values of a colour field, in the unit of colorFieldTitle(). shear_strain, d2min
+/// and rotation are measured from `reference` when referenceApplies(), else from the start of
+/// shearing (rotation: as accumulated).
+std::vector<double> colorValues(const Snapshot& snapshot, ColorField field, const Snapshot* reference = nullptr);
+/// Whether `reference` (may be null) can be the strain reference of `snapshot`: the same spheres.
+bool referenceApplies(const Snapshot& snapshot, const Snapshot* reference);
+/// Local strain of each sphere since the reference (as colorValues), neighbours within three
+/// mean radii; all zero before shearing with no reference.
+LocalStrain localStrainOf(const Snapshot& snapshot, const Snapshot* reference);
+
+/// The band to draw: the engine's (snapshot.latest.band) when it has spheres and no reference
+/// of the options applies (the engine measures from the start of shearing); otherwise detected
+/// from the local shear strain since the options' reference.
+ShearBand shownBand(const Snapshot& snapshot, const SceneOptions& options);
+/// The band's plane clipped to the specimen (the cylinder of the walls or the membrane,
+/// between the platens) and, with a half cut, to the back half: one convex polygon with cell
+/// array "normal" = band.normal. Empty when the band is not localised.
+vtkSmartPointer<vtkPolyData> bandPlanePolyData(const ShearBand& band, const WallSystem& walls, const SceneOptions& options = {});
 
 /// Points (shown spheres), point arrays "radius" [m] and "color" (the field), verts.
 vtkSmartPointer<vtkPolyData> spherePolyData(const Snapshot& snapshot, const SceneOptions& options);
 /// Platens (cells with wall_id -1, -2) and segment bands (wall_id = segment), drawn radius
-/// exaggerated per the options.
+/// exaggerated per the options. With an active membrane, the platens only.
 vtkSmartPointer<vtkPolyData> wallPolyData(const Snapshot& snapshot, const SceneOptions& options);
+/// The membrane's triangles at its node centres (empty when it is not active), radial bulge
+/// exaggerated per the options; with a half cut, triangles whose centroid lies in front of the
+/// cut plane are left out.
+vtkSmartPointer<vtkPolyData> membranePolyData(const Snapshot& snapshot, const SceneOptions& options);
 /// Lines between touching centres with point array "force" [N]; chains weaker than the mean
 /// contact force are left out.
 vtkSmartPointer<vtkPolyData> forceChainPolyData(const Snapshot& snapshot, const SceneOptions& options);

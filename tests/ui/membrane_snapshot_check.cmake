@@ -1,0 +1,32 @@
+# Headless snapshots (DISPLAY unset) of a specimen inside a membrane, with a planted 60 deg
+# shear band: the membrane changes the picture, and --band-plane finds and draws the band.
+unset(ENV{DISPLAY})
+execute_process(COMMAND ${MAKE_STATE} ${OUT} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "make_band_state failed (${rc}): ${out} ${err}")
+endif()
+foreach(kind rigid membrane)
+  execute_process(COMMAND ${CLI} snapshot ${OUT}/band_${kind}_particles.vtp --out ${OUT}/band_${kind}.png --half-cut
+                  --cut-angle 90 --view front --size 480x360 --color-by shear_strain --band-plane
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out_${kind} ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "snapshot of the ${kind} state failed (${rc}): ${out_${kind}} ${err}")
+  endif()
+  message(STATUS "${out_${kind}}")
+endforeach()
+if(NOT out_membrane MATCHES ", membrane\\)")
+  message(FATAL_ERROR "the membrane was not read back with the state: ${out_membrane}")
+endif()
+if(NOT out_membrane MATCHES "shear band: inclination ([0-9.]+) deg")
+  message(FATAL_ERROR "no shear band reported: ${out_membrane}")
+endif()
+set(inclination ${CMAKE_MATCH_1})
+if(inclination LESS 57 OR inclination GREATER 63)
+  message(FATAL_ERROR "band inclination ${inclination} deg, planted at 60")
+endif()
+# The two pictures must differ by the membrane (mean difference above 1 of 255), neither blank.
+execute_process(COMMAND ${COMPARE} ${OUT}/band_membrane.png ${OUT}/band_rigid.png 1 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message(STATUS "membrane against rigid wall: ${out} ${err}")
+if(rc EQUAL 0 OR err MATCHES "blank" OR NOT out MATCHES "mean absolute difference")
+  message(FATAL_ERROR "the membrane does not show in ${OUT}/band_membrane.png: ${out} ${err}")
+endif()
