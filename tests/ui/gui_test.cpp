@@ -96,6 +96,7 @@ private slots:
         }
         panel.setCurves({rows}, {100});
         QCOMPARE(panel.localisationPointCount(), 36);
+        QTest::qWait(200);   // the charts lay out
         const QString stem = QString(TRIAXLAB_SCREENSHOT) + ".plots/lab";
         QDir().mkpath(QFileInfo(stem).path());
         const QStringList files = panel.exportAll(stem);
@@ -142,6 +143,9 @@ private slots:
         for (int y = 0; y < plain.height(); y += 2)
             for (int x = 0; x < plain.width(); x += 2) changed += plain.pixel(x, y) != banded.pixel(x, y);
         qInfo("band plane changed %ld of %d sampled pixels", changed, plain.width() * plain.height() / 4);
+        QCOMPARE(plain.size(), banded.size());
+        QVERIFY(banded.save(QString::fromStdString(dir) + "/band_plane.png"));
+        plain.save(QString::fromStdString(dir) + "/no_band_plane.png");
         QVERIFY(changed > plain.width() * plain.height() / 4 / 100);
 
         // Measured from the state itself nothing has moved: no band.

@@ -289,6 +289,7 @@ TEST(StateIo, MembraneTravelsWithTheParticleState) {
     Snapshot s = test::latticeSpecimen();
     s.walls.membrane.build(0.0105, 0.0, 0.040, 0.002);
     s.walls.membrane.position[7].x() += 0.0003;   // a bulge
+    s.step = 98765;
     const std::string dir = ::testing::TempDir() + "/triaxlab_membrane_state";
     std::filesystem::create_directories(dir);
     const std::string path = dir + "/test_100kPa_particles.vtp";
@@ -297,6 +298,7 @@ TEST(StateIo, MembraneTravelsWithTheParticleState) {
     EXPECT_EQ(io::membraneVtpPath(dir + "/frame_0003.vtp"), dir + "/frame_0003_membrane.vtp");
     ASSERT_TRUE(std::filesystem::exists(io::membraneVtpPath(path)));
     const Snapshot back = render::readSnapshotVtp(path);
+    EXPECT_EQ(back.step, 98765);
     const Membrane& m = back.walls.membrane;
     ASSERT_TRUE(m.active());
     EXPECT_EQ(m.rings, s.walls.membrane.rings);

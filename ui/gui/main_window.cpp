@@ -184,6 +184,8 @@ QLayout* MainWindow::buildBandBar() {
     connect(m_bandBox, &QCheckBox::toggled, this, [this](bool on) { m_options.showBandPlane = on; redraw(); });
     m_bandLabel = new QLabel;
     m_bandLabel->setObjectName("bandLabel");
+    m_bandLabel->setMinimumWidth(300);
+    m_bandLabel->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);   // its text must not resize the view
     bar->addWidget(new QLabel("strain reference"));
     bar->addWidget(m_referenceBox, 1);
     bar->addWidget(m_bandBox);

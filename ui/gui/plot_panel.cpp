@@ -56,8 +56,7 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
         {"eps_v_eps_a", "Volumetric strain (compression +)", "axial strain eps_a [%]", "eps_v [%]"},
         {"stress_path", "Stress path", "p [kPa]", "q [kPa]"},
         {"mohr", "Mohr circles at peak, failure envelope", "normal stress [kPa]", "shear stress [kPa]"},
-        {"localisation", "Shear band: localisation index (share of shear in the top 10 % of spheres)",
-         "axial strain eps_a [%]", "localisation index [-]"},
+        {"localisation", "Shear band localisation index", "axial strain eps_a [%]", "index [-]"},
     };
     int k = 0;
     for (const auto& s : specs) {
@@ -85,8 +84,18 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
             menu.addAction("Reset zoom", [raw] { fitAxes(raw->x, raw->y, raw->series, raw->key == "mohr"); });
             menu.exec(raw->view->mapToGlobal(at));
         });
-        if (plot->key == "localisation") grid->addWidget(plot->view, 2, 0, 1, 2);   // under q - eps_a, full width
-        else grid->addWidget(plot->view, k / 2, k % 2);
+        if (plot->key == "localisation") {
+            // Full width under the others, no legend (the colours are those of the plots above):
+            // a short chart that keeps its axis labels.
+            chart->legend()->hide();
+            chart->setTitle(QString("%1 (a band above %2, dashed)").arg(s.title).arg(BandOptions{}.localisedThreshold, 0, 'f', 2));
+            chart->setToolTip("Share of the total local shear strain carried by the most strained 10 % of the spheres: "
+                              "0.1 when uniform, towards 1 when a thin band carries it");
+            plot->view->setMinimumHeight(230);   // shorter, QtCharts elides the axis labels
+            grid->addWidget(plot->view, 2, 0, 1, 2);
+        } else {
+            grid->addWidget(plot->view, k / 2, k % 2);
+        }
         m_plots.push_back(std::move(plot));
         ++k;
     }
@@ -189,6 +198,7 @@ void PlotPanel::setCurves(const std::vector<std::shared_ptr<const std::vector<Me
     }
     m_curves = curves;
     for (std::size_t k = 0; k < m_plots.size(); ++k) fitAxes(m_plots[k]->x, m_plots[k]->y, m_plots[k]->series, k == 3);
+    m_plots[kLocalisationPlot]->y->setRange(0, 1);   // the index's own range: the band shows as the rise from 0.1
 }
 
 int PlotPanel::localisationPointCount() const {

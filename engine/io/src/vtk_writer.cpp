@@ -39,7 +39,10 @@ void writeParticlesVtp(const std::string& path, const Snapshot& s) {
     out << "\n</DataArray>\n";
     out << "<DataArray type=\"Float64\" Name=\"state\" NumberOfTuples=\"4\" format=\"ascii\">\n"
         << s.latest.axialStrain << ' ' << s.latest.volumetricStrain << ' ' << s.latest.q << ' ' << s.latest.sigma3
-        << "\n</DataArray>\n</FieldData>\n"
+        << "\n</DataArray>\n"
+        << "<DataArray type=\"Int64\" Name=\"step\" NumberOfTuples=\"1\" format=\"ascii\">\n" << s.step << "\n</DataArray>\n"
+        << "<DataArray type=\"Float64\" Name=\"time\" NumberOfTuples=\"1\" format=\"ascii\">\n" << s.time << "\n</DataArray>\n"
+        << "</FieldData>\n"
         << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n << "\">\n<PointData Scalars=\"radius\">\n";
     scalarArray(out, "radius", s.radius);
     std::vector<double> diameter(n), angle(n), speed(n);

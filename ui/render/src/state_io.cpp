@@ -62,6 +62,9 @@ Snapshot readSnapshotVtp(const std::string& path) {
         s.latest.q = state->GetTuple1(2);
         s.latest.sigma3 = state->GetTuple1(3);
     }
+    if (vtkDataArray* step = fd->GetArray("step"); step && step->GetNumberOfTuples() == 1)
+        s.step = static_cast<std::int64_t>(step->GetTuple1(0));
+    if (vtkDataArray* time = fd->GetArray("time"); time && time->GetNumberOfTuples() == 1) s.time = time->GetTuple1(0);
     s.stage = Stage::Finished;
     if (const std::string membrane = io::membraneVtpPath(path); std::filesystem::exists(membrane))
         s.walls.membrane = readMembraneVtp(membrane);
