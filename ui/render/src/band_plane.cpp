@@ -30,9 +30,10 @@ std::vector<Vec3> clipConvex(const std::vector<Vec3>& polygon, const Vec3& m, do
 
 }  // namespace
 
-ShearBand shownBand(const Snapshot& s, const SceneOptions& o) {
+ShearBand shownBand(const Snapshot& s, const SceneOptions& o, const std::vector<double>* shearStrain) {
     const bool ownReference = referenceApplies(s, o.reference.get());
     if (!ownReference && s.latest.band.spheres > 0) return s.latest.band;
+    if (shearStrain && shearStrain->size() == s.position.size()) return detectShearBand(s.position, *shearStrain);
     return detectShearBand(s.position, localStrainOf(s, o.reference.get()).shearStrain);
 }
 

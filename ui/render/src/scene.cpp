@@ -111,7 +111,8 @@ std::pair<double, double> Scene::colorRange() const { return m->range; }
 const ShearBand& Scene::band() const { return m->band; }
 
 void Scene::show(const Snapshot& snapshot, const SceneOptions& options) {
-    vtkSmartPointer<vtkPolyData> spheres = spherePolyData(snapshot, options);
+    const std::vector<double> values = colorValues(snapshot, options.color, options.reference.get());
+    vtkSmartPointer<vtkPolyData> spheres = spherePolyData(snapshot, options, values);
     double range[2] = {0, 1};
     if (spheres->GetNumberOfPoints() > 0) spheres->GetPointData()->GetArray("color")->GetRange(range);
     if (range[1] <= range[0]) range[1] = range[0] + (range[0] == 0 ? 1.0 : std::abs(range[0]) * 1e-3);
@@ -125,7 +126,13 @@ void Scene::show(const Snapshot& snapshot, const SceneOptions& options) {
     const bool membrane = options.showWalls && snapshot.walls.membrane.active();
     if (membrane) m->membraneMapper->SetInputData(membranePolyData(snapshot, options));
     m->membrane->SetVisibility(membrane);
-    m->band = options.showBandPlane ? shownBand(snapshot, options) : ShearBand{};
+    if (options.showBandPlane && options.color == ColorField::ShearStrain) {
+        std::vector<double> strain(values);   // the colour is the band's field, in %
+        for (double& g : strain) g /= 100.0;
+        m->band = shownBand(snapshot, options, &strain);
+    } else {
+        m->band = options.showBandPlane ? shownBand(snapshot, options) : ShearBand{};
+    }
     m->bandActor->SetVisibility(m->band.localised);
     if (m->band.localised) m->bandMapper->SetInputData(bandPlanePolyData(m->band, snapshot.walls, options));
     if (options.showForceChains && !snapshot.contactPairForce.empty()) {

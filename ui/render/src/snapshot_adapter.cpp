@@ -139,8 +139,11 @@ std::vector<double> colorValues(const Snapshot& s, ColorField field, const Snaps
 }
 
 vtkSmartPointer<vtkPolyData> spherePolyData(const Snapshot& s, const SceneOptions& o) {
+    return spherePolyData(s, o, colorValues(s, o.color, o.reference.get()));
+}
+
+vtkSmartPointer<vtkPolyData> spherePolyData(const Snapshot& s, const SceneOptions& o, const std::vector<double>& values) {
     const std::vector<std::size_t> shown = shownSpheres(s, o);
-    const std::vector<double> values = colorValues(s, o.color, o.reference.get());
     auto points = vtkSmartPointer<vtkPoints>::New();
     points->SetDataTypeToDouble();
     points->SetNumberOfPoints(static_cast<vtkIdType>(shown.size()));

@@ -26,7 +26,9 @@ LocalStrain localStrainOf(const Snapshot& snapshot, const Snapshot* reference);
 /// The band to draw: the engine's (snapshot.latest.band) when it has spheres and no reference
 /// of the options applies (the engine measures from the start of shearing); otherwise detected
 /// from the local shear strain since the options' reference.
-ShearBand shownBand(const Snapshot& snapshot, const SceneOptions& options);
+/// `shearStrain` [-] per sphere, when the caller has it already (it is the local shear strain
+/// since the options' reference), saves computing it again.
+ShearBand shownBand(const Snapshot& snapshot, const SceneOptions& options, const std::vector<double>* shearStrain = nullptr);
 /// The band's plane clipped to the specimen (the cylinder of the walls or the membrane,
 /// between the platens) and, with a half cut, to the back half: one convex polygon with cell
 /// array "normal" = band.normal. Empty when the band is not localised.
@@ -34,6 +36,8 @@ vtkSmartPointer<vtkPolyData> bandPlanePolyData(const ShearBand& band, const Wall
 
 /// Points (shown spheres), point arrays "radius" [m] and "color" (the field), verts.
 vtkSmartPointer<vtkPolyData> spherePolyData(const Snapshot& snapshot, const SceneOptions& options);
+/// The same with the colour values of every sphere given (colorValues(snapshot, options.color, ...)).
+vtkSmartPointer<vtkPolyData> spherePolyData(const Snapshot& snapshot, const SceneOptions& options, const std::vector<double>& values);
 /// Platens (cells with wall_id -1, -2) and segment bands (wall_id = segment), drawn radius
 /// exaggerated per the options. With an active membrane, the platens only.
 vtkSmartPointer<vtkPolyData> wallPolyData(const Snapshot& snapshot, const SceneOptions& options);
