@@ -59,6 +59,12 @@ private slots:
                 if (before.pixel(x, y) != after.pixel(x, y)) ++changed;
         qInfo("colour switch changed %ld of %d sampled pixels", changed, before.width() * before.height() / 4);
         QVERIFY(changed > before.width() * before.height() / 4 / 50);
+        // A strain reference taken from the live state stays while the paused engine is polled.
+        window.setStrainReferenceToCurrent();
+        QTest::qWait(200);
+        QVERIFY(window.sceneOptions().reference);
+        window.clearStrainReference();
+        QVERIFY(!window.sceneOptions().reference);
         QVERIFY(window.grab().save(TRIAXLAB_SCREENSHOT));
         QVERIFY(window.replayFrameCount() > 0);
         window.replayFrame(0);   // replay the first stored frame, then back to live

@@ -206,6 +206,7 @@ void MainWindow::updateReferenceBox() {
 
 void MainWindow::setStrainReferenceToCurrent() {
     m_options.reference = m_shown;
+    m_referenceTest = m_last ? m_last->currentTest : -1;
     updateReferenceBox();
     redraw();
 }
@@ -465,6 +466,13 @@ void MainWindow::poll() {
         m_lastDraw = now;
         redraw();
         m_lastDrawCost = std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
+    }
+    // The tests of a series start from the same spheres: a reference from another test, or
+    // from before a reset, would apply but mean nothing.
+    if (m_options.reference && m_openedFrames.empty() && !m_replaying && m_shown &&
+        (p->currentTest != m_referenceTest || m_shown->step < m_options.reference->step)) {
+        clearStrainReference();
+        statusBar()->showMessage("strain reference back to the start of shearing: another test or a reset", 10000);
     }
     if (m_openedCurves.empty()) m_plots->setCurves(p->curves, p->confining_kPa);
     updateStatus(*p);

@@ -97,6 +97,7 @@ private:
     QComboBox* m_referenceBox = nullptr;
     QCheckBox* m_bandBox = nullptr;
     QLabel* m_bandLabel = nullptr;
+    int m_referenceTest = -1;   ///< test of the series the strain reference was taken in
     QTimer m_poll;
     std::shared_ptr<const Publication> m_last;
     std::shared_ptr<const Snapshot> m_shown;
