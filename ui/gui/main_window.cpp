@@ -146,6 +146,7 @@ QWidget* MainWindow::buildViewPanel() {
     bar->addWidget(bulge);
     bar->addWidget(chains);
     layout->addLayout(bar);
+    layout->addLayout(buildBandBar());
     m_view = new QVTKOpenGLNativeWidget;
     vtkNew<vtkGenericOpenGLRenderWindow> window;
     window->SetMultiSamples(0);   // RENDERING.md: black grabs and 3x slower with multisampling
@@ -166,6 +167,57 @@ QWidget* MainWindow::buildViewPanel() {
     connect(m_replay, &QSlider::valueChanged, this, [this](int v) { showFrame(v); });
     return panel;
 }
+
+QLayout* MainWindow::buildBandBar() {
+    auto* bar = new QHBoxLayout;
+    m_referenceBox = new QComboBox;
+    m_referenceBox->setObjectName("strainReference");
+    m_referenceBox->setToolTip("State that the local shear strain, D2min and rotation are measured from");
+    updateReferenceBox();
+    connect(m_referenceBox, qOverload<int>(&QComboBox::activated), this, [this](int index) {
+        if (index == 0) clearStrainReference();
+        else if (index == m_referenceBox->count() - 1) setStrainReferenceToCurrent();
+    });
+    m_bandBox = new QCheckBox("band plane");
+    m_bandBox->setObjectName("bandPlane");
+    m_bandBox->setToolTip("Draw the fitted shear band plane when the band is localised");
+    connect(m_bandBox, &QCheckBox::toggled, this, [this](bool on) { m_options.showBandPlane = on; redraw(); });
+    m_bandLabel = new QLabel;
+    m_bandLabel->setObjectName("bandLabel");
+    m_bandLabel->setMinimumWidth(300);
+    m_bandLabel->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);   // its text must not resize the view
+    bar->addWidget(new QLabel("strain reference"));
+    bar->addWidget(m_referenceBox, 1);
+    bar->addWidget(m_bandBox);
+    bar->addWidget(m_bandLabel, 1);
+    return bar;
+}
+
+void MainWindow::updateReferenceBox() {
+    m_referenceBox->blockSignals(true);
+    m_referenceBox->clear();
+    m_referenceBox->addItem("start of shearing");
+    if (const auto& r = m_options.reference)
+        m_referenceBox->addItem(QString("state at step %1 (eps_a %2 %)").arg(r->step).arg(100 * r->latest.axialStrain, 0, 'f', 2));
+    m_referenceBox->addItem("set to current state");
+    m_referenceBox->setCurrentIndex(m_options.reference ? 1 : 0);
+    m_referenceBox->blockSignals(false);
+}
+
+void MainWindow::setStrainReferenceToCurrent() {
+    m_options.reference = m_shown;
+    m_referenceTest = m_last ? m_last->currentTest : -1;
+    updateReferenceBox();
+    redraw();
+}
+
+void MainWindow::clearStrainReference() {
+    m_options.reference.reset();
+    updateReferenceBox();
+    redraw();
+}
+
+void MainWindow::setBandPlaneShown(bool on) { m_bandBox->setChecked(on); }
 
 void MainWindow::buildMenus() {
     QMenu* file = menuBar()->addMenu("&File");
@@ -238,6 +290,7 @@ void MainWindow::applyConfig(const SimulationConfig& config) {
     m_setup->setConfig(config);
     m_plots->clear();
     m_shown.reset();
+    clearStrainReference();   // another specimen
     QMetaObject::invokeMethod(m_engine, "setConfig", Qt::QueuedConnection, Q_ARG(triaxlab::SimulationConfig, config));
 }
 
@@ -318,7 +371,8 @@ void MainWindow::openRun(const QString& dirName) {
         std::vector<std::string> files;
         if (std::filesystem::is_directory(stem + "_frames"))
             for (const auto& e : std::filesystem::directory_iterator(stem + "_frames"))
-                if (e.path().extension() == ".vtp") files.push_back(e.path().string());
+                if (e.path().extension() == ".vtp" && !e.path().string().ends_with("_membrane.vtp"))
+                    files.push_back(e.path().string());   // membrane files are read with their frame
         std::sort(files.begin(), files.end());
         std::vector<std::shared_ptr<const Snapshot>> test;
         for (const auto& f : files) {
@@ -386,6 +440,15 @@ void MainWindow::redraw() {
     m_scene.show(*m_shown, m_options);
     m_view->renderWindow()->Render();
     ++m_frames;
+    if (!m_options.showBandPlane) {
+        m_bandLabel->clear();
+    } else {
+        const ShearBand& b = m_scene.band();
+        m_bandLabel->setText(b.localised ? QString("band %1 deg to horizontal, %2 mm thick, index %3")
+                                               .arg(b.inclination_deg, 0, 'f', 1).arg(1e3 * b.thickness, 0, 'f', 1)
+                                               .arg(b.localisationIndex, 0, 'f', 2)
+                                         : QString("no band: index %1").arg(b.localisationIndex, 0, 'f', 2));
+    }
 }
 
 void MainWindow::poll() {
@@ -403,6 +466,13 @@ void MainWindow::poll() {
         m_lastDraw = now;
         redraw();
         m_lastDrawCost = std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
+    }
+    // The tests of a series start from the same spheres: a reference from another test, or
+    // from before a reset, would apply but mean nothing.
+    if (m_options.reference && m_openedFrames.empty() && !m_replaying && m_shown &&
+        (p->currentTest != m_referenceTest || m_shown->step < m_options.reference->step)) {
+        clearStrainReference();
+        statusBar()->showMessage("strain reference back to the start of shearing: another test or a reset", 10000);
     }
     if (m_openedCurves.empty()) m_plots->setCurves(p->curves, p->confining_kPa);
     updateStatus(*p);
