@@ -11,45 +11,173 @@
 
 namespace triaxlab {
 
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Vec3 normalOf(double inclination_deg, double azimuth_deg) {
+    const double t = inclination_deg * kDeg, a = azimuth_deg * kDeg;
+    return {std::sin(t) * std::cos(a), std::sin(t) * std::sin(a), std::cos(t)};
+}
+
+struct SlabFit {
+    double mean = -1;       ///< mean field in the best slab
+    double offset = 0;      ///< plane offset n . x at the slab's middle [m]
+    int count = 0;
+    double score = -1;      ///< what the slab is chosen by
+};
+
+// Best slab of width `slab` along direction n: projections binned at slab / 4, a sliding
+// window of 4 bins; slabs with fewer than minCount points are not considered.
+SlabFit bestSlab(const std::vector<Vec3>& x, const std::vector<double>& f, const Vec3& n, double slab, int minCount,
+                 std::vector<double>& sum, std::vector<int>& count) {
+    double lo = 1e300, hi = -1e300;
+    for (const Vec3& p : x) {
+        const double s = n.dot(p);
+        lo = std::min(lo, s);
+        hi = std::max(hi, s);
+    }
+    const double bin = slab / 4.0;
+    const int bins = static_cast<int>((hi - lo) / bin) + 1;
+    sum.assign(bins, 0.0);
+    count.assign(bins, 0);
+    double total = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        const int b = std::min(bins - 1, static_cast<int>((n.dot(x[i]) - lo) / bin));
+        sum[b] += f[i];
+        ++count[b];
+        total += f[i];
+    }
+    SlabFit best;
+    for (int b = 0; b + 4 <= bins; ++b) {
+        double s = 0;
+        int c = 0;
+        for (int k = b; k < b + 4; ++k) {
+            s += sum[k];
+            c += count[k];
+        }
+        if (c < minCount || c >= static_cast<int>(x.size())) continue;
+        // Between-class spread n_in n_out (m_in - m_out)^2 / n^2 (Otsu): the mean alone
+        // favours short slabs, which keep a larger share of a misaligned band.
+        const double inside = s / c, outside = (total - s) / (static_cast<double>(x.size()) - c);
+        const double score = inside > outside ? double(c) * (double(x.size()) - c) * (inside - outside) * (inside - outside) : 0.0;
+        if (score > best.score) best = {inside, lo + (b + 2) * bin, c, score};
+    }
+    return best;
+}
+
+}  // namespace
+
 ShearBand detectShearBand(const std::vector<Vec3>& positions, const std::vector<double>& shearStrain, const BandOptions& options) {
     ShearBand band;
     const std::size_t n = std::min(positions.size(), shearStrain.size());
     if (n < 10) return band;
-    std::vector<std::size_t> order(n);
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return shearStrain[a] > shearStrain[b]; });
+    std::vector<Vec3> x(positions.begin(), positions.begin() + n);
+    std::vector<double> f(n);
+    for (std::size_t i = 0; i < n; ++i) f[i] = std::max(0.0, shearStrain[i]);
+    std::vector<double> sorted = f;
+    std::sort(sorted.begin(), sorted.end(), std::greater<>());
     const std::size_t top = std::max<std::size_t>(4, static_cast<std::size_t>(std::ceil(options.topShare * double(n))));
-    double total = 0, carried = 0;
-    for (std::size_t i = 0; i < n; ++i) total += std::max(0.0, shearStrain[i]);
-    for (std::size_t k = 0; k < top; ++k) carried += std::max(0.0, shearStrain[order[k]]);
+    const double total = std::accumulate(sorted.begin(), sorted.end(), 0.0);
     if (total <= 0) return band;
-    band.localisationIndex = carried / total;
-    band.localised = band.localisationIndex > options.localisedThreshold;
-    // Weighted plane through the most strained spheres.
-    double weight = 0;
-    Vec3 mean = Vec3::Zero();
-    for (std::size_t k = 0; k < top; ++k) {
-        const double w = std::max(0.0, shearStrain[order[k]]);
-        mean += w * positions[order[k]];
-        weight += w;
+    band.localisationIndex = std::accumulate(sorted.begin(), sorted.begin() + std::min(top, n), 0.0) / total;
+    const double mean = total / double(n);
+
+    // Slab width: a fraction of the point cloud's extent (about 10 mean spacings in a
+    // specimen of some thousand spheres).
+    Vec3 lo = x[0], hi = x[0];
+    for (const Vec3& p : x) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
     }
-    if (weight <= 0) return band;
-    mean /= weight;
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (std::size_t k = 0; k < top; ++k) {
-        const Vec3 d = positions[order[k]] - mean;
-        cov += std::max(0.0, shearStrain[order[k]]) * d * d.transpose();
+    const double volume = (hi - lo).prod();
+    const double spacing = std::cbrt(volume / double(n));
+    const double slab = options.slabThickness > 0 ? options.slabThickness * spacing : 0.12 * (hi - lo).maxCoeff();
+    const int minCount = std::max(5, static_cast<int>(0.05 * double(n)));
+    std::vector<double> sum;
+    std::vector<int> count;
+    double bestScore = -1, bestTheta = 0, bestPhi = 0;
+    SlabFit best;
+    auto tryDirection = [&](double theta, double phi) {
+        const SlabFit fit = bestSlab(x, f, normalOf(theta, phi), slab, minCount, sum, count);
+        if (fit.score > bestScore) {
+            bestScore = fit.score;
+            best = fit;
+            bestTheta = theta;
+            bestPhi = phi;
+        }
+    };
+    for (double theta = 0; theta < 89.9; theta += 3.0)
+        for (double phi = 0; phi < 360.0; phi += theta == 0 ? 360.0 : 10.0) tryDirection(theta, phi);
+    const double coarseTheta = bestTheta, coarsePhi = bestPhi;
+    for (double dt = -3.0; dt <= 3.0; dt += 0.5)
+        for (double dp = -10.0; dp <= 10.0; dp += 1.0) tryDirection(std::clamp(coarseTheta + dt, 0.0, 89.5), coarsePhi + dp);
+    if (best.count == 0) return band;
+    // Refine: the least-squares plane of the strain in excess of the rest, over the points
+    // within a slab width of the scanned plane (the scan's grid and its preference for
+    // shorter slabs bias the angle by a few degrees; the weighted fit does not).
+    Vec3 normal = normalOf(bestTheta, bestPhi);
+    double offset = best.offset;
+    const double outside = (total - best.mean * best.count) / std::max(1.0, double(n) - best.count);
+    for (int pass = 0; pass < 3; ++pass) {
+        double weight = 0;
+        Vec3 m = Vec3::Zero();
+        for (std::size_t i = 0; i < n; ++i) {
+            const double w = f[i] - outside;
+            if (w <= 0 || std::abs(normal.dot(x[i]) - offset) > slab) continue;
+            m += w * x[i];
+            weight += w;
+        }
+        if (weight <= 0) break;
+        m /= weight;
+        Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+        for (std::size_t i = 0; i < n; ++i) {
+            const double w = f[i] - outside;
+            if (w <= 0 || std::abs(normal.dot(x[i]) - offset) > slab) continue;
+            cov += w * (x[i] - m) * (x[i] - m).transpose();
+        }
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov / weight);
+        Vec3 refined = eig.eigenvectors().col(0);
+        if (refined.dot(normal) < 0) refined = -refined;
+        if (refined.dot(normal) < std::cos(15.0 * kDeg)) break;   // the fit left the band: keep the scan's plane
+        normal = refined;
+        offset = normal.dot(m);
     }
-    cov /= weight;
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-    Vec3 normal = eig.eigenvectors().col(0);   // smallest spread: across the band
-    if (normal.z() < 0) normal = -normal;
-    band.centre = mean;
+    if (normal.z() < 0) {
+        normal = -normal;
+        offset = -offset;
+    }
+    best.offset = offset;
     band.normal = normal;
-    // The plane's angle to the horizontal equals the normal's angle to the vertical.
-    band.inclination_deg = std::acos(std::clamp(std::abs(normal.z()), 0.0, 1.0)) * 180.0 / std::numbers::pi;
-    band.thickness = 2.0 * std::sqrt(std::max(0.0, eig.eigenvalues()[0]));
-    band.spheres = static_cast<int>(top);
+    // The plane's angle to the horizontal is the normal's to the vertical.
+    band.inclination_deg = std::acos(std::clamp(std::abs(normal.z()), 0.0, 1.0)) / kDeg;
+    // Contrast and centre from the refined plane's slab.
+    Vec3 centre = Vec3::Zero();
+    double inside = 0;
+    int inSlab = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        if (std::abs(normal.dot(x[i]) - best.offset) <= 0.5 * slab) {
+            centre += x[i];
+            inside += f[i];
+            ++inSlab;
+        }
+    band.centre = inSlab > 0 ? Vec3(centre / double(inSlab)) : Vec3(best.offset * normal);
+    band.spheres = inSlab;
+    band.contrast = inSlab > 0 ? inside / inSlab / mean : best.mean / mean;
+    band.localised = band.contrast > options.contrastThreshold;
+    // Thickness: width of the strain profile along the normal at half its height above the mean.
+    bestSlab(x, f, normal, slab, minCount, sum, count);   // fills the profile's bins
+    double lower = 1e300;
+    for (const Vec3& p : x) lower = std::min(lower, normal.dot(p));
+    const double bin = slab / 4.0;
+    std::vector<double> profile(sum.size(), 0.0);
+    for (std::size_t b = 0; b < sum.size(); ++b) profile[b] = count[b] > 0 ? sum[b] / count[b] : 0.0;
+    const int peak = std::clamp(static_cast<int>((best.offset - lower) / bin), 0, static_cast<int>(profile.size()) - 1);
+    const double half = 0.5 * (profile[peak] + mean);
+    int left = peak, right = peak;
+    while (left > 0 && profile[left - 1] > half) --left;
+    while (right + 1 < static_cast<int>(profile.size()) && profile[right + 1] > half) ++right;
+    band.thickness = (right - left + 1) * bin;
     return band;
 }
 

@@ -36,7 +36,7 @@ int bandCommand(const BandCommandOptions& o) {
     for (double r : state.radius) meanD += 2.0 * r;
     meanD /= std::max<std::size_t>(1, state.radius.size());
     std::cout << std::fixed << std::setprecision(3) << "localisation index " << b.localisationIndex
-              << (b.localised ? " (localised)" : " (not localised)") << "\n"
+              << ", band contrast " << b.contrast << (b.localised ? " (localised)" : " (not localised)") << "\n"
               << std::setprecision(1) << "band inclination   " << b.inclination_deg << " deg to the horizontal\n"
               << "band thickness     " << std::setprecision(2) << b.thickness * 1e3 << " mm = " << b.thickness / meanD
               << " mean diameters\n"

@@ -10,24 +10,35 @@ namespace triaxlab {
 
 struct BandOptions {
     double topShare = 0.10;            ///< share of the spheres counted as "most strained" [-]
-    double localisedThreshold = 0.30;  ///< localisation index above which a band is reported [-]
+    /// A band is reported when the slab of the best plane carries this many times the mean
+    /// shear strain of all spheres [-].
+    double contrastThreshold = 1.4;
+    /// Thickness of the slab scanned for the band, in mean sphere spacings; 0 = 0.12 x the
+    /// extent of the points along the plane's normal [-].
+    double slabThickness = 0;
 };
 
 struct ShearBand {
     /// Share of the total shear strain carried by the most strained topShare of the spheres:
     /// topShare for a perfectly uniform field, towards 1 when a thin band carries it all [-].
     double localisationIndex = 0;
+    /// Mean shear strain in the band's slab over the mean of all spheres: 1 when uniform [-].
+    double contrast = 0;
     bool localised = false;
-    Vec3 centre = Vec3::Zero();        ///< a point of the fitted band plane [m]
+    Vec3 centre = Vec3::Zero();        ///< a point of the band plane [m]
     Vec3 normal = Vec3::UnitZ();       ///< unit normal of the band plane
     double inclination_deg = 0;        ///< angle between the band plane and the horizontal [deg]
-    double thickness = 0;              ///< 2 x RMS distance of the band's spheres from the plane [m]
-    int spheres = 0;                   ///< spheres in the band
+    double thickness = 0;              ///< width of the band's strain profile at half its height above the rest [m]
+    int spheres = 0;                   ///< spheres in the band's slab
 };
 
-/// Fits the band: the strain-weighted least-squares plane (smallest principal axis of the
-/// weighted covariance) through the most strained spheres. `shearStrain` per sphere, same order
-/// as `positions`.
+/// Finds the band as the slab (plane and thickness) that best splits the shear strain into a
+/// strained inside and a quieter outside (Otsu's between-class spread): every direction
+/// (inclination 0-87 deg every 3, azimuth every 10, then 0.5 and 1 deg around the best) and
+/// offset is scanned through a histogram of the projections, so the noise of single spheres
+/// averages out over the slab; then refined by the weighted least-squares plane of the excess
+/// strain near it.
+/// `shearStrain` per sphere, same order as `positions`.
 ShearBand detectShearBand(const std::vector<Vec3>& positions, const std::vector<double>& shearStrain, const BandOptions& options = {});
 
 /// Per-sphere field averaged over the spheres within `radius` [m] of each (Gaussian weights of

@@ -12,7 +12,7 @@ void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement
     if (!out) throw std::runtime_error(path + ": cannot write");
     out << "eps_a_pct,q_kPa,eps_v_pct,p_kPa,sigma1_kPa,sigma3_kPa,time_s,step,coordination,unbalanced,"
            "kinetic_J,inertial,porosity,sxx_particle_kPa,syy_particle_kPa,szz_particle_kPa,localisation_index,"
-           "band_inclination_deg,band_thickness_mm";
+           "band_contrast,band_inclination_deg,band_thickness_mm";
     const std::size_t segments = rows.empty() ? 0 : rows.front().segmentSigma3.size();
     if (segments > 1)
         for (std::size_t s = 0; s < segments; ++s) out << ",sigma3_seg" << s << "_kPa";
@@ -22,7 +22,7 @@ void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement
             << m.sigma1 / 1e3 << ',' << m.sigma3 / 1e3 << ',' << m.time << ',' << m.step << ',' << m.coordination << ','
             << m.unbalanced << ',' << m.kineticEnergy << ',' << m.inertialNumber << ',' << m.porosity << ','
             << m.particleStress[0] / 1e3 << ',' << m.particleStress[1] / 1e3 << ',' << m.particleStress[2] / 1e3 << ','
-            << m.band.localisationIndex << ',' << m.band.inclination_deg << ',' << 1e3 * m.band.thickness;
+            << m.band.localisationIndex << ',' << m.band.contrast << ',' << m.band.inclination_deg << ',' << 1e3 * m.band.thickness;
         if (segments > 1)
             for (double s : m.segmentSigma3) out << ',' << s / 1e3;
         out << "\n";
@@ -53,7 +53,7 @@ std::vector<Measurement> readMeasurementsCsv(const std::string& path) {
             if (header[k] == name) return static_cast<int>(k);
         return -1;
     };
-    const int li = optional("localisation_index"), bi = optional("band_inclination_deg");
+    const int li = optional("localisation_index"), bi = optional("band_inclination_deg"), bc = optional("band_contrast");
     std::vector<Measurement> rows;
     for (int number = 2; std::getline(in, line); ++number) {
         if (line.empty()) continue;
@@ -81,6 +81,7 @@ std::vector<Measurement> readMeasurementsCsv(const std::string& path) {
         m.step = static_cast<std::int64_t>(v[st]);
         if (li >= 0) m.band.localisationIndex = v[li];
         if (bi >= 0) m.band.inclination_deg = v[bi];
+        if (bc >= 0) m.band.contrast = v[bc];
         rows.push_back(m);
     }
     return rows;

@@ -174,6 +174,7 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
             const BandTheories theory = bandTheories(f.phi_peak_deg, f.psi_max_deg);
             t["band_localised"] = b.localised;
             t["band_index"] = b.localisationIndex;
+            t["band_contrast"] = b.contrast;
             t["band_inclination_deg"] = b.inclination_deg;
             t["band_thickness_d50"] = result.d50 > 0 ? b.thickness / result.d50 : 0.0;
             t["band_coulomb_deg"] = theory.coulomb_deg;
