@@ -85,6 +85,23 @@ if(TRIAXLAB_BUILD_GUI)
             -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/ui/data/compare_small.json -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare_window
             -P ${CMAKE_CURRENT_SOURCE_DIR}/ui/compare_window_check.cmake)
   set_tests_properties(gui_compare_workspace_matches_the_cli PROPERTIES TIMEOUT 600)
+
+  # Fingerprint plots, Add and calibrate, and the measured overlay on the live plots, against a
+  # set the CLI synthesises with a hidden platen friction (1 % noise); one CTest test per function.
+  add_executable(triaxlab_compare_gui_tests ui/compare_gui_test.cpp)
+  target_compile_definitions(triaxlab_compare_gui_tests PRIVATE
+    TRIAXLAB_COMPARE_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/ui/data/compare_small.json")
+  target_link_libraries(triaxlab_compare_gui_tests PRIVATE triaxlab_gui Qt5::Test triaxlab_warnings)
+  set(compare_gui ${CMAKE_CURRENT_BINARY_DIR}/compare_gui)
+  add_test(NAME gui_compare_synth_hidden_platen_friction
+    COMMAND $<TARGET_FILE:triaxlab-cli> synth ${CMAKE_CURRENT_SOURCE_DIR}/ui/data/compare_small.json --noise 1
+            --out ${compare_gui}/set --set boundary.platen_friction=0.5)
+  set_tests_properties(gui_compare_synth_hidden_platen_friction PROPERTIES TIMEOUT 300 FIXTURES_SETUP compare_gui_set)
+  foreach(check measuredOverlayOnLivePlots addAndCalibrateRecordsTheErrorHistory fingerprintPlotHasASeriesPerProbe)
+    add_test(NAME gui_compare_${check} COMMAND triaxlab_compare_gui_tests ${check})
+    set_tests_properties(gui_compare_${check} PROPERTIES TIMEOUT 400 FIXTURES_REQUIRED compare_gui_set
+      ENVIRONMENT "TRIAXLAB_COMPARE_SET=${compare_gui}/set;TRIAXLAB_COMPARE_OUT=${compare_gui}")
+  endforeach()
 endif()
 add_test(NAME cli_diagnose_and_calibrate_write_their_json
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json

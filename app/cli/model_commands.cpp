@@ -94,8 +94,6 @@ int calibrateCommand(const ModelOptions& o) {
     model.onSimulation = [&](const std::string& label, int n) {
         if (!o.quiet) std::cerr << "  simulation " << n + 1 << ": " << label << std::endl;
     };
-    std::vector<std::string> names = o.params;
-    std::vector<std::string> fixed;
     const io::EffectInfo* added = nullptr;
     if (!o.add.empty()) {
         added = io::findEffect(o.add);
@@ -104,12 +102,11 @@ int calibrateCommand(const ModelOptions& o) {
             for (const auto& e : io::effectCatalogue()) known += " " + e.name;
             throw ConfigError("--add", "--add " + o.add + ": no such effect (known:" + known + ")");
         }
-        // Start at the probe the diagnosis would try first, unless the config already sets it.
-        fixed = added->switchOn;
-        fixed.push_back(added->strengthPath + "=" + std::to_string(added->probes.front()));
-        names.push_back(added->name);
     }
-    const auto free = freeParameters(names);
+    io::AddedEffect problem{freeParameters(o.params), {}};
+    // An added effect starts at the probe the diagnosis would try first.
+    if (added) problem = io::addEffect(*added, problem.free);
+    const auto& [free, fixed] = problem;
     // The error before: the model as given (no added effect).
     const io::Evaluation given = model.evaluate({});
     io::CalibrationOptions options;

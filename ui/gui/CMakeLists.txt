@@ -1,6 +1,7 @@
 # triaxlab_gui: the Qt widgets of the desktop lab (the executable is app/gui).
 set(CMAKE_AUTOMOC ON)
-add_library(triaxlab_gui engine_controller.cpp main_window.cpp plot_panel.cpp setup_panel.cpp sweep_window.cpp compare_window.cpp)
+add_library(triaxlab_gui engine_controller.cpp main_window.cpp plot_panel.cpp setup_panel.cpp sweep_window.cpp compare_window.cpp
+  calibration_panel.cpp)
 target_include_directories(triaxlab_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(triaxlab_gui PRIVATE TRIAXLAB_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
 target_link_libraries(triaxlab_gui PUBLIC triaxlab_render triaxlab_io triaxlab_plots Qt5::Widgets Qt5::Charts Qt5::Svg

@@ -3,6 +3,7 @@
 #include <QChart>
 #include <QApplication>
 #include <QChartView>
+#include <QComboBox>
 #include <QDir>
 #include <QDragEnterEvent>
 #include <QDropEvent>
@@ -16,6 +17,8 @@
 #include <QPointer>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QSpinBox>
+#include <QSplitter>
 #include <QStandardPaths>
 #include <QTabWidget>
 #include <QTableWidget>
@@ -23,8 +26,11 @@
 #include <QVBoxLayout>
 #include <thread>
 
+#include "calibration_panel.h"
 #include "compare_plots.h"
+#include "fingerprint_plots.h"
 #include "triaxlab/io/compare.h"
+#include "triaxlab/io/config_json.h"
 #include "triaxlab/io/diagnose.h"
 #include "triaxlab/io/measurements.h"
 
@@ -55,13 +61,22 @@ QTableWidgetItem* cell(const QString& text) {
     return item;
 }
 
+// QChartView::setChart releases the previous chart without deleting it.
+void replaceChart(QtCharts::QChartView* view, QtCharts::QChart* chart) {
+    QtCharts::QChart* old = view->chart();
+    view->setChart(chart);
+    delete old;
+}
+
 }  // namespace
 
 CompareWindow::CompareWindow(const SimulationConfig& config, QWidget* parent)
     : QDialog(parent), m_config(config), m_list(new QListWidget), m_compareButton(new QPushButton("Compare")),
-      m_diagnoseButton(new QPushButton("Diagnose")), m_progress(new QProgressBar), m_status(new QLabel), m_tabs(new QTabWidget),
-      m_qView(new QtCharts::QChartView), m_evView(new QtCharts::QChartView), m_errors(new QTableWidget), m_ranking(new QTableWidget),
-      m_log(new QTextEdit), m_alive(std::make_shared<std::atomic<bool>>(true)) {
+      m_diagnoseButton(new QPushButton("Diagnose")), m_addButton(new QPushButton("Add and calibrate")), m_cancelButton(new QPushButton("Cancel")),
+      m_saveFingerprints(new QPushButton("Save fingerprint plots (PNG)...")), m_effectBox(new QComboBox), m_maxEvaluations(new QSpinBox),
+      m_progress(new QProgressBar), m_status(new QLabel), m_tabs(new QTabWidget), m_qView(new QtCharts::QChartView),
+      m_evView(new QtCharts::QChartView), m_fingerprintView(new QtCharts::QChartView), m_calibration(new CalibrationPanel),
+      m_errors(new QTableWidget), m_ranking(new QTableWidget), m_log(new QTextEdit), m_alive(std::make_shared<std::atomic<bool>>(true)) {
     setWindowTitle("Compare with measurements: " + QString::fromStdString(config.name));
     setAcceptDrops(true);
     resize(1250, 820);
@@ -87,6 +102,33 @@ CompareWindow::CompareWindow(const SimulationConfig& config, QWidget* parent)
     buttons->addWidget(m_compareButton);
     buttons->addWidget(m_diagnoseButton);
     top->addLayout(buttons);
+    auto* adding = new QVBoxLayout;
+    auto* effectRow = new QHBoxLayout;
+    m_effectBox->setObjectName("effectBox");
+    m_effectBox->setToolTip("The effect Add and calibrate enables; selecting a row of the diagnosis picks it");
+    effectRow->addWidget(new QLabel("Effect:"));
+    effectRow->addWidget(m_effectBox, 1);
+    adding->addLayout(effectRow);
+    auto* limitRow = new QHBoxLayout;
+    m_maxEvaluations->setObjectName("maxEvaluations");
+    m_maxEvaluations->setRange(2, 200);
+    m_maxEvaluations->setValue(io::CalibrationOptions{}.maxEvaluations);
+    m_maxEvaluations->setToolTip("Simulations per calibration at most (the diagnosis's and Add and calibrate's)");
+    limitRow->addWidget(new QLabel("Simulations per calibration:"));
+    limitRow->addWidget(m_maxEvaluations);
+    adding->addLayout(limitRow);
+    auto* addRow = new QHBoxLayout;
+    m_addButton->setObjectName("addAndCalibrate");
+    m_addButton->setToolTip("Enable the effect and calibrate its strength together with G and mu on the calibration specimen; "
+                            "the curves follow the best model so far");
+    m_cancelButton->setObjectName("cancelCalibration");
+    m_cancelButton->setToolTip("Stop the calibration after the running simulation");
+    connect(m_addButton, &QPushButton::clicked, this, &CompareWindow::addAndCalibrate);
+    connect(m_cancelButton, &QPushButton::clicked, this, &CompareWindow::cancelCalibration);
+    addRow->addWidget(m_addButton);
+    addRow->addWidget(m_cancelButton);
+    adding->addLayout(addRow);
+    top->addLayout(adding);
     layout->addLayout(top);
     auto* status = new QHBoxLayout;
     m_progress->setRange(0, 1);
@@ -98,25 +140,99 @@ CompareWindow::CompareWindow(const SimulationConfig& config, QWidget* parent)
     auto* curvesLayout = new QHBoxLayout(curves);
     for (auto* v : {m_qView, m_evView}) {
         v->setRenderHint(QPainter::Antialiasing);
-        curvesLayout->addWidget(v);
+        curvesLayout->addWidget(v, 3);
     }
+    curvesLayout->addWidget(m_calibration, 2);
+    m_calibration->hide();   // until the first Add and calibrate
     m_tabs->addTab(curves, "Curves");
     m_tabs->addTab(m_errors, "Errors and features");
-    m_tabs->addTab(m_ranking, "Diagnosis");
+    auto* diagnosis = new QSplitter(Qt::Horizontal);
+    diagnosis->addWidget(m_ranking);
+    auto* fingerprint = new QWidget;
+    auto* fingerprintLayout = new QVBoxLayout(fingerprint);
+    fingerprintLayout->setContentsMargins(0, 0, 0, 0);
+    m_fingerprintView->setRenderHint(QPainter::Antialiasing);
+    m_fingerprintView->setObjectName("fingerprint");
+    m_fingerprintView->setMinimumWidth(420);
+    fingerprintLayout->addWidget(m_fingerprintView, 1);
+    m_saveFingerprints->setObjectName("saveFingerprints");
+    m_saveFingerprints->setEnabled(false);
+    connect(m_saveFingerprints, &QPushButton::clicked, this, [this] {
+        const QString dir = QFileDialog::getExistingDirectory(this, "Folder for the fingerprint plots");
+        if (!dir.isEmpty()) m_status->setText(QString("wrote %1 fingerprint plots to %2").arg(saveFingerprints(dir).size()).arg(dir));
+    });
+    fingerprintLayout->addWidget(m_saveFingerprints);
+    diagnosis->addWidget(fingerprint);
+    diagnosis->setStretchFactor(0, 3);
+    diagnosis->setStretchFactor(1, 2);
+    m_tabs->addTab(diagnosis, "Diagnosis");
+    m_ranking->setSelectionBehavior(QAbstractItemView::SelectRows);
+    m_ranking->setSelectionMode(QAbstractItemView::SingleSelection);
+    connect(m_ranking, &QTableWidget::currentCellChanged, this, [this](int row) { selectRanking(row); });
     m_log->setReadOnly(true);
     m_tabs->addTab(m_log, "Log");
     layout->addWidget(m_tabs, 1);
     m_compareButton->setEnabled(false);
     m_diagnoseButton->setEnabled(false);
+    m_addButton->setEnabled(false);
+    m_cancelButton->setEnabled(false);
+    fillEffectBox();
+
+    connect(m_calibration, &CalibrationPanel::logLine, m_log, &QTextEdit::append);
+    connect(m_calibration, &CalibrationPanel::step, this, [this](int simulation, double error, double best) {
+        m_progress->setRange(0, m_maxEvaluations->value());
+        m_progress->setValue(std::min(simulation + 1, m_maxEvaluations->value()));
+        m_log->append(QString("  calibration simulation %1: error %2 (best %3)").arg(simulation).arg(error, 0, 'f', 4).arg(best, 0, 'f', 4));
+    });
+    connect(m_calibration, &CalibrationPanel::bestModel, this, &CompareWindow::showCurves);
+    connect(m_calibration, &CalibrationPanel::finished, this, [this](bool ok, const QString& message) {
+        m_cancelButton->setEnabled(false);
+        setBusy(false, ok ? message : "<span style='color:#b00'>" + message.toHtmlEscaped() + "</span>");
+        emit finished();
+    });
+    connect(m_calibration, &CalibrationPanel::applyRequested, this, [this](const SimulationConfig& fitted) {
+        m_config = fitted;   // the effect is now part of the model: no longer a candidate
+        m_diagnosis.reset();
+        fillEffectBox();
+        m_status->setText("applied the fitted config to the set-up; Compare runs it on the full specimen");
+        emit applyFittedConfig(fitted);
+    });
 }
+
+int CompareWindow::fingerprintCount() const { return static_cast<int>(m_fingerprints.size()); }
+
+void CompareWindow::fillEffectBox() {
+    const QString was = m_effectBox->currentText();
+    m_effectBox->clear();
+    const auto config = io::toJson(m_config);
+    for (const io::EffectInfo& e : io::effectCatalogue()) {
+        if (e.present(config)) continue;
+        m_effectBox->addItem(QString::fromStdString(e.name));
+        m_effectBox->setItemData(m_effectBox->count() - 1, QString::fromStdString(e.help), Qt::ToolTipRole);
+    }
+    selectEffect(was);
+}
+
+bool CompareWindow::selectEffect(const QString& name) {
+    const int index = m_effectBox->findText(name);
+    if (index >= 0) m_effectBox->setCurrentIndex(index);
+    return index >= 0;
+}
+
+void CompareWindow::setMaxEvaluations(int count) { m_maxEvaluations->setValue(count); }
+
+QtCharts::QChart* CompareWindow::curvesChart() const { return m_qView->chart(); }
+
+QtCharts::QChart* CompareWindow::shownFingerprint() const { return m_fingerprints.empty() ? nullptr : m_fingerprintView->chart(); }
 
 CompareWindow::~CompareWindow() { *m_alive = false; }   // a running worker finishes and posts nothing
 
 bool CompareWindow::addFiles(const QStringList& files) {
     QStringList all = m_files + files;
     all.removeDuplicates();
+    std::vector<io::MeasuredTest> measured;
     try {
-        io::readMeasurementSet(toStd(all));   // checks the files now, with the reader's file:line messages
+        measured = io::readMeasurementSet(toStd(all));   // checks the files now, with the reader's file:line messages
     } catch (const std::exception& e) {
         m_status->setText("<span style='color:#b00'>" + QString::fromStdString(e.what()).toHtmlEscaped() + "</span>");
         return false;
@@ -127,6 +243,8 @@ bool CompareWindow::addFiles(const QStringList& files) {
     m_status->setText(QString("%1 measured tests").arg(m_files.size()));
     m_compareButton->setEnabled(!m_busy);
     m_diagnoseButton->setEnabled(!m_busy);
+    m_addButton->setEnabled(!m_busy && m_effectBox->count() > 0);
+    emit measurementsChanged(measured);
     return true;
 }
 
@@ -149,6 +267,7 @@ void CompareWindow::setBusy(bool on, const QString& what) {
     m_progress->setValue(on ? 0 : 1);
     m_compareButton->setEnabled(!on && !m_files.isEmpty());
     m_diagnoseButton->setEnabled(!on && !m_files.isEmpty());
+    m_addButton->setEnabled(!on && !m_files.isEmpty() && m_effectBox->count() > 0);
     m_status->setText(what);
 }
 
@@ -186,9 +305,7 @@ void CompareWindow::showComparison(const ComparisonResult& result) {
         return;
     }
     const io::Evaluation& ev = result.evaluation;
-    const auto tests = plots::comparedTests(result.measured, ev.curves, ev.tests);
-    m_qView->setChart(plots::comparisonChart(tests, false));   // the views own the charts
-    m_evView->setChart(plots::comparisonChart(tests, true));
+    showCurves(result.measured, ev);
     const QStringList header{"sigma3 [kPa]", "error q", "error eps_v", "q_peak model / lab [kPa]", "E50 model / lab [MPa]",
                              "phi model / lab [deg]", "psi_max model / lab [deg]", "eps_v end model / lab [%]", "fails"};
     m_errors->clear();
@@ -219,6 +336,13 @@ void CompareWindow::showComparison(const ComparisonResult& result) {
     emit finished();
 }
 
+void CompareWindow::showCurves(const std::vector<io::MeasuredTest>& measured, const io::Evaluation& evaluation) {
+    const auto tests = plots::comparedTests(measured, evaluation.curves, evaluation.tests);
+    replaceChart(m_qView, plots::comparisonChart(tests, false));   // the views own the charts
+    replaceChart(m_evView, plots::comparisonChart(tests, true));
+    ++m_curveRedraws;
+}
+
 void CompareWindow::diagnose() {
     if (m_busy || m_files.isEmpty()) return;
     setBusy(true, "diagnosing: calibrating G and mu, then probing each missing effect (see Log)...");
@@ -226,38 +350,28 @@ void CompareWindow::diagnose() {
     const auto files = toStd(m_files);
     const SimulationConfig config = m_config;   // the worker makes the calibration specimen
     const std::string cache = cacheDir().toStdString();
+    io::DiagnoseOptions options;
+    options.calibration.maxEvaluations = m_maxEvaluations->value();
+    options.effects = toStd(m_diagnosedEffects);
     QPointer<CompareWindow> self(this);
     auto alive = m_alive;
-    std::thread([self, alive, files, config, cache] {
+    std::thread([self, alive, files, config, cache, options] {
         auto post = [&](auto fn) {
             if (*alive) QMetaObject::invokeMethod(qApp, [self, fn] { if (self) fn(*self); }, Qt::QueuedConnection);
         };
         try {
             io::ModelEvaluator model(io::calibrationSpecimen(config), io::readMeasurementSet(files), cache, 0);
             const std::vector<io::FreeParameter> free{io::freeParameter("material.shear_modulus_Pa"), io::freeParameter("material.friction")};
-            const io::Diagnosis d = io::diagnose(model, free, {}, [&](const std::string& line) {
+            auto d = std::make_shared<const io::Diagnosis>(io::diagnose(model, free, options, [&](const std::string& line) {
                 post([line](CompareWindow& w) { w.m_log->append(QString::fromStdString(line)); });
-            });
-            post([d](CompareWindow& w) {
-                w.m_ranking->clear();
-                const QStringList header{"effect", "explains", "best probe", "why"};
-                w.m_ranking->setColumnCount(header.size());
-                w.m_ranking->setHorizontalHeaderLabels(header);
-                w.m_ranking->setRowCount(static_cast<int>(d.ranking.size()));
-                for (std::size_t i = 0; i < d.ranking.size(); ++i) {
-                    const io::EffectScore& s = d.ranking[i];
-                    const int r = static_cast<int>(i);
-                    w.m_ranking->setItem(r, 0, cell(QString::fromStdString(s.effect)));
-                    w.m_ranking->setItem(r, 1, cell(QString("%1 %").arg(100 * s.explained, 0, 'f', 0)));
-                    w.m_ranking->setItem(r, 2, cell(QString("%1 %2").arg(s.strength, 0, 'g', 3).arg(QString::fromStdString(s.unit))));
-                    w.m_ranking->setItem(r, 3, cell(QString::fromStdString(s.why)));
-                }
-                w.m_ranking->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-                w.m_tabs->setCurrentWidget(w.m_ranking);
-                w.setBusy(false, QString("error %1 as given, %2 calibrated (seed scatter %3): %4")
-                                     .arg(d.errorBefore, 0, 'f', 3).arg(d.errorCalibrated, 0, 'f', 3).arg(d.seedScatter, 0, 'f', 3)
-                                     .arg(QString::fromStdString(d.conclusion)));
-                emit w.finished();
+            }));
+            auto fingerprints = std::make_shared<std::vector<plots::Fingerprint>>();
+            for (const io::EffectScore& score : d->ranking) fingerprints->push_back(plots::fingerprintOf(model, *d, score));
+            post([d, fingerprints, files](CompareWindow& w) {
+                w.m_diagnosis = d;
+                w.m_diagnosisFiles.clear();
+                for (const std::string& f : files) w.m_diagnosisFiles << QString::fromStdString(f);
+                w.showDiagnosis(*d, *fingerprints);
             });
         } catch (const std::exception& e) {
             const QString message = QString::fromStdString(e.what());
@@ -267,6 +381,79 @@ void CompareWindow::diagnose() {
             });
         }
     }).detach();
+}
+
+void CompareWindow::showDiagnosis(const io::Diagnosis& d, std::vector<plots::Fingerprint> fingerprints) {
+    m_fingerprints = std::move(fingerprints);
+    m_ranking->clear();
+    const QStringList header{"effect", "explains", "best probe", "why"};
+    m_ranking->setColumnCount(header.size());
+    m_ranking->setHorizontalHeaderLabels(header);
+    m_ranking->setRowCount(static_cast<int>(d.ranking.size()));
+    for (std::size_t i = 0; i < d.ranking.size(); ++i) {
+        const io::EffectScore& s = d.ranking[i];
+        const int r = static_cast<int>(i);
+        m_ranking->setItem(r, 0, cell(QString::fromStdString(s.effect)));
+        m_ranking->setItem(r, 1, cell(QString("%1 %").arg(100 * s.explained, 0, 'f', 0)));
+        m_ranking->setItem(r, 2, cell(QString("%1 %2").arg(s.strength, 0, 'g', 3).arg(QString::fromStdString(s.unit))));
+        m_ranking->setItem(r, 3, cell(QString::fromStdString(s.why)));
+    }
+    m_ranking->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    m_saveFingerprints->setEnabled(!m_fingerprints.empty());
+    m_tabs->setCurrentWidget(m_ranking->parentWidget());
+    if (!m_fingerprints.empty()) m_ranking->setCurrentCell(0, 0);   // the top-ranked effect's fingerprint
+    else replaceChart(m_fingerprintView, new QtCharts::QChart);
+    setBusy(false, QString("error %1 as given, %2 calibrated (seed scatter %3): %4")
+                       .arg(d.errorBefore, 0, 'f', 3).arg(d.errorCalibrated, 0, 'f', 3).arg(d.seedScatter, 0, 'f', 3)
+                       .arg(QString::fromStdString(d.conclusion)));
+    emit finished();
+}
+
+void CompareWindow::selectRanking(int row) {
+    if (row < 0 || row >= static_cast<int>(m_fingerprints.size())) return;
+    replaceChart(m_fingerprintView, plots::fingerprintChart(m_fingerprints[static_cast<std::size_t>(row)]));
+    selectEffect(QString::fromStdString(m_fingerprints[static_cast<std::size_t>(row)].effect));
+    if (m_ranking->currentRow() != row) m_ranking->setCurrentCell(row, 0);
+}
+
+QStringList CompareWindow::saveFingerprints(const QString& dir) {
+    QStringList written;
+    QDir().mkpath(dir);
+    for (const plots::Fingerprint& f : m_fingerprints) {
+        const QString path = QDir(dir).filePath(QString("fingerprint_%1.png").arg(QString::fromStdString(f.effect)));
+        if (plots::renderChart(plots::fingerprintChart(f), QSize(900, 560)).save(path, "PNG")) written << path;
+    }
+    return written;
+}
+
+void CompareWindow::addAndCalibrate() {
+    if (m_busy || m_files.isEmpty() || m_effectBox->count() == 0) return;
+    CalibrationRequest request;
+    request.config = m_config;
+    request.files = toStd(m_files);
+    request.effect = m_effectBox->currentText().toStdString();
+    request.maxEvaluations = m_maxEvaluations->value();
+    request.cacheDir = cacheDir().toStdString();
+    // After a diagnosis of this set: start where it calibrated G and mu, at the effect's best probe.
+    if (m_diagnosis && m_diagnosisFiles == m_files) {
+        request.start = m_diagnosis->calibration.parameters;
+        for (const io::EffectScore& s : m_diagnosis->ranking)
+            if (s.effect == request.effect && s.strength > 0) request.startStrength = s.strength;
+    }
+    setBusy(true, QString("adding %1 and calibrating it with G and mu (see the Curves tab)...").arg(m_effectBox->currentText()));
+    m_progress->setRange(0, request.maxEvaluations);
+    m_progress->setValue(0);
+    m_cancelButton->setEnabled(true);
+    m_log->append(QString("add and calibrate %1").arg(m_effectBox->currentText()));
+    m_tabs->setCurrentIndex(0);
+    m_calibration->start(request);
+}
+
+void CompareWindow::cancelCalibration() {
+    if (!m_calibration->running()) return;
+    m_calibration->cancel();
+    m_cancelButton->setEnabled(false);
+    m_status->setText("cancelling: the calibration stops after the running simulation...");
 }
 
 }  // namespace triaxlab::gui

@@ -219,6 +219,13 @@ void MainWindow::buildMenus() {
     view->addAction("Top", this, [this] { m_scene.setCamera(render::CameraView::Top); m_view->renderWindow()->Render(); });
     view->addAction("Iso", this, [this] { m_scene.setCamera(render::CameraView::Iso); m_view->renderWindow()->Render(); });
     view->addAction("Reset camera", this, [this] { m_scene.resetCamera(); m_view->renderWindow()->Render(); });
+    view->addSeparator();
+    QAction* measured = view->addAction("&Measured curves on the plots");
+    measured->setObjectName("action_measuredOverlay");
+    measured->setToolTip("Draw the Compare workspace's measurement set behind the live q and eps_v curves");
+    measured->setCheckable(true);
+    measured->setChecked(true);
+    connect(measured, &QAction::toggled, m_plots, &PlotPanel::setMeasuredOverlayVisible);
 }
 
 void MainWindow::loadConfigFile(const QString& path) {
@@ -443,6 +450,10 @@ SweepWindow* MainWindow::openSweep(const QString& dir) {
 CompareWindow* MainWindow::openCompare(const QStringList& files) {
     auto* window = new CompareWindow(m_config, this);
     window->setAttribute(Qt::WA_DeleteOnClose);
+    // The live plots draw the window's measurement set while the window is open.
+    connect(window, &CompareWindow::measurementsChanged, m_plots, &PlotPanel::setMeasuredOverlay);
+    connect(window, &QObject::destroyed, m_plots, [plots = m_plots] { plots->setMeasuredOverlay({}); });
+    connect(window, &CompareWindow::applyFittedConfig, this, &MainWindow::applyConfig);
     if (!files.isEmpty()) window->addFiles(files);
     window->show();
     return window;

@@ -15,6 +15,7 @@
 #include <numbers>
 
 #include "triaxlab/analysis.h"
+#include "triaxlab/io/measurements.h"
 
 using namespace QtCharts;
 
@@ -26,6 +27,12 @@ struct PlotPanel::Plot {
     QValueAxis* x = nullptr;
     QValueAxis* y = nullptr;
     std::vector<QLineSeries*> series;
+    std::vector<QLineSeries*> measured;   // the measured overlay (q and eps_v plots only)
+};
+
+struct PlotPanel::MeasuredCurve {
+    double sigma3_kPa = 0;
+    QList<QPointF> q, volumetric;   // [%, kPa] and [%, %]
 };
 
 namespace {
@@ -44,6 +51,14 @@ void fitAxes(QValueAxis* x, QValueAxis* y, const std::vector<QLineSeries*>& seri
     const double px = 0.05 * std::max(1e-9, x1 - x0), py = 0.05 * std::max(1e-9, y1 - y0);
     x->setRange(x0 - px, x1 + px);
     y->setRange(y0 - py, y1 + py);
+}
+
+// The series the axes fit: the model's and the visible measured ones.
+std::vector<QLineSeries*> fittedSeries(const std::vector<QLineSeries*>& model, const std::vector<QLineSeries*>& measured) {
+    std::vector<QLineSeries*> all = model;
+    for (QLineSeries* s : measured)
+        if (s->isVisible()) all.push_back(s);
+    return all;
 }
 }  // namespace
 
@@ -78,7 +93,7 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
         Plot* raw = plot.get();
         connect(plot->view, &QWidget::customContextMenuRequested, this, [this, raw](const QPoint& at) {
             QMenu menu;
-            menu.addAction("Reset zoom", [raw] { fitAxes(raw->x, raw->y, raw->series, raw->key == "mohr"); });
+            menu.addAction("Reset zoom", [raw] { fitAxes(raw->x, raw->y, fittedSeries(raw->series, raw->measured), raw->key == "mohr"); });
             menu.exec(raw->view->mapToGlobal(at));
         });
         grid->addWidget(plot->view, k / 2, k % 2);
@@ -93,8 +108,10 @@ void PlotPanel::clear() {
     for (auto& p : m_plots) {
         p->view->chart()->removeAllSeries();
         p->series.clear();
+        p->measured.clear();
     }
     m_curves.clear();
+    addMeasuredSeries();
 }
 
 int PlotPanel::pointCount() const {
@@ -179,7 +196,8 @@ void PlotPanel::setCurves(const std::vector<std::shared_ptr<const std::vector<Me
         }
     }
     m_curves = curves;
-    for (std::size_t k = 0; k < m_plots.size(); ++k) fitAxes(m_plots[k]->x, m_plots[k]->y, m_plots[k]->series, k == 3);
+    for (std::size_t k = 0; k < m_plots.size(); ++k)
+        fitAxes(m_plots[k]->x, m_plots[k]->y, fittedSeries(m_plots[k]->series, m_plots[k]->measured), k == 3);
 }
 
 void PlotPanel::exportPlot(const Plot& plot, const QString& stem) {
@@ -209,6 +227,82 @@ QStringList PlotPanel::exportAll(const QString& stem) {
         files << s + ".png" << s + ".svg" << s + ".csv";
     }
     return files;
+}
+
+}  // namespace triaxlab::gui
+
+namespace triaxlab::gui {
+
+void PlotPanel::setMeasuredOverlay(const std::vector<io::MeasuredTest>& measured) {
+    for (int k = 0; k < 2; ++k) {
+        for (QLineSeries* s : m_plots[k]->measured) {
+            m_plots[k]->view->chart()->removeSeries(s);
+            delete s;
+        }
+        m_plots[k]->measured.clear();
+    }
+    m_measured.clear();
+    for (const io::MeasuredTest& m : measured) {
+        MeasuredCurve c;
+        c.sigma3_kPa = m.sigma3_kPa;
+        for (std::size_t i = 0; i < m.axialStrain.size(); ++i) {
+            c.q.append({100 * m.axialStrain[i], m.deviatoricStress[i] / 1e3});
+            c.volumetric.append({100 * m.axialStrain[i], 100 * m.volumetricStrain[i]});
+        }
+        m_measured.push_back(std::move(c));
+    }
+    addMeasuredSeries();
+}
+
+void PlotPanel::addMeasuredSeries() {
+    for (std::size_t j = 0; j < m_measured.size(); ++j) {
+        const MeasuredCurve& c = m_measured[j];
+        // The colour of the model's test at the same confining stress, when there is one.
+        std::size_t colour = j;
+        for (std::size_t i = 0; i < m_confining.size(); ++i)
+            if (std::abs(m_confining[i] - c.sigma3_kPa) < 0.5) colour = i;
+        for (int k = 0; k < 2; ++k) {
+            Plot& plot = *m_plots[k];
+            auto* s = new QLineSeries;
+            QColor tone = kColors[colour % std::size(kColors)];
+            tone.setAlpha(170);
+            QPen pen(tone, 1.5);
+            pen.setStyle(Qt::DashLine);
+            s->setPen(pen);
+            s->setName(QString("measured sigma3 %1 kPa").arg(c.sigma3_kPa));
+            s->append(k == 0 ? c.q : c.volumetric);
+            plot.view->chart()->addSeries(s);
+            s->attachAxis(plot.x);
+            s->attachAxis(plot.y);
+            s->setVisible(m_measuredVisible);
+            plot.measured.push_back(s);
+        }
+    }
+    // QtCharts draws series in the order they were added: put the model's back on top.
+    for (int k = 0; k < 2; ++k) {
+        Plot& plot = *m_plots[k];
+        for (QLineSeries* s : plot.series) {
+            plot.view->chart()->removeSeries(s);
+            plot.view->chart()->addSeries(s);
+            s->attachAxis(plot.x);
+            s->attachAxis(plot.y);
+        }
+        fitAxes(plot.x, plot.y, fittedSeries(plot.series, plot.measured));
+    }
+}
+
+void PlotPanel::setMeasuredOverlayVisible(bool on) {
+    m_measuredVisible = on;
+    for (int k = 0; k < 2; ++k) {
+        for (QLineSeries* s : m_plots[k]->measured) s->setVisible(on);
+        fitAxes(m_plots[k]->x, m_plots[k]->y, fittedSeries(m_plots[k]->series, m_plots[k]->measured));
+    }
+}
+
+int PlotPanel::measuredSeriesCount(bool volumetric) const {
+    int n = 0;
+    for (QLineSeries* s : m_plots[volumetric ? 1 : 0]->measured) n += s->isVisible() ? 1 : 0;
+    return n;
 }
 
 }  // namespace triaxlab::gui

@@ -10,6 +10,7 @@
 #include "triaxlab/triaxial_test.h"
 
 namespace QtCharts { class QChartView; class QLineSeries; class QChart; }
+namespace triaxlab::io { struct MeasuredTest; }
 
 namespace triaxlab::gui {
 
@@ -26,11 +27,21 @@ public:
     int pointCount() const;
     /// Writes <stem>_<plot>.png / .svg / .csv for every plot; returns the files written.
     QStringList exportAll(const QString& stem);
+    /// Measured q - eps_a and eps_v - eps_a curves drawn dashed behind the model's, one per
+    /// test, labelled with its sigma3; an empty set removes them.
+    void setMeasuredOverlay(const std::vector<io::MeasuredTest>& measured);
+    void setMeasuredOverlayVisible(bool on);
+    /// Visible measured series in the q - eps_a (volumetric = false) or eps_v - eps_a plot.
+    int measuredSeriesCount(bool volumetric) const;
 
 private:
     struct Plot;
     void exportPlot(const Plot& plot, const QString& path);
+    void addMeasuredSeries();
     std::vector<std::unique_ptr<Plot>> m_plots;
+    struct MeasuredCurve;
+    std::vector<MeasuredCurve> m_measured;   // in plot units, kept to redraw after clear()
+    bool m_measuredVisible = true;
     std::vector<std::shared_ptr<const std::vector<Measurement>>> m_curves;
     std::vector<double> m_confining;
 };

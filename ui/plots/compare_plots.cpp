@@ -27,6 +27,8 @@ QColor testColour(int k) {
     return colours[k % 6];
 }
 
+}  // namespace
+
 QImage renderChart(QChart* chart, QSize size) {
     QChartView view(chart);   // owns the chart from here
     view.setRenderHint(QPainter::Antialiasing);
@@ -38,8 +40,6 @@ QImage renderChart(QChart* chart, QSize size) {
     view.hide();
     return image;
 }
-
-}  // namespace
 
 QChart* comparisonChart(const std::vector<ComparedTest>& tests, bool volumetric) {
     auto* chart = new QChart;

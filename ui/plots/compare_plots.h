@@ -2,6 +2,8 @@
 // Model against measurement as a figure: q and eps_v against eps_a, the model's curves solid
 // and the measured ones dashed, one colour per confining stress, and the strain ranges where
 // the model fails (io::Failure) shaded. Used by `triaxlab-cli compare --plot`.
+#include <QImage>
+#include <QSize>
 #include <QString>
 #include <utility>
 #include <vector>
@@ -31,5 +33,8 @@ QtCharts::QChart* comparisonChart(const std::vector<ComparedTest>& tests, bool v
 /// Writes one PNG with the q and the eps_v panel side by side; false if it cannot be written.
 /// Needs a QApplication.
 bool saveComparisonPng(const std::vector<ComparedTest>& tests, const QString& title, const QString& path);
+
+/// Draws a chart offscreen at this size and deletes it. Needs a QApplication.
+QImage renderChart(QtCharts::QChart* chart, QSize size);
 
 }  // namespace triaxlab::plots

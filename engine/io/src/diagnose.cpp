@@ -97,6 +97,14 @@ std::vector<std::string> effectOverrides(const EffectInfo& effect, double streng
     return o;
 }
 
+AddedEffect addEffect(const EffectInfo& effect, std::vector<FreeParameter> free, double startStrength) {
+    AddedEffect added;
+    added.fixed = effectOverrides(effect, startStrength < 0 ? effect.probes.front() : startStrength);
+    free.push_back(freeParameter(effect.strengthPath));
+    added.free = std::move(free);
+    return added;
+}
+
 SimulationConfig calibrationSpecimen(SimulationConfig c) {
     if (c.calibration.upscaling > 0) c.grainSize.upscaling = c.calibration.upscaling;
     if (c.calibration.finalAxialStrain_pct > 0) c.protocol.finalAxialStrain_pct = c.calibration.finalAxialStrain_pct;
@@ -239,13 +247,14 @@ struct CalibrationFunctor : Eigen::DenseFunctor<double> {
     Calibration& cal;
     std::vector<double>& bestX;
     const std::function<void(int, double, double)>& onIteration;
-    int maxEvaluations;
+    const CalibrationOptions& options;
     static constexpr double kStep = 0.05;
 
     CalibrationFunctor(ModelEvaluator& m, const std::vector<FreeParameter>& f, const std::vector<std::string>& fx, Calibration& c,
-                       std::vector<double>& bx, const std::function<void(int, double, double)>& cb, int maxEval, int values)
+                       std::vector<double>& bx, const std::function<void(int, double, double)>& cb, const CalibrationOptions& o,
+                       int values)
         : Eigen::DenseFunctor<double>(static_cast<int>(f.size()), values), model(m), free(f), fixed(fx), cal(c), bestX(bx),
-          onIteration(cb), maxEvaluations(maxEval) {}
+          onIteration(cb), options(o) {}
 
     Eigen::VectorXd residualAt(const Eigen::VectorXd& x) {
         std::vector<double> at(free.size());
@@ -255,26 +264,34 @@ struct CalibrationFunctor : Eigen::DenseFunctor<double> {
         const Evaluation e = model.evaluate(o);
         if (model.simulations() > before) {   // a new simulation: one more point of the history
             cal.history.push_back(e.error);
-            if (e.error < cal.best.error) {
+            const bool improved = e.error < cal.best.error;
+            if (improved) {
                 cal.best = e;
                 cal.bestOverrides = o;
                 bestX = at;
             }
             cal.bestHistory.push_back(cal.best.error);
-            if (onIteration) onIteration(static_cast<int>(cal.history.size()) - 1, e.error, cal.best.error);
+            const int it = static_cast<int>(cal.history.size()) - 1;
+            if (onIteration) onIteration(it, e.error, cal.best.error);
+            if (options.onStep) options.onStep(CalibrationStep{it, e, cal, improved});
         }
         // A failed run has no curve: a large residual steers away from it.
         const double scale = 1.0 / std::sqrt(double(values()));
         if (!e.ok || static_cast<int>(e.residual.size()) != values()) return Eigen::VectorXd::Constant(values(), 10.0 * scale);
         return asVector(e.residual) * scale;
     }
-    bool exhausted() const { return static_cast<int>(cal.history.size()) >= maxEvaluations; }
+    // Out of simulations, or the caller asked to stop: a negative return tells lmder to stop.
+    bool exhausted() {
+        if (options.stopRequested && options.stopRequested()) cal.stopped = true;
+        return cal.stopped || static_cast<int>(cal.history.size()) >= options.maxEvaluations;
+    }
     int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& fvec) {
-        if (exhausted()) return -1;   // tells lmder to stop
+        if (exhausted()) return -1;
         fvec = residualAt(x);
         return 0;
     }
     int df(const Eigen::VectorXd& x, Eigen::MatrixXd& fjac) {
+        if (cal.stopped) return -1;
         const Eigen::VectorXd f0 = residualAt(x);
         for (Eigen::Index k = 0; k < x.size(); ++k) {
             if (exhausted()) return -1;
@@ -303,8 +320,10 @@ Calibration calibrate(ModelEvaluator& model, const std::vector<FreeParameter>& f
     cal.bestHistory.push_back(start.error);
     std::vector<double> bestX = x;
     if (onIteration) onIteration(0, start.error, start.error);
-    if (n > 0 && !start.residual.empty()) {
-        CalibrationFunctor functor(model, free, fixed, cal, bestX, onIteration, options.maxEvaluations,
+    if (options.onStep) options.onStep(CalibrationStep{0, start, cal, true});
+    if (options.stopRequested && options.stopRequested()) cal.stopped = true;
+    if (n > 0 && !start.residual.empty() && !cal.stopped) {
+        CalibrationFunctor functor(model, free, fixed, cal, bestX, onIteration, options,
                                    static_cast<int>(start.residual.size()));
         Eigen::LevenbergMarquardt<CalibrationFunctor> lm(functor);
         lm.setMaxfev(options.maxEvaluations);

@@ -95,9 +95,26 @@ private:
     int m_simulations = 0, m_cacheHits = 0;
 };
 
+struct Calibration;
+
+/// One new simulation of a calibration, as calibrate() reports it (cached repeats are not
+/// reported). The references are valid during the call only.
+struct CalibrationStep {
+    int iteration = 0;                 ///< index in Calibration::history
+    const Evaluation& evaluation;      ///< the simulation just finished
+    const Calibration& sofar;          ///< history, best evaluation and its overrides so far
+    bool improved = false;             ///< this simulation is the new best
+};
+
 struct CalibrationOptions {
     int maxEvaluations = 30;           ///< simulations (the history's length) at most
     double relativeTolerance = 0.01;   ///< stop when the sum of squares improves by less than this
+    /// Called after each new simulation with more than calibrate()'s onIteration sees (the
+    /// best curves so far, for a live plot); on the calibrating thread.
+    std::function<void(const CalibrationStep&)> onStep;
+    /// Polled before each simulation; true stops the calibration there (after the simulation
+    /// that is running), with the best point so far as the result.
+    std::function<bool()> stopRequested;
 };
 
 struct Calibration {
@@ -108,7 +125,17 @@ struct Calibration {
     std::vector<double> bestHistory;   ///< best error so far after each evaluation
     Evaluation best;
     std::vector<std::string> bestOverrides;
+    bool stopped = false;              ///< ended by CalibrationOptions::stopRequested
 };
+
+/// The calibration problem of adding an effect to the model: its switches and a starting
+/// strength as fixed overrides, its strength as one more free parameter after `free`.
+struct AddedEffect {
+    std::vector<FreeParameter> free;
+    std::vector<std::string> fixed;
+};
+/// `startStrength` < 0 starts at the effect's first probe (what the diagnosis tries first).
+AddedEffect addEffect(const EffectInfo& effect, std::vector<FreeParameter> free, double startStrength = -1);
 
 /// Least squares over the free parameters (Eigen's Levenberg-Marquardt on the residual vector,
 /// parameters scaled to [0, 1], log scale where set), from the base config's values.
