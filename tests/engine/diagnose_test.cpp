@@ -70,5 +70,52 @@ TEST(Calibration, FindsAHiddenContactModulusInANoisyMeasurement) {
               << cal.history.size() << " simulations\n";
 }
 
+TEST(Calibration, AddedEffectIsOneMoreFreeParameterStartingAtItsFirstProbe) {
+    const io::EffectInfo* effect = io::findEffect("segmented_wall");
+    ASSERT_NE(effect, nullptr);
+    const io::AddedEffect added = io::addEffect(*effect, {io::freeParameter("material.friction")});
+    ASSERT_EQ(added.free.size(), 2u);
+    EXPECT_EQ(added.free[0].path, "material.friction");
+    EXPECT_EQ(added.free[1].path, "boundary.segments");
+    EXPECT_TRUE(added.free[1].integer);
+    EXPECT_EQ(added.fixed, io::effectOverrides(*effect, effect->probes.front()));
+    EXPECT_EQ(io::addEffect(*effect, {}, 7).fixed.back(), "boundary.segments=7");
+}
+
+TEST(Calibration, ReportsEachSimulationWithTheBestSoFarAndStopsWhenAsked) {
+    const std::vector<std::string> coarse{"grain_size.upscaling=14", "protocol.confining_kPa=[200]",
+                                          "protocol.final_axial_strain_pct=2", "output.write_vtk=false"};
+    std::vector<std::string> truth = coarse;
+    truth.push_back("material.shear_modulus_Pa=4e8");
+    const io::SeriesResult synthetic = io::runSeries(io::loadConfig(kPreset, truth), {});
+    ASSERT_TRUE(synthetic.ok());
+    const auto measured = io::synthesizeMeasurements(synthetic, 0.0, 11);
+    const fs::path cache = fs::temp_directory_path() / "triaxlab_calibration_stop_test";
+    fs::remove_all(cache);
+    io::ModelEvaluator model(io::loadConfig(kPreset, coarse), measured, cache.string(), 0);
+    io::CalibrationOptions options;
+    options.maxEvaluations = 12;
+    int steps = 0, improved = 0;
+    options.onStep = [&](const io::CalibrationStep& s) {
+        EXPECT_EQ(s.iteration, steps);
+        EXPECT_EQ(s.sofar.history.size(), static_cast<std::size_t>(steps + 1));
+        EXPECT_LE(s.sofar.best.error, s.evaluation.error);
+        EXPECT_FALSE(s.sofar.best.curves.empty());   // the best model's curves, for a live plot
+        improved += s.improved ? 1 : 0;
+        ++steps;
+    };
+    options.stopRequested = [&] { return steps >= 2; };
+    int callbacks = 0;
+    const io::Calibration cal = io::calibrate(model, {io::freeParameter("material.shear_modulus_Pa")}, {}, options,
+                                              [&](int, double, double) { ++callbacks; });
+    EXPECT_TRUE(cal.stopped);
+    EXPECT_EQ(cal.history.size(), 2u);   // the start and the simulation running when asked to stop
+    EXPECT_EQ(steps, 2);
+    EXPECT_EQ(callbacks, 2);   // the old callback still sees every simulation
+    EXPECT_GE(improved, 1);    // the start is the first best
+    EXPECT_EQ(model.simulations(), 2);
+    EXPECT_EQ(cal.errorAfter, cal.best.error);
+}
+
 }  // namespace
 }  // namespace triaxlab

@@ -68,10 +68,14 @@ QChart* fingerprintChart(const Fingerprint& f) {
     QFont font = chart->titleFont();
     font.setPointSizeF(font.pointSizeF() * 0.9);
     chart->setTitleFont(font);
-    chart->setTitle(QString("%1: explains %2 % of the residual beyond re-tuning")
+    chart->setTitle(QString("%1: its change of the calibrated model at each probe against the change needed; "
+                            "explains %2 % beyond re-tuning G and mu")
                         .arg(QString::fromStdString(f.effect))
                         .arg(100 * f.explained, 0, 'f', 0));
     chart->legend()->setAlignment(Qt::AlignBottom);
+    QFont legend = chart->legend()->font();
+    legend.setPointSizeF(legend.pointSizeF() * 0.85);
+    chart->legend()->setFont(legend);
     // Each test's q and eps_v residuals take one unit of x, labelled, in the residual's order.
     auto* x = new QCategoryAxis;
     x->setStartValue(0);
@@ -102,14 +106,14 @@ QChart* fingerprintChart(const Fingerprint& f) {
     };
     QPen needed(Qt::black, 2.0);
     needed.setStyle(Qt::DashLine);
-    add(f.needed, needed, "needed: measured - calibrated model");
+    add(f.needed, needed, "needed: lab - model");
     for (std::size_t k = 0; k < f.probes.size(); ++k) {
         const FingerprintProbe& p = f.probes[k];
-        const QString name = p.ok ? QString("%1 at %2: explains %3 %, error %4")
-                                        .arg(QString::fromStdString(f.effect), strengthText(p.strength, f.unit))
+        const QString name = p.ok ? QString("at %1: explains %2 %, error %3")
+                                        .arg(strengthText(p.strength, f.unit))
                                         .arg(100 * p.explained, 0, 'f', 0)
                                         .arg(p.error, 0, 'f', 3)
-                                  : QString("%1 at %2: did not run").arg(QString::fromStdString(f.effect), strengthText(p.strength, f.unit));
+                                  : QString("at %1: did not run").arg(strengthText(p.strength, f.unit));
         add(p.change, QPen(probeColour(k), 1.6), name);
     }
     y->setRange(-1.1 * extent, 1.1 * extent);
