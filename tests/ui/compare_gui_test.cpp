@@ -7,7 +7,7 @@
 // - the diagnosis's fingerprint plot has the needed change and one series per probe of the
 //   fingerprint JSON, and saves as PNG.
 // Each function is its own CTest test (the function name is the argument); the model runs the
-// small specimen itself (calibration.* off) so that a simulation takes seconds.
+// small specimen itself (calibration.* off, 2 % axial strain) so that a simulation takes seconds.
 #include <QAction>
 #include <QApplication>
 #include <QChart>
@@ -38,7 +38,9 @@ QString outDir() { return qEnvironmentVariable("TRIAXLAB_COMPARE_OUT"); }
 QStringList measuredFiles() { return {setDir() + "/test_100kPa.csv", setDir() + "/test_200kPa.csv"}; }
 
 triaxlab::SimulationConfig smallConfig() {
-    return triaxlab::io::loadConfig(TRIAXLAB_COMPARE_CONFIG, {"calibration.upscaling=0", "calibration.final_axial_strain_pct=0"});
+    // 2 % of the set's 3 % axial strain: the comparison runs to the shorter curve's end.
+    return triaxlab::io::loadConfig(TRIAXLAB_COMPARE_CONFIG,
+                                    {"calibration.upscaling=0", "calibration.final_axial_strain_pct=0", "protocol.final_axial_strain_pct=2"});
 }
 
 // A cache of its own for each test, so that every simulation it asks for really runs.
@@ -72,7 +74,9 @@ private slots:
         QCOMPARE(window.plots()->measuredSeriesCount(false), 2);
         window.applyConfig(smallConfig());   // clears the model's curves, keeps the measured ones
         QCOMPARE(window.plots()->measuredSeriesCount(true), 2);
-        QVERIFY(window.plots()->exportAll(outDir() + "/overlay").size() > 0);
+        window.resize(1500, 950);
+        QTest::qWait(200);
+        QVERIFY(window.grab().save(outDir() + "/overlay_window.png"));
         compare->close();   // deletes itself: the overlay goes with it
         QTRY_COMPARE(window.plots()->measuredSeriesCount(false), 0);
     }

@@ -34,7 +34,7 @@ CalibrationPanel::CalibrationPanel(QWidget* parent)
     m_view->setObjectName("calibrationHistory");
     layout->addWidget(m_view, 1);
     m_result->setWordWrap(true);
-    m_result->setMinimumHeight(7 * fontMetrics().lineSpacing());   // a wrapped label does not ask for its height
+    m_result->setMinimumHeight(9 * fontMetrics().lineSpacing());   // a wrapped label does not ask for its height
     m_result->setAlignment(Qt::AlignTop | Qt::AlignLeft);
     m_result->setTextInteractionFlags(Qt::TextSelectableByMouse);
     layout->addWidget(m_result);
