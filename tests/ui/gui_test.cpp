@@ -97,7 +97,7 @@ private slots:
             m.q = 1e5 * std::min(1.0, 0.1 * k);
             m.p = 1e5 + m.q / 3;
             m.sigma3 = 1e5;
-            m.band.localisationIndex = k < 5 ? 0.0 : 0.1 + 0.012 * (k - 5);   // 0 = not evaluated yet
+            m.band.contrast = k < 5 ? 0.0 : 1.0 + 0.024 * (k - 5);   // 0 = not evaluated yet
             rows->push_back(m);
         }
         panel.setCurves({rows}, {100});
@@ -112,7 +112,7 @@ private slots:
         QVERIFY(csv.open(QIODevice::ReadOnly));
         const QStringList lines = QString(csv.readAll()).trimmed().split('\n');
         QCOMPARE(lines.size(), 1 + 2 + 36);   // header, threshold line, the test's points
-        QVERIFY(lines.last().endsWith(",0.52"));
+        QVERIFY(lines.last().endsWith(",1.84"));
     }
 
     void drawsTheBandPlaneFromTheChosenReference() {

@@ -271,6 +271,13 @@ void MainWindow::buildMenus() {
     view->addAction("Top", this, [this] { m_scene.setCamera(render::CameraView::Top); m_view->renderWindow()->Render(); });
     view->addAction("Iso", this, [this] { m_scene.setCamera(render::CameraView::Iso); m_view->renderWindow()->Render(); });
     view->addAction("Reset camera", this, [this] { m_scene.resetCamera(); m_view->renderWindow()->Render(); });
+    view->addSeparator();
+    QAction* measured = view->addAction("&Measured curves on the plots");
+    measured->setObjectName("action_measuredOverlay");
+    measured->setToolTip("Draw the Compare workspace's measurement set behind the live q and eps_v curves");
+    measured->setCheckable(true);
+    measured->setChecked(true);
+    connect(measured, &QAction::toggled, m_plots, &PlotPanel::setMeasuredOverlayVisible);
 }
 
 void MainWindow::loadConfigFile(const QString& path) {
@@ -444,10 +451,10 @@ void MainWindow::redraw() {
         m_bandLabel->clear();
     } else {
         const ShearBand& b = m_scene.band();
-        m_bandLabel->setText(b.localised ? QString("band %1 deg to horizontal, %2 mm thick, index %3")
+        m_bandLabel->setText(b.localised ? QString("band %1 deg to horizontal, %2 mm thick, contrast %3, index %4")
                                                .arg(b.inclination_deg, 0, 'f', 1).arg(1e3 * b.thickness, 0, 'f', 1)
-                                               .arg(b.localisationIndex, 0, 'f', 2)
-                                         : QString("no band: index %1").arg(b.localisationIndex, 0, 'f', 2));
+                                               .arg(b.contrast, 0, 'f', 2).arg(b.localisationIndex, 0, 'f', 2)
+                                         : QString("no band: contrast %1, index %2").arg(b.contrast, 0, 'f', 2).arg(b.localisationIndex, 0, 'f', 2));
     }
 }
 
@@ -513,6 +520,10 @@ SweepWindow* MainWindow::openSweep(const QString& dir) {
 CompareWindow* MainWindow::openCompare(const QStringList& files) {
     auto* window = new CompareWindow(m_config, this);
     window->setAttribute(Qt::WA_DeleteOnClose);
+    // The live plots draw the window's measurement set while the window is open.
+    connect(window, &CompareWindow::measurementsChanged, m_plots, &PlotPanel::setMeasuredOverlay);
+    connect(window, &QObject::destroyed, m_plots, [plots = m_plots] { plots->setMeasuredOverlay({}); });
+    connect(window, &CompareWindow::applyFittedConfig, this, &MainWindow::applyConfig);
     if (!files.isEmpty()) window->addFiles(files);
     window->show();
     return window;

@@ -16,6 +16,7 @@
 
 #include "triaxlab/analysis.h"
 #include "triaxlab/shear_band.h"
+#include "triaxlab/io/measurements.h"
 
 using namespace QtCharts;
 
@@ -27,6 +28,12 @@ struct PlotPanel::Plot {
     QValueAxis* x = nullptr;
     QValueAxis* y = nullptr;
     std::vector<QLineSeries*> series;
+    std::vector<QLineSeries*> measured;   // the measured overlay (q and eps_v plots only)
+};
+
+struct PlotPanel::MeasuredCurve {
+    double sigma3_kPa = 0;
+    QList<QPointF> q, volumetric;   // [%, kPa] and [%, %]
 };
 
 namespace {
@@ -47,6 +54,14 @@ void fitAxes(QValueAxis* x, QValueAxis* y, const std::vector<QLineSeries*>& seri
     x->setRange(x0 - px, x1 + px);
     y->setRange(y0 - py, y1 + py);
 }
+
+// The series the axes fit: the model's and the visible measured ones.
+std::vector<QLineSeries*> fittedSeries(const std::vector<QLineSeries*>& model, const std::vector<QLineSeries*>& measured) {
+    std::vector<QLineSeries*> all = model;
+    for (QLineSeries* s : measured)
+        if (s->isVisible()) all.push_back(s);
+    return all;
+}
 }  // namespace
 
 PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
@@ -56,7 +71,7 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
         {"eps_v_eps_a", "Volumetric strain (compression +)", "axial strain eps_a [%]", "eps_v [%]"},
         {"stress_path", "Stress path", "p [kPa]", "q [kPa]"},
         {"mohr", "Mohr circles at peak, failure envelope", "normal stress [kPa]", "shear stress [kPa]"},
-        {"localisation", "Shear band localisation index", "axial strain eps_a [%]", "index [-]"},
+        {"localisation", "Shear band contrast", "axial strain eps_a [%]", "band / mean shear strain [-]"},
     };
     int k = 0;
     for (const auto& s : specs) {
@@ -81,14 +96,14 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
         Plot* raw = plot.get();
         connect(plot->view, &QWidget::customContextMenuRequested, this, [this, raw](const QPoint& at) {
             QMenu menu;
-            menu.addAction("Reset zoom", [raw] { fitAxes(raw->x, raw->y, raw->series, raw->key == "mohr"); });
+            menu.addAction("Reset zoom", [raw] { fitAxes(raw->x, raw->y, fittedSeries(raw->series, raw->measured), raw->key == "mohr"); });
             menu.exec(raw->view->mapToGlobal(at));
         });
         if (plot->key == "localisation") {
             // Full width under the others, no legend (the colours are those of the plots above):
             // a short chart that keeps its axis labels.
             chart->legend()->hide();
-            chart->setTitle(QString("%1 (a band above %2, dashed)").arg(s.title).arg(BandOptions{}.localisedThreshold, 0, 'f', 2));
+            chart->setTitle(QString("%1 (a band above %2, dashed)").arg(s.title).arg(BandOptions{}.contrastThreshold, 0, 'f', 2));
             chart->setToolTip("Share of the total local shear strain carried by the most strained 10 % of the spheres: "
                               "0.1 when uniform, towards 1 when a thin band carries it");
             plot->view->setMinimumHeight(230);   // shorter, QtCharts elides the axis labels
@@ -110,8 +125,10 @@ void PlotPanel::clear() {
     for (auto& p : m_plots) {
         p->view->chart()->removeAllSeries();
         p->series.clear();
+        p->measured.clear();
     }
     m_curves.clear();
+    addMeasuredSeries();
 }
 
 int PlotPanel::pointCount() const {
@@ -197,8 +214,13 @@ void PlotPanel::setCurves(const std::vector<std::shared_ptr<const std::vector<Me
         }
     }
     m_curves = curves;
-    for (std::size_t k = 0; k < m_plots.size(); ++k) fitAxes(m_plots[k]->x, m_plots[k]->y, m_plots[k]->series, k == 3);
-    m_plots[kLocalisationPlot]->y->setRange(0, 1);   // the index's own range: the band shows as the rise from 0.1
+    for (std::size_t k = 0; k < m_plots.size(); ++k)
+        fitAxes(m_plots[k]->x, m_plots[k]->y, fittedSeries(m_plots[k]->series, m_plots[k]->measured), k == 3);
+    // From 1 (uniform strain) to above the threshold: the band shows as the rise past it.
+    double top = 2.0;
+    for (std::size_t k = 1; k < m_plots[kLocalisationPlot]->series.size(); ++k)
+        for (const QPointF& p : m_plots[kLocalisationPlot]->series[k]->pointsVector()) top = std::max(top, std::ceil(2.0 * p.y()) / 2.0);
+    m_plots[kLocalisationPlot]->y->setRange(0.8, top);
 }
 
 int PlotPanel::localisationPointCount() const {
@@ -216,7 +238,7 @@ void PlotPanel::updateLocalisation(std::size_t test, const std::vector<Measureme
         s->attachAxis(plot.y);
         plot.series.push_back(s);
     };
-    const double threshold = BandOptions{}.localisedThreshold;
+    const double threshold = BandOptions{}.contrastThreshold;
     if (plot.series.empty()) {
         auto* line = new QLineSeries;
         line->setName(QString("localised above %1").arg(threshold, 0, 'f', 2));
@@ -234,7 +256,7 @@ void PlotPanel::updateLocalisation(std::size_t test, const std::vector<Measureme
     }
     QVector<QPointF> points;
     for (const Measurement& m : rows)
-        if (m.band.localisationIndex > 0) points.append({100 * m.axialStrain, m.band.localisationIndex});
+        if (m.band.contrast > 0) points.append({100 * m.axialStrain, m.band.contrast});
     plot.series[test + 1]->replace(points);
     double xMax = 0;
     for (std::size_t k = 1; k < plot.series.size(); ++k)
@@ -269,6 +291,82 @@ QStringList PlotPanel::exportAll(const QString& stem) {
         files << s + ".png" << s + ".svg" << s + ".csv";
     }
     return files;
+}
+
+}  // namespace triaxlab::gui
+
+namespace triaxlab::gui {
+
+void PlotPanel::setMeasuredOverlay(const std::vector<io::MeasuredTest>& measured) {
+    for (int k = 0; k < 2; ++k) {
+        for (QLineSeries* s : m_plots[k]->measured) {
+            m_plots[k]->view->chart()->removeSeries(s);
+            delete s;
+        }
+        m_plots[k]->measured.clear();
+    }
+    m_measured.clear();
+    for (const io::MeasuredTest& m : measured) {
+        MeasuredCurve c;
+        c.sigma3_kPa = m.sigma3_kPa;
+        for (std::size_t i = 0; i < m.axialStrain.size(); ++i) {
+            c.q.append({100 * m.axialStrain[i], m.deviatoricStress[i] / 1e3});
+            c.volumetric.append({100 * m.axialStrain[i], 100 * m.volumetricStrain[i]});
+        }
+        m_measured.push_back(std::move(c));
+    }
+    addMeasuredSeries();
+}
+
+void PlotPanel::addMeasuredSeries() {
+    for (std::size_t j = 0; j < m_measured.size(); ++j) {
+        const MeasuredCurve& c = m_measured[j];
+        // The colour of the model's test at the same confining stress, when there is one.
+        std::size_t colour = j;
+        for (std::size_t i = 0; i < m_confining.size(); ++i)
+            if (std::abs(m_confining[i] - c.sigma3_kPa) < 0.5) colour = i;
+        for (int k = 0; k < 2; ++k) {
+            Plot& plot = *m_plots[k];
+            auto* s = new QLineSeries;
+            QColor tone = kColors[colour % std::size(kColors)];
+            tone.setAlpha(170);
+            QPen pen(tone, 1.5);
+            pen.setStyle(Qt::DashLine);
+            s->setPen(pen);
+            s->setName(QString("measured sigma3 %1 kPa").arg(c.sigma3_kPa));
+            s->append(k == 0 ? c.q : c.volumetric);
+            plot.view->chart()->addSeries(s);
+            s->attachAxis(plot.x);
+            s->attachAxis(plot.y);
+            s->setVisible(m_measuredVisible);
+            plot.measured.push_back(s);
+        }
+    }
+    // QtCharts draws series in the order they were added: put the model's back on top.
+    for (int k = 0; k < 2; ++k) {
+        Plot& plot = *m_plots[k];
+        for (QLineSeries* s : plot.series) {
+            plot.view->chart()->removeSeries(s);
+            plot.view->chart()->addSeries(s);
+            s->attachAxis(plot.x);
+            s->attachAxis(plot.y);
+        }
+        fitAxes(plot.x, plot.y, fittedSeries(plot.series, plot.measured));
+    }
+}
+
+void PlotPanel::setMeasuredOverlayVisible(bool on) {
+    m_measuredVisible = on;
+    for (int k = 0; k < 2; ++k) {
+        for (QLineSeries* s : m_plots[k]->measured) s->setVisible(on);
+        fitAxes(m_plots[k]->x, m_plots[k]->y, fittedSeries(m_plots[k]->series, m_plots[k]->measured));
+    }
+}
+
+int PlotPanel::measuredSeriesCount(bool volumetric) const {
+    int n = 0;
+    for (QLineSeries* s : m_plots[volumetric ? 1 : 0]->measured) n += s->isVisible() ? 1 : 0;
+    return n;
 }
 
 }  // namespace triaxlab::gui

@@ -51,10 +51,11 @@ int snapshotCommand(const SnapshotOptions& o) {
     if (o.bandPlane) {
         const ShearBand band = render::shownBand(*snapshot, options);
         if (band.localised)
-            std::printf("shear band: inclination %.1f deg, localisation index %.3f, thickness %.2f mm\n", band.inclination_deg,
-                        band.localisationIndex, 1e3 * band.thickness);
+            std::printf("shear band: inclination %.1f deg, contrast %.2f, localisation index %.3f, thickness %.2f mm\n",
+                        band.inclination_deg, band.contrast, band.localisationIndex, 1e3 * band.thickness);
         else
-            std::printf("no shear band drawn: localisation index %.3f (not localised)\n", band.localisationIndex);
+            std::printf("no shear band drawn: contrast %.2f, localisation index %.3f (not localised)\n", band.contrast,
+                        band.localisationIndex);
     }
     return 0;
 }
