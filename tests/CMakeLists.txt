@@ -14,6 +14,7 @@ add_executable(triaxlab_tests
   engine/diagnose_test.cpp
   engine/walls_test.cpp
   engine/membrane_test.cpp
+  engine/band_formation_test.cpp
   engine/triaxial_trends_test.cpp
   engine/effects_trends_test.cpp
 )

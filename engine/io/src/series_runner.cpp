@@ -175,7 +175,14 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
             t["band_localised"] = b.localised;
             t["band_index"] = b.localisationIndex;
             t["band_contrast"] = b.contrast;
-            t["band_inclination_deg"] = b.inclination_deg;
+            // The inclination is the median over the localised evaluations (single ones scatter
+            // by a few degrees as grains rearrange), the last one when none is localised.
+            std::vector<double> angles;
+            for (const Measurement& m : r.measurements)
+                if (m.band.localised && (angles.empty() || m.band.inclination_deg != angles.back())) angles.push_back(m.band.inclination_deg);
+            std::sort(angles.begin(), angles.end());
+            t["band_inclination_deg"] = angles.empty() ? b.inclination_deg : angles[angles.size() / 2];
+            t["band_inclination_last_deg"] = b.inclination_deg;
             t["band_thickness_d50"] = result.d50 > 0 ? b.thickness / result.d50 : 0.0;
             t["band_coulomb_deg"] = theory.coulomb_deg;
             t["band_roscoe_deg"] = theory.roscoe_deg;

@@ -1,0 +1,71 @@
+// Watching a shear band form (issue 5): the paper's dense specimen sheared inside the flexible
+// membrane forms a band between the Roscoe and Coulomb inclinations once past the peak, and
+// softens; the same packing inside the rigid cylinder deforms without one.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <iostream>
+#include <thread>
+
+#include "triaxlab/io/config_json.h"
+#include "triaxlab/io/series_runner.h"
+
+namespace triaxlab {
+namespace {
+
+struct Sheared {
+    io::SeriesResult result;
+    nlohmann::json test;   // summary.json's entry
+};
+
+Sheared shear(const std::string& lateral) {
+    const SimulationConfig c = io::loadConfig(std::string(TRIAXLAB_SOURCE_DIR) + "/resources/presets/hai-duong-paper.json",
+                                              {"protocol.confining_kPa=[100]", "protocol.final_axial_strain_pct=12",
+                                               "output.write_vtk=false", "boundary.lateral=" + lateral});
+    io::SeriesOptions options;
+    options.cores = 1;
+    Sheared s;
+    s.result = io::runSeries(c, options);
+    s.test = io::summaryJson(c, s.result)["tests"][0];
+    return s;
+}
+
+TEST(BandFormation, MembraneLetsABandFormBetweenRoscoeAndCoulombRigidWallDoesNot) {
+    Sheared membrane, rigid;   // the same packing (same seed), two boundaries, one core each
+    std::thread other([&] { rigid = shear("rigid"); });
+    membrane = shear("membrane");
+    other.join();
+    ASSERT_TRUE(membrane.result.ok()) << membrane.test.dump();
+    ASSERT_TRUE(rigid.result.ok()) << rigid.test.dump();
+    const nlohmann::json& m = membrane.test;
+    const nlohmann::json& r = rigid.test;
+    std::cout << "membrane: " << m.dump() << "\nrigid: " << r.dump() << "\n";
+
+    // Past the peak the membrane specimen has a band, inclined between Roscoe's and Coulomb's
+    // angles of this very test.
+    ASSERT_TRUE(m["band_localised"].get<bool>());
+    const double angle = m["band_inclination_deg"], roscoe = m["band_roscoe_deg"], coulomb = m["band_coulomb_deg"];
+    EXPECT_GE(angle, roscoe);
+    EXPECT_LE(angle, coulomb);
+    EXPECT_GT(m["band_thickness_d50"].get<double>(), 1.0);   // a band some grains thick, not a plane of spheres
+    EXPECT_LT(m["band_thickness_d50"].get<double>(), 8.0);
+    // Before the peak it is not localised: the band forms as the peak passes.
+    const double peak = m["eps_a_peak_pct"];
+    EXPECT_GT(m["band_onset_eps_a_pct"].get<double>(), peak);
+    for (const Measurement& row : membrane.result.tests[0].measurements) {
+        if (100 * row.axialStrain <= peak) EXPECT_FALSE(row.band.localised) << "at eps_a " << 100 * row.axialStrain << " %";
+    }
+
+    // The rigid cylinder holds the side straight: no evaluation finds a band.
+    EXPECT_FALSE(r["band_localised"].get<bool>());
+    double most = 0;
+    for (const Measurement& row : rigid.result.tests[0].measurements) most = std::max(most, row.band.contrast);
+    EXPECT_LT(most, BandOptions{}.contrastThreshold);
+    // The band is a weak zone: the membrane specimen softens more after the peak.
+    const double softeningMembrane = m["q_res_kPa"].get<double>() / m["q_peak_kPa"].get<double>();
+    const double softeningRigid = r["q_res_kPa"].get<double>() / r["q_peak_kPa"].get<double>();
+    EXPECT_LT(softeningMembrane, softeningRigid - 0.1);
+}
+
+}  // namespace
+}  // namespace triaxlab
