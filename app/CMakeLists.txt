@@ -9,8 +9,8 @@ if(TRIAXLAB_MPI_FOUND)
 endif()
 
 if(TRIAXLAB_BUILD_GUI)
-  # The sweep plots as PNG, with the same QtCharts figures as the desktop lab.
-  target_sources(triaxlab-cli PRIVATE cli/sweep_plots_command.cpp)
+  # The sweep and run plots as PNG, with the same QtCharts figures as the desktop lab.
+  target_sources(triaxlab-cli PRIVATE cli/sweep_plots_command.cpp cli/plot_command.cpp)
   target_compile_definitions(triaxlab-cli PRIVATE TRIAXLAB_HAVE_PLOTS)
   target_link_libraries(triaxlab-cli PRIVATE triaxlab_plots)
 endif()

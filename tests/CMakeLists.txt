@@ -82,6 +82,13 @@ if(TRIAXLAB_BUILD_GUI)
 else()
   set(TRIAXLAB_SWEEP_PLOTS OFF)
 endif()
+if(TRIAXLAB_BUILD_GUI)
+  # `plot` on a small run: PNG size, not blank, no band plot without band data, bad folders exit 2.
+  add_test(NAME cli_plot_writes_run_pngs
+    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_plot -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/plot_check.cmake)
+  set_tests_properties(cli_plot_writes_run_pngs PROPERTIES TIMEOUT 300)
+endif()
 add_test(NAME cli_sweep_serial_resume_and_mpi_agree
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_check.sh $<TARGET_FILE:triaxlab-cli>
           ${CMAKE_CURRENT_SOURCE_DIR}/cli/data/sweep_small.json ${CMAKE_CURRENT_BINARY_DIR}/sweep

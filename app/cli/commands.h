@@ -74,6 +74,16 @@ int writeSweepPlots(const std::string& sweepDir);
 bool writeComparisonPlot(const std::string& png, const std::string& title, const std::vector<io::MeasuredTest>& measured,
                          const std::vector<TestCurve>& model, const std::vector<io::TestComparison>& comparisons);
 
+struct PlotOptions {
+    std::string runDir;               ///< --out folder of `run` (test_<s3>kPa.csv)
+    std::string outDir;               ///< PNG folder (empty = runDir/plots)
+    std::string size = "1100x650";    ///< WIDTHxHEIGHT of each PNG [px]
+};
+/// Only with the Qt plots: q and eps_v against eps_a, the stress path and (when the run has
+/// band data) the localisation index as PNGs; ConfigError for a folder without test CSVs or a
+/// CSV that cannot be read (plot_command.cpp).
+int plotCommand(const PlotOptions& options);
+
 struct ModelOptions {
     std::string config;
     std::vector<std::string> measured;

@@ -124,6 +124,12 @@ int main(int argc, char** argv) {
     reportCmd->add_option("dir", reportDir, "Sweep output folder")->required()->check(CLI::ExistingDirectory);
     reportCmd->add_flag("!--no-plots", reportPlots, "Do not draw the PNG plots");
 
+    PlotOptions plot;
+    auto* plotCmd = app.add_subcommand("plot", "Draw the plots of a run folder as PNG, headless (the desktop lab's charts)");
+    plotCmd->add_option("run_dir", plot.runDir, "Output folder of `run` (test_<sigma3>kPa.csv)")->required();
+    plotCmd->add_option("--out", plot.outDir, "PNG folder (default: RUN_DIR/plots)");
+    plotCmd->add_option("--size", plot.size, "WIDTHxHEIGHT of each PNG")->capture_default_str();
+
     auto* paramsCmd = app.add_subcommand("params", "List every configuration field with unit, range and default");
 
     CLI11_PARSE(app, argc, argv);
@@ -143,6 +149,14 @@ int main(int argc, char** argv) {
             return bandCommand(band);
 #else
             std::cerr << "error: this triaxlab-cli was built without rendering (configure with -DTRIAXLAB_BUILD_RENDER=ON)\n";
+            return 2;
+#endif
+        }
+        if (*plotCmd) {
+#ifdef TRIAXLAB_HAVE_PLOTS
+            return plotCommand(plot);
+#else
+            std::cerr << "error: this triaxlab-cli was built without the Qt plots (configure with -DTRIAXLAB_BUILD_GUI=ON)\n";
             return 2;
 #endif
         }

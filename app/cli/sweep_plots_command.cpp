@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "compare_plots.h"
+#include "offscreen_app.h"
 #include "sweep_plots.h"
 #include "triaxlab/analysis.h"
 #include "triaxlab/io/compare.h"
@@ -25,8 +26,6 @@ void quietOffscreen(QtMsgType type, const QMessageLogContext&, const QString& me
 }
 }  // namespace
 
-// A QApplication on the offscreen platform for as long as the returned pointer lives (none
-// when one exists already).
 std::unique_ptr<QApplication> offscreenApplication() {
     std::unique_ptr<QApplication> app;
     if (!QApplication::instance()) {

@@ -1,0 +1,214 @@
+#include "run_plots.h"
+
+#include <QChart>
+#include <QLegendMarker>
+#include <QLineSeries>
+#include <QValueAxis>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <regex>
+#include <stdexcept>
+
+#include "triaxlab/config.h"
+#include "triaxlab/io/writers.h"
+#include "triaxlab/shear_band.h"
+
+namespace triaxlab::plots {
+using namespace QtCharts;
+namespace fs = std::filesystem;
+
+namespace {
+
+// The plot panel's colours (ui/gui/plot_panel.cpp), so a test has the same colour in the lab
+// and in the files.
+const QColor kColours[] = {QColor(0x1f77b4), QColor(0xd62728), QColor(0x2ca02c), QColor(0x9467bd),
+                           QColor(0xff7f0e), QColor(0x8c564b), QColor(0x17becf)};
+
+QColor testColour(std::size_t k) { return kColours[k % std::size(kColours)]; }
+
+QString sigma3Label(double sigma3_kPa) { return QString("sigma3 = %1 kPa").arg(sigma3_kPa, 0, 'g', 6); }
+
+struct Axes {
+    std::unique_ptr<QChart> chart;
+    QValueAxis* x = nullptr;
+    QValueAxis* y = nullptr;
+};
+
+Axes newChart(const QString& title, const QString& xTitle, const QString& yTitle) {
+    Axes a;
+    a.chart = std::make_unique<QChart>();
+    a.chart->setTitle(title);
+    a.chart->legend()->setAlignment(Qt::AlignBottom);
+    a.chart->setBackgroundRoundness(0);
+    a.x = new QValueAxis;
+    a.y = new QValueAxis;
+    a.x->setTitleText(xTitle);
+    a.y->setTitleText(yTitle);
+    a.x->setLabelFormat("%.3g");
+    a.y->setLabelFormat("%.3g");
+    a.chart->addAxis(a.x, Qt::AlignBottom);
+    a.chart->addAxis(a.y, Qt::AlignLeft);
+    return a;
+}
+
+QLineSeries* addLine(QChart& chart, QValueAxis* x, QValueAxis* y, const QList<QPointF>& points, const QPen& pen, const QString& name) {
+    auto* line = new QLineSeries;
+    line->setPen(pen);
+    line->append(points);
+    line->setName(name);
+    chart.addSeries(line);
+    line->attachAxis(x);
+    line->attachAxis(y);
+    return line;
+}
+
+struct Range {
+    double lo = 1e300, hi = -1e300;
+    void add(double v) { lo = std::min(lo, v), hi = std::max(hi, v); }
+    bool empty() const { return lo > hi; }
+};
+
+// The data's range widened to whole steps of 1, 2 or 5 x 10^n, about five of them, with a tick
+// at each: QValueAxis::applyNiceNumbers pads further and leaves a -200 kPa half-axis under a
+// q curve that starts at -0.01. Ends a hair past a step (under 1 % of the range: a q of -0.01
+// kPa at the start, a final strain of 3.002 %) stay on that step; the overshoot is sub-pixel.
+void fit(QValueAxis* axis, const Range& r) {
+    if (r.empty()) return;
+    double lo = r.lo, hi = r.hi;
+    if (hi - lo < 1e-12) {
+        const double half = std::max(1e-9, 0.1 * std::abs(hi));
+        lo -= half;
+        hi += half;
+    }
+    const double raw = (hi - lo) / 5, decade = std::pow(10.0, std::floor(std::log10(raw)));
+    const double step = decade * (raw <= decade ? 1 : raw <= 2 * decade ? 2 : raw <= 5 * decade ? 5 : 10);
+    const double slack = 0.01 * (hi - lo) / step;
+    lo = step * std::floor(lo / step + slack);
+    hi = step * std::ceil(hi / step - slack);
+    axis->setRange(lo, hi);
+    axis->setTickCount(static_cast<int>(std::lround((hi - lo) / step)) + 1);
+}
+
+using Coordinate = std::function<double(const Measurement&)>;
+
+// One curve per test of y(m) against x(m), rows with a non-finite value left out.
+std::unique_ptr<QChart> curveChart(const std::vector<RunTest>& tests, const QString& title, const QString& xTitle,
+                                   const QString& yTitle, const Coordinate& xOf, const Coordinate& yOf) {
+    Axes a = newChart(title, xTitle, yTitle);
+    Range xr, yr;
+    for (std::size_t k = 0; k < tests.size(); ++k) {
+        QList<QPointF> points;
+        for (const Measurement& m : tests[k].rows) {
+            const double x = xOf(m), y = yOf(m);
+            if (!std::isfinite(x) || !std::isfinite(y)) continue;
+            points.append({x, y});
+            xr.add(x);
+            yr.add(y);
+        }
+        addLine(*a.chart, a.x, a.y, points, QPen(testColour(k), 2), sigma3Label(tests[k].sigma3_kPa));
+    }
+    fit(a.x, xr);
+    fit(a.y, yr);
+    return std::move(a.chart);
+}
+
+// The localisation index on its own 0-1 scale (the plot panel's), the threshold dashed, and
+// the band's inclination on a right axis once the band is localised (before, the fitted plane
+// of a diffuse field means nothing).
+std::unique_ptr<QChart> localisationChart(const std::vector<RunTest>& tests) {
+    const double threshold = BandOptions{}.localisedThreshold;
+    Axes a = newChart("Shear band localisation", "axial strain eps_a [%]", "localisation index [-] (solid)");
+    auto* inclination = new QValueAxis;
+    inclination->setTitleText("inclination [deg] (dotted)");
+    inclination->setGridLineVisible(false);   // the index's grid is the chart's
+    inclination->setLabelFormat("%.3g");
+    inclination->setRange(0, 90);
+    inclination->setTickCount(7);
+    a.chart->addAxis(inclination, Qt::AlignRight);
+    a.y->setRange(0, 1);
+    a.y->setTickCount(6);
+    Range xr;
+    bool anyInclination = false;
+    for (std::size_t k = 0; k < tests.size(); ++k) {
+        QList<QPointF> index, angle;
+        for (const Measurement& m : tests[k].rows) {
+            const double x = 100 * m.axialStrain, li = m.band.localisationIndex;
+            if (!(li > 0) || !std::isfinite(x) || !std::isfinite(li)) continue;   // 0: not evaluated yet
+            index.append({x, li});
+            xr.add(x);
+            if (li > threshold && std::isfinite(m.band.inclination_deg)) angle.append({x, m.band.inclination_deg});
+        }
+        if (index.isEmpty()) continue;
+        addLine(*a.chart, a.x, a.y, index, QPen(testColour(k), 2), sigma3Label(tests[k].sigma3_kPa));
+        if (angle.isEmpty()) continue;
+        anyInclination = true;
+        QPen pen(testColour(k), 2);
+        pen.setStyle(Qt::DotLine);
+        QLineSeries* line = addLine(*a.chart, a.x, inclination, angle, pen, QString());
+        for (QLegendMarker* marker : a.chart->legend()->markers(line)) marker->setVisible(false);   // same colour as its index
+    }
+    if (!anyInclination) a.chart->removeAxis(inclination);
+    fit(a.x, xr);
+    QPen dashed(Qt::gray, 1.5);
+    dashed.setStyle(Qt::DashLine);
+    addLine(*a.chart, a.x, a.y, {{a.x->min(), threshold}, {a.x->max(), threshold}}, dashed,
+            QString("localised above %1").arg(threshold, 0, 'f', 2));
+    return std::move(a.chart);
+}
+
+}  // namespace
+
+std::vector<RunTest> readRunTests(const std::string& runDir) {
+    std::error_code ec;
+    if (!fs::is_directory(runDir, ec)) throw ConfigError("", runDir + ": not a folder");
+    // test_<sigma3>kPa.csv as io::testCsvName writes it; not the _particles/_walls files.
+    static const std::regex name(R"(test_(-?[0-9]+(\.[0-9]+)?)kPa\.csv)");
+    std::vector<RunTest> tests;
+    for (const fs::directory_entry& entry : fs::directory_iterator(runDir, ec)) {
+        std::smatch match;
+        const std::string file = entry.path().filename().string();
+        if (!entry.is_regular_file() || !std::regex_match(file, match, name)) continue;
+        RunTest t;
+        t.sigma3_kPa = std::stod(match[1].str());
+        t.file = entry.path().string();
+        try {
+            t.rows = io::readMeasurementsCsv(t.file);
+        } catch (const std::runtime_error& e) {
+            // The reader's message names the file, the line and the column: bad input, not a failed run.
+            throw ConfigError::located("", e.what());
+        }
+        tests.push_back(std::move(t));
+    }
+    if (ec) throw ConfigError("", runDir + ": cannot list the folder: " + ec.message());
+    if (tests.empty()) throw ConfigError("", runDir + ": no test CSV (test_<sigma3>kPa.csv) in the folder; is it the --out folder of `triaxlab-cli run`?");
+    std::sort(tests.begin(), tests.end(), [](const RunTest& a, const RunTest& b) { return a.sigma3_kPa < b.sigma3_kPa; });
+    return tests;
+}
+
+bool hasBandData(const std::vector<RunTest>& tests) {
+    for (const RunTest& t : tests)
+        for (const Measurement& m : t.rows)
+            if (m.band.localisationIndex > 0) return true;
+    return false;
+}
+
+std::vector<NamedChart> runCharts(const std::vector<RunTest>& tests) {
+    std::vector<NamedChart> charts;
+    const QString strain = "axial strain eps_a [%]";
+    charts.push_back({"q_eps_a", curveChart(tests, "Deviatoric stress", strain, "deviatoric stress q [kPa]",
+                                            [](const Measurement& m) { return 100 * m.axialStrain; },
+                                            [](const Measurement& m) { return m.q / 1e3; })});
+    charts.push_back({"eps_v_eps_a", curveChart(tests, "Volumetric strain (compression +)", strain, "volumetric strain eps_v [%]",
+                                                [](const Measurement& m) { return 100 * m.axialStrain; },
+                                                [](const Measurement& m) { return 100 * m.volumetricStrain; })});
+    charts.push_back({"stress_path", curveChart(tests, "Stress path", "mean stress p [kPa]", "deviatoric stress q [kPa]",
+                                                [](const Measurement& m) { return m.p / 1e3; },
+                                                [](const Measurement& m) { return m.q / 1e3; })});
+    if (hasBandData(tests)) charts.push_back({"localisation", localisationChart(tests)});
+    return charts;
+}
+
+}  // namespace triaxlab::plots
