@@ -3,7 +3,7 @@
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${CLI} run ${PRESET} --out ${OUT}/run --quiet
                 --set grain_size.upscaling=12 --set protocol.confining_kPa=[100,200]
-                --set protocol.final_axial_strain_pct=3
+                --set protocol.final_axial_strain_pct=1.5
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "run failed (${rc}): ${out} ${err}")
@@ -64,6 +64,17 @@ check_png(${OUT}/old/plots/q_eps_a.png 720 480)
 if(EXISTS ${OUT}/old/plots/localisation.png)
   message(FATAL_ERROR "a localisation plot without band data")
 endif()
+
+# A localised band: the inclination goes on the right axis (rows at index 0 are left out).
+file(MAKE_DIRECTORY ${OUT}/band)
+file(WRITE ${OUT}/band/test_100kPa.csv "eps_a_pct,q_kPa,eps_v_pct,p_kPa,sigma1_kPa,sigma3_kPa,time_s,step,localisation_index,band_inclination_deg\n"
+     "0,0,0,100,100,100,0,0,0,0\n1,220,0.05,173.3,320,100,0.2,200,0.2,30\n2,260,-0.3,186.7,360,100,0.4,400,0.45,55\n"
+     "3,250,-0.6,183.3,350,100,0.6,600,0.6,58\n")
+execute_process(COMMAND ${CLI} plot ${OUT}/band --size 720x480 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "plot of a localised band failed (${rc}): ${err}")
+endif()
+check_png(${OUT}/band/plots/localisation.png 720 480)
 
 # Bad input: exit code 2 and a message that names the folder or the file (and line).
 function(expect_bad dir pattern)

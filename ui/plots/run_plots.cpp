@@ -131,6 +131,7 @@ std::unique_ptr<QChart> localisationChart(const std::vector<RunTest>& tests) {
     a.y->setRange(0, 1);
     a.y->setTickCount(6);
     Range xr;
+    xr.add(0);   // from the start of shearing, as the q and eps_v plots
     bool anyInclination = false;
     for (std::size_t k = 0; k < tests.size(); ++k) {
         QList<QPointF> index, angle;
@@ -150,7 +151,11 @@ std::unique_ptr<QChart> localisationChart(const std::vector<RunTest>& tests) {
         QLineSeries* line = addLine(*a.chart, a.x, inclination, angle, pen, QString());
         for (QLegendMarker* marker : a.chart->legend()->markers(line)) marker->setVisible(false);   // same colour as its index
     }
-    if (!anyInclination) a.chart->removeAxis(inclination);
+    if (!anyInclination) {
+        a.chart->removeAxis(inclination);   // hands the axis back
+        delete inclination;
+        a.y->setTitleText("localisation index [-]");
+    }
     fit(a.x, xr);
     QPen dashed(Qt::gray, 1.5);
     dashed.setStyle(Qt::DashLine);
