@@ -82,6 +82,7 @@ ShearBand detectShearBand(const std::vector<Vec3>& positions, const std::vector<
     if (total <= 0) return band;
     band.localisationIndex = std::accumulate(sorted.begin(), sorted.begin() + std::min(top, n), 0.0) / total;
     const double mean = total / double(n);
+    if (mean < options.minMeanStrain) return band;
 
     // Slab width: a fraction of the point cloud's extent (about 10 mean spacings in a
     // specimen of some thousand spheres).

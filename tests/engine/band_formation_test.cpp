@@ -53,7 +53,8 @@ TEST(BandFormation, MembraneLetsABandFormBetweenRoscoeAndCoulombRigidWallDoesNot
     const double peak = m["eps_a_peak_pct"];
     EXPECT_GT(m["band_onset_eps_a_pct"].get<double>(), peak);
     for (const Measurement& row : membrane.result.tests[0].measurements) {
-        if (100 * row.axialStrain <= peak) EXPECT_FALSE(row.band.localised) << "at eps_a " << 100 * row.axialStrain << " %";
+        if (100 * row.axialStrain > peak) continue;
+        EXPECT_FALSE(row.band.localised) << "at eps_a " << 100 * row.axialStrain << " %";
     }
 
     // The rigid cylinder holds the side straight: no evaluation finds a band.

@@ -49,9 +49,9 @@ TEST(Config, WrongTypeUnknownFieldAndBadChoice) {
     const std::string unknown = errorOf(doc(R"("material": {"frction": 0.3})"));
     EXPECT_NE(unknown.find("material.frction"), std::string::npos) << unknown;
     EXPECT_NE(unknown.find("unknown field"), std::string::npos) << unknown;
-    const std::string choice = errorOf(doc(R"("boundary": {"lateral": "membrane"})"));
+    const std::string choice = errorOf(doc(R"("boundary": {"lateral": "flexible"})"));
     EXPECT_NE(choice.find("boundary.lateral"), std::string::npos) << choice;
-    EXPECT_NE(choice.find("rigid, segmented"), std::string::npos) << choice;
+    EXPECT_NE(choice.find("rigid, segmented, membrane"), std::string::npos) << choice;
     EXPECT_NE(errorOf(doc(R"("boundary": {"segments": 2.5})")).find("whole number"), std::string::npos);
 }
 

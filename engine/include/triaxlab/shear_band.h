@@ -16,6 +16,8 @@ struct BandOptions {
     /// Thickness of the slab scanned for the band, in mean sphere spacings; 0 = 0.12 x the
     /// extent of the points along the plane's normal [-].
     double slabThickness = 0;
+    /// Below this mean shear strain nothing has deformed (rounding noise): no band [-].
+    double minMeanStrain = 1e-7;
 };
 
 struct ShearBand {

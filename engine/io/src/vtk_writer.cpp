@@ -85,7 +85,7 @@ void writeMembraneVtp(const std::string& path, const Membrane& m) {
         << "<FieldData>\n<DataArray type=\"Int32\" Name=\"membrane_grid\" NumberOfTuples=\"2\" format=\"ascii\">\n"
         << m.rings << ' ' << m.columns << "\n</DataArray>\n"
         << "<DataArray type=\"Float64\" Name=\"node_radius\" NumberOfTuples=\"1\" format=\"ascii\">\n"
-        << m.nodeRadius << "\n</DataArray>\n</FieldData>\n"
+        << std::setprecision(17) << m.nodeRadius << std::setprecision(9) << "\n</DataArray>\n</FieldData>\n"
         << "<Piece NumberOfPoints=\"" << m.nodes() << "\" NumberOfPolys=\"" << m.triangles.size() << "\">\n<PointData>\n";
     if (m.force.size() == m.nodes()) vectorArray(out, "force", m.force);
     out << "</PointData>\n<Points>\n";
