@@ -68,7 +68,7 @@ void WallSystem::control(double dt) {
         if (lateralMode == WallMode::Servo && !membrane.active()) {
             const double target = lateralTarget * 2.0 * std::numbers::pi * radius[i] * h;
             radialVelocity[i] = servoSpeed(segmentForce[i], target, segmentStiffness[i], segmentContacts[i], servoGain, maxSpeed, dt);
-        } else {
+        } else if (lateralMode == WallMode::Fixed || membrane.active()) {
             radialVelocity[i] = 0;
         }
         radius[i] += radialVelocity[i] * dt;
