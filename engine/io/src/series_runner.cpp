@@ -160,26 +160,36 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
         t["quasi_static"] = r.quasiStatic;
         t["porosity_consolidated"] = r.consolidatedPorosity;
         t["sigma3_measured_kPa"] = f.sigma3_kPa;
-        // The shear band (PHYSICS.md section 10): onset at the first localised evaluation,
-        // geometry at the end, against the classical inclinations of this test.
-        const ShearBand* onset = nullptr;
-        for (const Measurement& m : r.measurements)
-            if (m.band.localised) {
+        // The shear band (PHYSICS.md section 10): the onset is where the band that is there at
+        // the end formed. With hysteresis: it forms when an evaluation is localised and is gone
+        // only when the contrast falls below 0.9 times the threshold, so a lone early evaluation
+        // over the threshold (the first increments' strain is small and noisy) is no onset,
+        // and a brief dip of a formed band does not restart it. Inclination: the median over
+        // the evaluations since the onset.
+        const double keep = 0.9 * BandOptions{}.contrastThreshold;
+        bool formed = false;
+        std::vector<double> angles;
+        t["band_onset_eps_a_pct"] = nullptr;
+        for (const Measurement& m : r.measurements) {
+            if (m.band.spheres == 0) continue;   // not evaluated yet
+            if (formed && m.band.contrast < keep) {
+                formed = false;
+                angles.clear();
+                t["band_onset_eps_a_pct"] = nullptr;
+            } else if (!formed && m.band.localised) {
+                formed = true;
                 t["band_onset_eps_a_pct"] = 100.0 * m.axialStrain;
-                onset = &m.band;
-                break;
             }
+            // Rows between two evaluations repeat the last one.
+            if (formed && (angles.empty() || m.band.inclination_deg != angles.back())) angles.push_back(m.band.inclination_deg);
+        }
         if (!r.measurements.empty() && r.measurements.back().band.spheres > 0) {
             const ShearBand& b = r.measurements.back().band;
             const BandTheories theory = bandTheories(f.phi_peak_deg, f.psi_max_deg);
-            t["band_localised"] = b.localised;
+            t["band_localised"] = formed;
             t["band_index"] = b.localisationIndex;
             t["band_contrast"] = b.contrast;
-            // The inclination is the median over the localised evaluations (single ones scatter
-            // by a few degrees as grains rearrange), the last one when none is localised.
-            std::vector<double> angles;
-            for (const Measurement& m : r.measurements)
-                if (m.band.localised && (angles.empty() || m.band.inclination_deg != angles.back())) angles.push_back(m.band.inclination_deg);
+            // Single evaluations scatter by a few degrees as grains rearrange: the median.
             std::sort(angles.begin(), angles.end());
             t["band_inclination_deg"] = angles.empty() ? b.inclination_deg : angles[angles.size() / 2];
             t["band_inclination_last_deg"] = b.inclination_deg;
@@ -187,7 +197,6 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
             t["band_coulomb_deg"] = theory.coulomb_deg;
             t["band_roscoe_deg"] = theory.roscoe_deg;
             t["band_arthur_deg"] = theory.arthur_deg;
-            if (!onset) t["band_onset_eps_a_pct"] = nullptr;
         }
         t["steps"] = r.steps;
         t["consolidation_steps"] = r.consolidationSteps;
