@@ -3,7 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
+
+#include "point_grid.h"
 
 namespace triaxlab {
 
@@ -14,33 +15,23 @@ LocalStrain computeLocalStrain(const std::vector<Vec3>& reference, const std::ve
     out.volumetric.assign(n, 0.0);
     out.d2min.assign(n, 0.0);
     if (n == 0 || cutoff <= 0) return out;
-    auto cellOf = [&](const Vec3& x, int k) { return static_cast<long>(std::floor(x[k] / cutoff)); };
-    auto key = [](long a, long b, long c) { return (a * 73856093L) ^ (b * 19349663L) ^ (c * 83492791L); };
-    std::unordered_map<long, std::vector<std::size_t>> grid;
-    for (std::size_t i = 0; i < n; ++i)
-        grid[key(cellOf(reference[i], 0), cellOf(reference[i], 1), cellOf(reference[i], 2))].push_back(i);
+    detail::PointGrid grid(cutoff);
+    for (std::size_t i = 0; i < n; ++i) grid.insert(i, reference[i]);
     const double cut2 = cutoff * cutoff;
 #pragma omp parallel for schedule(dynamic, 64)
     for (std::size_t i = 0; i < n; ++i) {
         const Vec3& x0 = reference[i];
         Eigen::Matrix3d X = Eigen::Matrix3d::Zero(), Y = Eigen::Matrix3d::Zero();
         std::vector<std::size_t> near;
-        const long cx = cellOf(x0, 0), cy = cellOf(x0, 1), cz = cellOf(x0, 2);
-        for (long dz = -1; dz <= 1; ++dz)
-            for (long dy = -1; dy <= 1; ++dy)
-                for (long dx = -1; dx <= 1; ++dx) {
-                    auto it = grid.find(key(cx + dx, cy + dy, cz + dz));
-                    if (it == grid.end()) continue;
-                    for (std::size_t j : it->second) {
-                        if (j == i) continue;
-                        const Vec3 d0 = reference[j] - x0;
-                        if (d0.squaredNorm() > cut2) continue;
-                        const Vec3 d = current[j] - current[i];
-                        X += d * d0.transpose();
-                        Y += d0 * d0.transpose();
-                        near.push_back(j);
-                    }
-                }
+        grid.forEachNear(x0, [&](std::size_t j) {
+            if (j == i) return;
+            const Vec3 d0 = reference[j] - x0;
+            if (d0.squaredNorm() > cut2) return;
+            const Vec3 d = current[j] - current[i];
+            X += d * d0.transpose();
+            Y += d0 * d0.transpose();
+            near.push_back(j);
+        });
         if (near.size() < 4 || std::abs(Y.determinant()) < 1e-30 * std::pow(cut2, 3)) continue;
         const Eigen::Matrix3d F = X * Y.inverse();   // minimises sum |d - F d0|^2
         double d2 = 0;

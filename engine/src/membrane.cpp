@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <unordered_map>
+
+#include "point_grid.h"
 
 namespace triaxlab {
 
@@ -85,37 +86,22 @@ void MembraneCoupling::rebuild(const Membrane& m, const ParticleStore& p, double
     double rMax = 0;
     for (double r : p.radius) rMax = std::max(rMax, r);
     const double reach = rMax + m.nodeRadius + skin;
-    const double cell = reach;
     double innermostNode = 1e300;
     for (const Vec3& x : m.position) innermostNode = std::min(innermostNode, x.head<2>().norm());
     const double inner = innermostNode - reach;   // spheres nearer the axis reach no node
-    auto cellOf = [&](double v) { return static_cast<long>(std::floor(v / cell)); };
-    auto key = [](long a, long b, long c) { return (a * 73856093L) ^ (b * 19349663L) ^ (c * 83492791L); };
-    std::unordered_map<long, std::vector<std::int32_t>> grid;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        const Vec3& x = p.position[i];
-        if (x.head<2>().norm() < inner) continue;   // deep inside: no node can reach it before the next build
-        grid[key(cellOf(x.x()), cellOf(x.y()), cellOf(x.z()))].push_back(static_cast<std::int32_t>(i));
-    }
+    detail::PointGrid grid(reach);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.position[i].head<2>().norm() >= inner) grid.insert(i, p.position[i]);
     m_start.assign(m.nodes() + 1, 0);
     m_candidate.clear();
     for (std::size_t a = 0; a < m.nodes(); ++a) {
         const Vec3& y = m.position[a];
-        const long cx = cellOf(y.x()), cy = cellOf(y.y()), cz = cellOf(y.z());
         const std::size_t first = m_candidate.size();
-        for (long dz = -1; dz <= 1; ++dz)
-            for (long dy = -1; dy <= 1; ++dy)
-                for (long dx = -1; dx <= 1; ++dx) {
-                    auto it = grid.find(key(cx + dx, cy + dy, cz + dz));
-                    if (it == grid.end()) continue;
-                    for (std::int32_t i : it->second) {
-                        const double gap = (p.position[i] - y).norm() - p.radius[i] - m.nodeRadius;
-                        if (gap < skin) m_candidate.push_back(i);
-                    }
-                }
-        // Hash collisions can list a sphere twice: keep each once, in index order.
-        std::sort(m_candidate.begin() + first, m_candidate.end());
-        m_candidate.erase(std::unique(m_candidate.begin() + first, m_candidate.end()), m_candidate.end());
+        grid.forEachNear(y, [&](std::size_t i) {
+            const double gap = (p.position[i] - y).norm() - p.radius[i] - m.nodeRadius;
+            if (gap < skin) m_candidate.push_back(static_cast<std::int32_t>(i));
+        });
+        std::sort(m_candidate.begin() + first, m_candidate.end());   // index order, as the contacts are summed
         m_start[a + 1] = static_cast<std::int32_t>(m_candidate.size());
     }
     m_nodeAtBuild = m.position;
@@ -170,12 +156,11 @@ void MembraneCoupling::computeForces(Membrane& m, const ParticleStore& p, double
     }
 }
 
-void integrateMembrane(Membrane& m, double dt, double alpha, double bottom, double top) {
+void integrateMembrane(Membrane& m, double dt, double alpha) {
     const std::size_t n = m.nodes();
     for (std::size_t a = 0; a < n; ++a) {
         if (m.pinned(a)) {
             m.velocity[a].setZero();
-            m.position[a].z() = a < std::size_t(m.columns) ? bottom : top;
             continue;
         }
         Vec3 f = m.force[a];
@@ -184,6 +169,11 @@ void integrateMembrane(Membrane& m, double dt, double alpha, double bottom, doub
         m.velocity[a] += f * (dt / m.nodeMass);
         m.position[a] += m.velocity[a] * dt;
     }
+}
+
+void Membrane::sealEnds(double bottom, double top) {
+    for (std::size_t a = 0; a < nodes(); ++a)
+        if (pinned(a)) position[a].z() = a < std::size_t(columns) ? bottom : top;
 }
 
 }  // namespace triaxlab

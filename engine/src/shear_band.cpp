@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
-#include <unordered_map>
 
+#include "point_grid.h"
 #include "triaxlab/local_strain.h"
 
 namespace triaxlab {
@@ -20,6 +20,34 @@ Vec3 normalOf(double inclination_deg, double azimuth_deg) {
     return {std::sin(t) * std::cos(a), std::sin(t) * std::sin(a), std::cos(t)};
 }
 
+// Sum and count of the field in bins of the projections n . x, from the smallest up.
+struct Profile {
+    double lo = 0, bin = 0, total = 0;
+    std::vector<double> sum;
+    std::vector<int> count;
+};
+
+void profileAlong(const std::vector<Vec3>& x, const std::vector<double>& f, const Vec3& n, double bin, Profile& p) {
+    double hi = -1e300;
+    p.lo = 1e300;
+    for (const Vec3& q : x) {
+        const double s = n.dot(q);
+        p.lo = std::min(p.lo, s);
+        hi = std::max(hi, s);
+    }
+    p.bin = bin;
+    const int bins = static_cast<int>((hi - p.lo) / bin) + 1;
+    p.sum.assign(bins, 0.0);
+    p.count.assign(bins, 0);
+    p.total = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        const int b = std::min(bins - 1, static_cast<int>((n.dot(x[i]) - p.lo) / bin));
+        p.sum[b] += f[i];
+        ++p.count[b];
+        p.total += f[i];
+    }
+}
+
 struct SlabFit {
     double mean = -1;       ///< mean field in the best slab
     double offset = 0;      ///< plane offset n . x at the slab's middle [m]
@@ -27,41 +55,24 @@ struct SlabFit {
     double score = -1;      ///< what the slab is chosen by
 };
 
-// Best slab of width `slab` along direction n: projections binned at slab / 4, a sliding
-// window of 4 bins; slabs with fewer than minCount points are not considered.
-SlabFit bestSlab(const std::vector<Vec3>& x, const std::vector<double>& f, const Vec3& n, double slab, int minCount,
-                 std::vector<double>& sum, std::vector<int>& count) {
-    double lo = 1e300, hi = -1e300;
-    for (const Vec3& p : x) {
-        const double s = n.dot(p);
-        lo = std::min(lo, s);
-        hi = std::max(hi, s);
-    }
-    const double bin = slab / 4.0;
-    const int bins = static_cast<int>((hi - lo) / bin) + 1;
-    sum.assign(bins, 0.0);
-    count.assign(bins, 0);
-    double total = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-        const int b = std::min(bins - 1, static_cast<int>((n.dot(x[i]) - lo) / bin));
-        sum[b] += f[i];
-        ++count[b];
-        total += f[i];
-    }
+// Best slab of 4 bins of a profile of `points` points; slabs with fewer than minCount points
+// are not considered.
+SlabFit bestSlab(const Profile& p, std::size_t points, int minCount) {
     SlabFit best;
+    const int bins = static_cast<int>(p.sum.size());
     for (int b = 0; b + 4 <= bins; ++b) {
         double s = 0;
         int c = 0;
         for (int k = b; k < b + 4; ++k) {
-            s += sum[k];
-            c += count[k];
+            s += p.sum[k];
+            c += p.count[k];
         }
-        if (c < minCount || c >= static_cast<int>(x.size())) continue;
+        if (c < minCount || c >= static_cast<int>(points)) continue;
         // Between-class spread n_in n_out (m_in - m_out)^2 / n^2 (Otsu): the mean alone
         // favours short slabs, which keep a larger share of a misaligned band.
-        const double inside = s / c, outside = (total - s) / (static_cast<double>(x.size()) - c);
-        const double score = inside > outside ? double(c) * (double(x.size()) - c) * (inside - outside) * (inside - outside) : 0.0;
-        if (score > best.score) best = {inside, lo + (b + 2) * bin, c, score};
+        const double inside = s / c, outside = (p.total - s) / (static_cast<double>(points) - c);
+        const double score = inside > outside ? double(c) * (double(points) - c) * (inside - outside) * (inside - outside) : 0.0;
+        if (score > best.score) best = {inside, p.lo + (b + 2) * p.bin, c, score};
     }
     return best;
 }
@@ -95,14 +106,13 @@ ShearBand detectShearBand(const std::vector<Vec3>& positions, const std::vector<
     const double spacing = std::cbrt(volume / double(n));
     const double slab = options.slabThickness > 0 ? options.slabThickness * spacing : 0.12 * (hi - lo).maxCoeff();
     const int minCount = std::max(5, static_cast<int>(0.05 * double(n)));
-    std::vector<double> sum;
-    std::vector<int> count;
-    double bestScore = -1, bestTheta = 0, bestPhi = 0;
+    Profile profile;
+    double bestTheta = 0, bestPhi = 0;
     SlabFit best;
     auto tryDirection = [&](double theta, double phi) {
-        const SlabFit fit = bestSlab(x, f, normalOf(theta, phi), slab, minCount, sum, count);
-        if (fit.score > bestScore) {
-            bestScore = fit.score;
+        profileAlong(x, f, normalOf(theta, phi), slab / 4.0, profile);
+        const SlabFit fit = bestSlab(profile, n, minCount);
+        if (fit.score > best.score) {
             best = fit;
             bestTheta = theta;
             bestPhi = phi;
@@ -148,7 +158,6 @@ ShearBand detectShearBand(const std::vector<Vec3>& positions, const std::vector<
         normal = -normal;
         offset = -offset;
     }
-    best.offset = offset;
     band.normal = normal;
     // The plane's angle to the horizontal is the normal's to the vertical.
     band.inclination_deg = std::acos(std::clamp(std::abs(normal.z()), 0.0, 1.0)) / kDeg;
@@ -157,27 +166,25 @@ ShearBand detectShearBand(const std::vector<Vec3>& positions, const std::vector<
     double inside = 0;
     int inSlab = 0;
     for (std::size_t i = 0; i < n; ++i)
-        if (std::abs(normal.dot(x[i]) - best.offset) <= 0.5 * slab) {
+        if (std::abs(normal.dot(x[i]) - offset) <= 0.5 * slab) {
             centre += x[i];
             inside += f[i];
             ++inSlab;
         }
-    band.centre = inSlab > 0 ? Vec3(centre / double(inSlab)) : Vec3(best.offset * normal);
+    band.centre = inSlab > 0 ? Vec3(centre / double(inSlab)) : Vec3(offset * normal);
     band.spheres = inSlab;
     band.contrast = inSlab > 0 ? inside / inSlab / mean : best.mean / mean;
     band.localised = band.contrast > options.contrastThreshold;
     // Thickness: width of the strain profile along the normal at half its height above the mean.
-    bestSlab(x, f, normal, slab, minCount, sum, count);   // fills the profile's bins
-    double lower = 1e300;
-    for (const Vec3& p : x) lower = std::min(lower, normal.dot(p));
     const double bin = slab / 4.0;
-    std::vector<double> profile(sum.size(), 0.0);
-    for (std::size_t b = 0; b < sum.size(); ++b) profile[b] = count[b] > 0 ? sum[b] / count[b] : 0.0;
-    const int peak = std::clamp(static_cast<int>((best.offset - lower) / bin), 0, static_cast<int>(profile.size()) - 1);
-    const double half = 0.5 * (profile[peak] + mean);
+    profileAlong(x, f, normal, bin, profile);
+    std::vector<double> level(profile.sum.size(), 0.0);
+    for (std::size_t b = 0; b < level.size(); ++b) level[b] = profile.count[b] > 0 ? profile.sum[b] / profile.count[b] : 0.0;
+    const int peak = std::clamp(static_cast<int>((offset - profile.lo) / bin), 0, static_cast<int>(level.size()) - 1);
+    const double half = 0.5 * (level[peak] + mean);
     int left = peak, right = peak;
-    while (left > 0 && profile[left - 1] > half) --left;
-    while (right + 1 < static_cast<int>(profile.size()) && profile[right + 1] > half) ++right;
+    while (left > 0 && level[left - 1] > half) --left;
+    while (right + 1 < static_cast<int>(level.size()) && level[right + 1] > half) ++right;
     band.thickness = (right - left + 1) * bin;
     return band;
 }
@@ -186,28 +193,19 @@ std::vector<double> coarseGrain(const std::vector<Vec3>& x, const std::vector<do
     const std::size_t n = std::min(x.size(), field.size());
     std::vector<double> out(n, 0.0);
     if (n == 0 || radius <= 0) return out;
-    auto cellOf = [&](double v) { return static_cast<long>(std::floor(v / radius)); };
-    auto key = [](long a, long b, long c) { return (a * 73856093L) ^ (b * 19349663L) ^ (c * 83492791L); };
-    std::unordered_map<long, std::vector<std::size_t>> grid;
-    for (std::size_t i = 0; i < n; ++i) grid[key(cellOf(x[i].x()), cellOf(x[i].y()), cellOf(x[i].z()))].push_back(i);
+    detail::PointGrid grid(radius);
+    for (std::size_t i = 0; i < n; ++i) grid.insert(i, x[i]);
     const double r2 = radius * radius, twoSigma2 = 2.0 * 0.25 * r2;
 #pragma omp parallel for schedule(dynamic, 64)
     for (std::size_t i = 0; i < n; ++i) {
-        const long cx = cellOf(x[i].x()), cy = cellOf(x[i].y()), cz = cellOf(x[i].z());
         double sum = 0, weight = 0;
-        for (long dz = -1; dz <= 1; ++dz)
-            for (long dy = -1; dy <= 1; ++dy)
-                for (long dx = -1; dx <= 1; ++dx) {
-                    auto it = grid.find(key(cx + dx, cy + dy, cz + dz));
-                    if (it == grid.end()) continue;
-                    for (std::size_t j : it->second) {
-                        const double d2 = (x[j] - x[i]).squaredNorm();
-                        if (d2 > r2) continue;
-                        const double w = std::exp(-d2 / twoSigma2);
-                        sum += w * field[j];
-                        weight += w;
-                    }
-                }
+        grid.forEachNear(x[i], [&](std::size_t j) {
+            const double d2 = (x[j] - x[i]).squaredNorm();
+            if (d2 > r2) return;
+            const double w = std::exp(-d2 / twoSigma2);
+            sum += w * field[j];
+            weight += w;
+        });
         out[i] = weight > 0 ? sum / weight : field[i];
     }
     return out;

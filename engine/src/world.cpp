@@ -475,7 +475,7 @@ void World::integrate() {
         if (!(step2 < 0.01 * p.radius[i] * p.radius[i])) ++unstable;
     }
     m_maxDisplacement2 = maxDisp2;
-    if (m_walls.membrane.active()) integrateMembrane(m_walls.membrane, dt, alpha, m_walls.bottom, m_walls.top);
+    if (m_walls.membrane.active()) integrateMembrane(m_walls.membrane, dt, alpha);
     if (unstable > 0 && !m_instability.detected) {
         for (std::int64_t i = 0; i < n && badParticle < 0; ++i)
             if (!(p.velocity[i].norm() * dt < 0.1 * p.radius[i])) badParticle = i;
@@ -533,8 +533,8 @@ void World::particleStress(double out[6]) const {
             }
         }
     }
-    for (const MembraneContact& c : m_membraneCoupling.contacts())
-        if (m_walls.membrane.active()) sigma += c.force * c.arm * c.normal * c.normal.transpose();
+    if (m_walls.membrane.active())
+        for (const MembraneContact& c : m_membraneCoupling.contacts()) sigma += c.force * c.arm * c.normal * c.normal.transpose();
     sigma /= m_walls.volume();
     sigma = 0.5 * (sigma + sigma.transpose()).eval();
     out[0] = sigma(0, 0); out[1] = sigma(1, 1); out[2] = sigma(2, 2);
@@ -546,8 +546,7 @@ void World::controlWalls() {
     Membrane& m = m_walls.membrane;
     if (!m.active()) return;
     // The end rings ride with the platens; the cylinder's radius is the membrane's equivalent.
-    for (std::size_t a = 0; a < m.nodes(); ++a)
-        if (m.pinned(a)) m.position[a].z() = a < std::size_t(m.columns) ? m_walls.bottom : m_walls.top;
+    m.sealEnds(m_walls.bottom, m_walls.top);
     m_walls.radius[0] = std::sqrt(std::max(0.0, m.enclosedVolume()) / (std::numbers::pi * m_walls.height()));
 }
 

@@ -16,6 +16,7 @@
 
 #include "triaxlab/analysis.h"
 #include "triaxlab/shear_band.h"
+#include "palette.h"
 #include "triaxlab/io/measurements.h"
 
 using namespace QtCharts;
@@ -38,8 +39,6 @@ struct PlotPanel::MeasuredCurve {
 
 namespace {
 constexpr std::size_t kLocalisationPlot = 4;   // index in m_plots (the specs below)
-const QColor kColors[] = {QColor(0x1f77b4), QColor(0xd62728), QColor(0x2ca02c), QColor(0x9467bd),
-                          QColor(0xff7f0e), QColor(0x8c564b), QColor(0x17becf)};
 
 void fitAxes(QValueAxis* x, QValueAxis* y, const std::vector<QLineSeries*>& series, bool equal = false) {
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
@@ -145,7 +144,7 @@ void PlotPanel::setCurves(const std::vector<std::shared_ptr<const std::vector<Me
         while (plot.series.size() < count) {
             auto* s = new QLineSeries;
             const std::size_t i = plot.series.size();
-            s->setColor(kColors[i % std::size(kColors)]);
+            s->setColor(plots::testColour(i));
             if (named && i < confining.size()) s->setName(QString("sigma3 %1 kPa").arg(confining[i]));
             plot.view->chart()->addSeries(s);
             s->attachAxis(plot.x);
@@ -184,7 +183,7 @@ void PlotPanel::setCurves(const std::vector<std::shared_ptr<const std::vector<Me
             const MohrCircle circle = mohrCircle(fp);
             auto* s = new QLineSeries;
             s->setName(QString("sigma3 %1 kPa").arg(i < confining.size() ? confining[i] : 0));
-            s->setColor(kColors[i % std::size(kColors)]);
+            s->setColor(plots::testColour(i));
             for (int k = 0; k <= 90; ++k) {
                 const double a = std::numbers::pi * k / 90;
                 s->append((circle.centre + circle.radius * std::cos(a)) / 1e3, circle.radius * std::sin(a) / 1e3);
@@ -250,7 +249,7 @@ void PlotPanel::updateLocalisation(std::size_t test, const std::vector<Measureme
     while (plot.series.size() <= test + 1) {
         const std::size_t i = plot.series.size() - 1;
         auto* s = new QLineSeries;
-        s->setColor(kColors[i % std::size(kColors)]);
+        s->setColor(plots::testColour(i));
         if (i < m_confining.size()) s->setName(QString("sigma3 %1 kPa").arg(m_confining[i]));
         add(s);
     }
@@ -328,7 +327,7 @@ void PlotPanel::addMeasuredSeries() {
         for (int k = 0; k < 2; ++k) {
             Plot& plot = *m_plots[k];
             auto* s = new QLineSeries;
-            QColor tone = kColors[colour % std::size(kColors)];
+            QColor tone = plots::testColour(colour);
             tone.setAlpha(170);
             QPen pen(tone, 1.5);
             pen.setStyle(Qt::DashLine);

@@ -12,6 +12,7 @@
 #include <regex>
 #include <stdexcept>
 
+#include "palette.h"
 #include "triaxlab/config.h"
 #include "triaxlab/io/writers.h"
 #include "triaxlab/shear_band.h"
@@ -21,13 +22,6 @@ using namespace QtCharts;
 namespace fs = std::filesystem;
 
 namespace {
-
-// The plot panel's colours (ui/gui/plot_panel.cpp), so a test has the same colour in the lab
-// and in the files.
-const QColor kColours[] = {QColor(0x1f77b4), QColor(0xd62728), QColor(0x2ca02c), QColor(0x9467bd),
-                           QColor(0xff7f0e), QColor(0x8c564b), QColor(0x17becf)};
-
-QColor testColour(std::size_t k) { return kColours[k % std::size(kColours)]; }
 
 QString sigma3Label(double sigma3_kPa) { return QString("sigma3 = %1 kPa").arg(sigma3_kPa, 0, 'g', 6); }
 

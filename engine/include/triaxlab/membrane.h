@@ -42,6 +42,8 @@ struct Membrane {
     double maxRadius() const;
     /// Largest bond length over its rest length [-] (a torn membrane is reported).
     double maxStretch() const;
+    /// Puts the end rings at the platens' heights `bottom` and `top` [m] (their x, y stay).
+    void sealEnds(double bottom, double top);
 };
 
 /// A node-grain contact of the last step.
@@ -81,8 +83,8 @@ private:
     double m_radialForce = 0, m_stiffness = 0;
 };
 
-/// One explicit step of the nodes with Cundall local damping `alpha`; the end rings stay
-/// sealed to the platens at `bottom` and `top` [m] (their x, y fixed).
-void integrateMembrane(Membrane& membrane, double dt, double alpha, double bottom, double top);
+/// One explicit step of the nodes with Cundall local damping `alpha`; the end rings do not
+/// move (Membrane::sealEnds takes them along with the platens).
+void integrateMembrane(Membrane& membrane, double dt, double alpha);
 
 }  // namespace triaxlab

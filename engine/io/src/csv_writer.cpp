@@ -40,20 +40,20 @@ std::vector<Measurement> readMeasurementsCsv(const std::string& path) {
         std::stringstream ss(line);
         for (std::string h; std::getline(ss, h, ',');) header.push_back(h);
     }
-    auto column = [&](const std::string& name) {
-        for (std::size_t k = 0; k < header.size(); ++k)
-            if (header[k] == name) return static_cast<int>(k);
-        throw std::runtime_error(path + ":1: no column '" + name + "'");
-    };
-    const int ea = column("eps_a_pct"), q = column("q_kPa"), ev = column("eps_v_pct"), pp = column("p_kPa"),
-              s1 = column("sigma1_kPa"), s3 = column("sigma3_kPa"), t = column("time_s"), st = column("step");
-    // Band columns are optional: runs written before they existed still open.
-    auto optional = [&](const std::string& name) {
+    auto find = [&](const std::string& name) {
         for (std::size_t k = 0; k < header.size(); ++k)
             if (header[k] == name) return static_cast<int>(k);
         return -1;
     };
-    const int li = optional("localisation_index"), bi = optional("band_inclination_deg"), bc = optional("band_contrast");
+    auto column = [&](const std::string& name) {
+        const int k = find(name);
+        if (k < 0) throw std::runtime_error(path + ":1: no column '" + name + "'");
+        return k;
+    };
+    const int ea = column("eps_a_pct"), q = column("q_kPa"), ev = column("eps_v_pct"), pp = column("p_kPa"),
+              s1 = column("sigma1_kPa"), s3 = column("sigma3_kPa"), t = column("time_s"), st = column("step");
+    // Band columns are optional: runs written before they existed still open.
+    const int li = find("localisation_index"), bi = find("band_inclination_deg"), bc = find("band_contrast");
     std::vector<Measurement> rows;
     for (int number = 2; std::getline(in, line); ++number) {
         if (line.empty()) continue;
