@@ -24,6 +24,13 @@ target_compile_definitions(triaxlab_tests PRIVATE TRIAXLAB_SHARED_DATA="${PROJEC
 include(GoogleTest)
 gtest_discover_tests(triaxlab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
+# The diagnosis's acceptance tests (issue 4): synth, diagnose and calibrate --add for each effect
+# of the catalogue, 10-20 minutes each on one core.
+add_executable(triaxlab_hidden_effect_tests engine/hidden_effect_test.cpp)
+target_link_libraries(triaxlab_hidden_effect_tests PRIVATE triaxlab_io GTest::gtest GTest::gtest_main triaxlab_warnings)
+target_compile_definitions(triaxlab_hidden_effect_tests PRIVATE TRIAXLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(triaxlab_hidden_effect_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 2700 COST 10000)
+
 # The CLI end to end: a short run writes the files other tools script against.
 add_test(NAME cli_run_writes_summary_csv_and_vtk
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json

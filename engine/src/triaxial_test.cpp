@@ -23,10 +23,20 @@ const char* stageName(Stage stage) {
 namespace {
 constexpr int kCheckInterval = 100;        // steps between health and convergence checks
 constexpr int kConvergedChecks = 3;        // consecutive converged checks that end consolidation
+
+// The model the specimen is prepared with: the config's, with the preparation's modulus.
+SimulationConfig preparationModel(SimulationConfig c) {
+    if (c.protocol.preparationShearModulus > 0) c.material.shearModulus = c.protocol.preparationShearModulus;
+    return c;
+}
+
+bool preparedWithOtherModulus(const SimulationConfig& c) {
+    return c.protocol.preparationShearModulus > 0 && c.protocol.preparationShearModulus != c.material.shearModulus;
+}
 }  // namespace
 
 TriaxialTest::TriaxialTest(const SimulationConfig& config)
-    : m_config(config), m_world(config), m_initialWorld(config) {
+    : m_config(config), m_world(preparationModel(config)), m_initialWorld(preparationModel(config)) {
     validate(config);
     const double radius = 0.5e-3 * config.specimen.diameter_mm;
     const double height = 1e-3 * config.specimen.height_mm;
@@ -52,7 +62,7 @@ TriaxialTest::TriaxialTest(const TriaxialTest& o)
       m_stageSteps(o.m_stageSteps), m_consolidationSteps(o.m_consolidationSteps),
       m_consolidatedChecks(o.m_consolidatedChecks), m_height0(o.m_height0), m_volume0(o.m_volume0),
       m_nextOutput(o.m_nextOutput), m_consolidatedPorosity(o.m_consolidatedPorosity), m_maxInertial(o.m_maxInertial),
-      m_platenSpeed(o.m_platenSpeed), m_nextBand(o.m_nextBand), m_band(o.m_band), m_bandStates(o.m_bandStates), m_referencePosition(o.m_referencePosition),
+      m_platenSpeed(o.m_platenSpeed), m_ownModel(o.m_ownModel), m_nextBand(o.m_nextBand), m_band(o.m_band), m_bandStates(o.m_bandStates), m_referencePosition(o.m_referencePosition),
       m_measurements(o.m_measurements) {}
 
 TriaxialTest TriaxialTest::withConfiningStress(double confining) const {
@@ -68,6 +78,7 @@ TriaxialTest TriaxialTest::withConfiningStress(double confining) const {
 void TriaxialTest::reset() {
     m_world = m_initialWorld;
     m_stage = Stage::Generation;
+    m_ownModel = !preparedWithOtherModulus(m_config);
     m_failure.clear();
     m_measurements.clear();
     m_referencePosition.clear();
@@ -80,8 +91,11 @@ void TriaxialTest::reset() {
     m_snapshot.reset();
     m_world.setRadiiChanging(true);
     auto& s = m_world.settings();
-    s.friction = 0.0;   // grains grow frictionless (paper, section 3.1)
+    // Grains grow and consolidate frictionless, with free rolling and smooth platens; the
+    // final micro parameters come at the start of shearing (paper, section 3; PHYSICS.md 8).
+    s.friction = 0.0;
     s.rolling = RollingMode::Free;
+    s.platenFriction = 0.0;
     beginGrowthStage(0);
 }
 
@@ -127,7 +141,7 @@ void TriaxialTest::beginConsolidation() {
     m_world.invalidateNeighbours(false);
     auto& s = m_world.settings();
     s.friction = m_config.protocol.consolidationFriction;
-    s.rolling = rollingModeFromName(m_config.contact.rolling);
+    s.rolling = RollingMode::Free;
     auto& w = m_world.walls();
     w.platenMode = WallMode::Servo;
     w.lateralMode = WallMode::Servo;
@@ -147,7 +161,15 @@ void TriaxialTest::stepConsolidation() {
     const double unbalanced = unbalancedRatio();
     const bool converged = worst < m_config.protocol.stressTolerance && unbalanced < m_config.protocol.unbalancedTolerance;
     m_consolidatedChecks = converged ? m_consolidatedChecks + 1 : 0;
-    if (m_consolidatedChecks >= kConvergedChecks && m_config.boundary.lateral == "membrane" && !w.membrane.active()) {
+    if (m_consolidatedChecks >= kConvergedChecks && !m_ownModel) {
+        // Prepared with another contact modulus: the material's takes over, and the specimen
+        // settles under it (the same packing, its overlaps re-balanced) before shearing.
+        m_world.setContactModel(m_config);
+        m_world.setTimeStep(m_world.stableTimeStep(m_config.protocol.timestepSafety));
+        m_ownModel = true;
+        m_consolidatedChecks = 0;
+        m_stageSteps = 0;
+    } else if (m_consolidatedChecks >= kConvergedChecks && m_config.boundary.lateral == "membrane" && !w.membrane.active()) {
         // Consolidated inside the rigid cylinder: the membrane takes over at its radius, under
         // the same pressure, and the specimen settles again (the sleeve presses into the
         // surface voids) before shearing starts from the new equilibrium.
@@ -181,6 +203,7 @@ void TriaxialTest::beginShearing() {
     auto& s = m_world.settings();
     s.friction = m_config.material.friction;   // final micro parameters (PHYSICS.md section 8)
     s.rolling = rollingModeFromName(m_config.contact.rolling);
+    s.platenFriction = m_config.boundary.platenFriction;
     if (m_config.contact.waterContent > 0) {
         // The bridges come with the friction, at the end of consolidation: the wet test shears
         // the same consolidated packing as the dry one, so their difference is the bridges'.

@@ -60,6 +60,13 @@ World::World(const SimulationConfig& config)
     m_settings.friction = config.material.friction;
     m_settings.platenFriction = config.boundary.platenFriction;
     m_settings.rolling = rollingModeFromName(config.contact.rolling);
+    setContactModel(config);
+}
+
+void World::setContactModel(const SimulationConfig& config) {
+    m_normalLaw = makeParticleNormalLaw(config);
+    m_wallLaw = makeWallNormalLaw(config);
+    m_capillary = makeCapillaryBridge(config);
     m_settings.rollingFactor = config.contact.rollingFactor;
     m_settings.rollingFriction = config.contact.rollingFriction;
     m_settings.localDamping = config.contact.localDamping;

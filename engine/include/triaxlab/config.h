@@ -70,6 +70,9 @@ struct ProtocolConfig {
     int growthStages = 20;               ///< radius growth stages [-]
     int relaxSteps = 400;                ///< relaxation steps per growth stage [-]
     double consolidationFriction = 0.0;  ///< friction during consolidation [-]
+    /// Contact shear modulus of the preparation (growth and consolidation); 0 = the material's.
+    /// The material's applies once the prepared specimen has settled under it again [Pa].
+    double preparationShearModulus = 0.0;
     double stressTolerance = 0.01;       ///< consolidation: relative wall stress error [-]
     double unbalancedTolerance = 0.01;   ///< consolidation: unbalanced force ratio [-]
     int consolidationMaxSteps = 400000;  ///< consolidation gives up after this [-]
@@ -91,6 +94,10 @@ struct CalibrationConfig {
     double upscaling = 0;               ///< grain diameter multiplier of the calibration specimen [-]
     double finalAxialStrain_pct = 0;    ///< end of shearing of the calibration runs [%]
     int seeds = 1;                      ///< packings averaged per evaluation (damps the chaotic scatter) [-]
+    /// Every model of a calibration shears the packing the base config prepares (its contact
+    /// modulus in growth and consolidation), so the error is a smooth function of the
+    /// parameters rather than a new random packing per value (common random numbers).
+    bool commonPacking = true;
 };
 
 struct SimulationConfig {
@@ -192,6 +199,10 @@ void visitFields(Config& c, Visitor&& v) {
     v(FieldSpec{"protocol.growth_stages", "-", 1, 1000, "radius growth stages of the generation"}, c.protocol.growthStages);
     v(FieldSpec{"protocol.relax_steps", "-", 1, 1e6, "relaxation steps per growth stage"}, c.protocol.relaxSteps);
     v(FieldSpec{"protocol.consolidation_friction", "-", 0, 10, "friction during isotropic consolidation (PHYSICS 8: 0)"}, c.protocol.consolidationFriction);
+    v(FieldSpec{"protocol.preparation_shear_modulus_Pa", "Pa", 0, 1e12,
+                "contact shear modulus of generation and consolidation (0 = material.shear_modulus_Pa); the material's "
+                "modulus applies after it, re-consolidated, so specimens of different G can share one packing"},
+      c.protocol.preparationShearModulus);
     v(FieldSpec{"protocol.stress_tolerance", "-", 1e-5, 0.5, "consolidation: relative wall stress error"}, c.protocol.stressTolerance);
     v(FieldSpec{"protocol.unbalanced_tolerance", "-", 1e-6, 0.5, "consolidation: unbalanced force ratio"}, c.protocol.unbalancedTolerance);
     v(FieldSpec{"protocol.consolidation_max_steps", "-", 100, 1e8, "consolidation fails after this many steps"}, c.protocol.consolidationMaxSteps);
@@ -209,6 +220,10 @@ void visitFields(Config& c, Visitor&& v) {
                 "packings (specimen seeds) whose residuals each diagnose/calibrate evaluation averages; k packings "
                 "cut the model's seed-to-seed scatter by about sqrt(k) at k times the cost"},
       c.calibration.seeds);
+    v(FieldSpec{"calibration.common_packing", "", 0, 0,
+                "models of a calibration share the base config's packing: prepared with its contact modulus "
+                "(protocol.preparation_shear_modulus_Pa), so a change of G changes the contacts, not the packing"},
+      c.calibration.commonPacking);
 }
 
 /// Checks the grain size curve: as many values as sieves, sieves ascending, passing not

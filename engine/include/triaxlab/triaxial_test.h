@@ -138,6 +138,7 @@ private:
     double m_consolidatedPorosity = 0;
     double m_maxInertial = 0;
     double m_platenSpeed = 0;
+    bool m_ownModel = true;   ///< the config's contact model acts (false while prepared with another modulus)
     double m_nextBand = 0;
     ShearBand m_band;
     std::vector<std::pair<double, std::vector<Vec3>>> m_bandStates;   ///< (eps_a, positions) of recent evaluations

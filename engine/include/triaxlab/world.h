@@ -55,6 +55,11 @@ public:
     const NeighbourList& neighbours() const { return m_neighbours; }
     const Instability& instability() const { return m_instability; }
 
+    /// Takes the contact laws (particles, walls, bridges), rolling parameters, damping and
+    /// servo settings from `config`, keeping the state, contact history and stage settings
+    /// (friction, rolling mode): the model changes under a prepared packing.
+    void setContactModel(const SimulationConfig& config);
+
     /// Advances by one time step.
     void step();
     double timeStep() const { return m_dt; }

@@ -164,6 +164,9 @@ Evaluation ModelEvaluator::evaluateOne(const std::vector<std::string>& overrides
     Evaluation ev;
     SweepCase c;
     c.config = parseConfig(toJson(m_base).dump(), "model", overrides);
+    if (m_base.calibration.commonPacking && c.config.protocol.preparationShearModulus == 0 &&
+        c.config.material.shearModulus != m_base.material.shearModulus)
+        c.config.protocol.preparationShearModulus = m_base.material.shearModulus;
     c.hash = ev.hash = configHash(c.config);
     for (const std::string& o : overrides) {
         const auto eq = o.find('=');
@@ -552,20 +555,24 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
     std::sort(d.ranking.begin(), d.ranking.end(), [](const EffectScore& a, const EffectScore& b) { return a.explained > b.explained; });
     if (d.ranking.empty()) {
         d.conclusion = "every effect of the catalogue is already in the model";
-    } else if (d.seedScatter > 0 && d.errorCalibrated < 1.5 * d.seedScatter) {
-        char buf[400];
-        std::snprintf(buf, sizeof buf,
-                      "the residual left after calibration (error %.3f) is within the model's own seed-to-seed scatter (%.3f): "
-                      "no effect can be told from the packing's randomness at this specimen size; use a larger calibration "
-                      "specimen (calibration.upscaling) before adding physics (best candidate: %s, %.0f %%)",
-                      d.errorCalibrated, d.seedScatter, d.ranking.front().effect.c_str(), 100 * d.ranking.front().explained);
-        d.conclusion = buf;
     } else if (d.ranking.front().explained < options.explainedThreshold) {
         char buf[400];
         std::snprintf(buf, sizeof buf,
                       "no effect in the catalogue explains the residual left after calibration (best: %s, %.0f %%); the "
                       "measurement may be noisy, or the missing physics (grain shape, breakage, ageing...) is outside the catalogue",
                       d.ranking.front().effect.c_str(), 100 * d.ranking.front().explained);
+        d.conclusion = buf;
+        if (d.seedScatter > 0 && d.errorCalibrated < 1.5 * d.seedScatter)
+            d.conclusion += "; the residual is also about the model's own seed-to-seed scatter";
+    } else if (d.seedScatter > 0 && d.errorCalibrated < 1.5 * d.seedScatter) {
+        char buf[600];
+        std::snprintf(buf, sizeof buf,
+                      "%s explains %.0f %% of the residual left after calibration (error %.3f), but that residual is about the "
+                      "model's own seed-to-seed scatter (%.3f): another packing differs from this one by as much, so against a "
+                      "laboratory specimen part of it may be the packing's randomness. Add it (triaxlab-cli calibrate ... --add %s) "
+                      "and confirm on a larger calibration specimen (calibration.upscaling) or over more packings (calibration.seeds)",
+                      d.ranking.front().effect.c_str(), 100 * d.ranking.front().explained, d.errorCalibrated, d.seedScatter,
+                      d.ranking.front().effect.c_str());
         d.conclusion = buf;
     } else {
         char buf[300];

@@ -1,0 +1,100 @@
+// The acceptance test of the diagnosis, one per effect of the catalogue: a measurement
+// set synthesised with the effect on (2 % noise) is diagnosed with the baseline model (free
+// rolling, smooth platens, a rigid wall, dry, elastic contacts), the hidden effect must rank
+// first, and adding it and calibrating must bring the error under a third of the baseline's.
+//
+// Each test is the whole workflow a user runs (synth, diagnose, calibrate --add) on a 432-sphere
+// specimen, 10-20 minutes on one core. Every model the diagnosis tries shears the packing the
+// baseline prepares (calibration.common_packing), so a change of G or mu is not a new random
+// packing. Friction, rolling resistance, platen friction and bridges act from the start of
+// shearing, so for those the synthetic set shares that packing too; contact yield and the
+// segmented wall also act in consolidation, and their sets start from a packing of their own.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "triaxlab/io/config_json.h"
+#include "triaxlab/io/diagnose.h"
+#include "triaxlab/io/series_runner.h"
+
+namespace triaxlab {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kPreset = std::string(TRIAXLAB_SOURCE_DIR) + "/resources/presets/hai-duong-paper.json";
+
+struct HiddenEffect {
+    std::string effect;
+    std::vector<std::string> settings;   ///< the hidden truth, on top of the baseline
+    std::string pressures;               ///< confining stresses of the set [kPa]
+};
+
+void diagnoseHidden(const HiddenEffect& hidden) {
+    const std::vector<std::string> baseline{"grain_size.upscaling=14", "contact.rolling=free",
+                                            "protocol.confining_kPa=" + hidden.pressures,
+                                            "protocol.final_axial_strain_pct=8", "output.write_vtk=false"};
+    std::vector<std::string> truth = baseline;
+    truth.insert(truth.end(), hidden.settings.begin(), hidden.settings.end());
+    io::SeriesOptions series;
+    series.cores = 1;
+    const io::SeriesResult synthetic = io::runSeries(io::loadConfig(kPreset, truth), series);
+    ASSERT_TRUE(synthetic.ok()) << hidden.effect;
+    const auto measured = io::synthesizeMeasurements(synthetic, 2.0, 23);
+
+    const fs::path cache = fs::temp_directory_path() / ("triaxlab_hidden_" + hidden.effect);
+    fs::remove_all(cache);
+    io::ModelEvaluator model(io::loadConfig(kPreset, baseline), measured, cache.string(), 1);
+    const std::vector<io::FreeParameter> free{io::freeParameter("material.shear_modulus_Pa"),
+                                              io::freeParameter("material.friction")};
+    io::DiagnoseOptions options;
+    options.calibration.maxEvaluations = 20;
+    const io::Diagnosis d = io::diagnose(model, free, options);
+    ASSERT_FALSE(d.ranking.empty());
+    std::cout << hidden.effect << " hidden: error " << d.errorBefore << " as given, " << d.errorCalibrated
+              << " with G and mu calibrated (seed scatter " << d.seedScatter << ")\n";
+    for (const io::EffectScore& s : d.ranking)
+        std::cout << "  " << s.effect << " explains " << s.explained << " at " << s.strength << " " << s.unit << "\n";
+    EXPECT_EQ(d.ranking.front().effect, hidden.effect) << d.conclusion;
+
+    // Add the first-ranked effect at the strength the diagnosis found, calibrate it with G and mu.
+    const io::EffectInfo* effect = io::findEffect(d.ranking.front().effect);
+    ASSERT_NE(effect, nullptr);
+    const io::AddedEffect added = io::addEffect(*effect, free, d.ranking.front().strength);
+    io::CalibrationOptions calibration;
+    calibration.maxEvaluations = 20;
+    const io::Calibration cal = io::calibrate(model, added.free, added.fixed, calibration);
+    std::cout << "  added " << effect->name << ": error " << cal.errorBefore << " -> " << cal.errorAfter << " in "
+              << cal.history.size() << " simulations;";
+    for (const auto& [path, value] : cal.parameters) std::cout << " " << path << "=" << value;
+    std::cout << "\n";
+    const double baselineError = std::max(d.errorBefore, d.errorCalibrated);
+    EXPECT_LT(cal.errorAfter, baselineError / 3) << "baseline " << d.errorBefore << " (calibrated " << d.errorCalibrated
+                                                 << "), with " << effect->name << " " << cal.errorAfter;
+    for (std::size_t k = 1; k < cal.bestHistory.size(); ++k) EXPECT_LE(cal.bestHistory[k], cal.bestHistory[k - 1]);
+    fs::remove_all(cache);
+}
+
+TEST(HiddenEffect, RollingResistanceRanksFirstAndAddingItCutsTheError) {
+    diagnoseHidden({"rolling_resistance", {"contact.rolling=rrlinear", "contact.rolling_friction=0.1"}, "[50,150,400]"});
+}
+
+TEST(HiddenEffect, PlatenFrictionRanksFirstAndAddingItCutsTheError) {
+    diagnoseHidden({"platen_friction", {"boundary.platen_friction=0.5"}, "[50,150,400]"});
+}
+
+TEST(HiddenEffect, CapillaryCohesionRanksFirstAndAddingItCutsTheError) {
+    // Liquid bridges matter where the confining stress is small against their pull.
+    diagnoseHidden({"capillary_cohesion", {"contact.water_content=0.05"}, "[5,10,20]"});
+}
+
+TEST(HiddenEffect, ContactYieldRanksFirstAndAddingItCutsTheError) {
+    diagnoseHidden({"contact_yield", {"contact.yield_pressure_Pa=1e8"}, "[50,150,400]"});
+}
+
+TEST(HiddenEffect, SegmentedWallRanksFirstAndAddingItCutsTheError) {
+    diagnoseHidden({"segmented_wall", {"boundary.lateral=segmented", "boundary.segments=5"}, "[50,150,400]"});
+}
+
+}  // namespace
+}  // namespace triaxlab
