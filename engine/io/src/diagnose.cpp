@@ -160,13 +160,22 @@ Evaluation ModelEvaluator::evaluate(const std::vector<std::string>& overrides) {
     return mean;
 }
 
-Evaluation ModelEvaluator::evaluateOne(const std::vector<std::string>& overrides) {
+std::vector<std::string> ModelEvaluator::modelOverrides(const std::vector<std::string>& overrides) const {
+    if (!m_base.calibration.commonPacking || m_base.protocol.preparationShearModulus > 0) return overrides;
+    const SimulationConfig c = parseConfig(toJson(m_base).dump(), "model", overrides);
+    if (c.protocol.preparationShearModulus > 0 || c.material.shearModulus == m_base.material.shearModulus) return overrides;
+    std::vector<std::string> o = overrides;
+    char exact[32];   // all digits: a rounded modulus would prepare another packing
+    std::snprintf(exact, sizeof exact, "%.17g", m_base.material.shearModulus);
+    o.push_back(std::string("protocol.preparation_shear_modulus_Pa=") + exact);
+    return o;
+}
+
+Evaluation ModelEvaluator::evaluateOne(const std::vector<std::string>& requested) {
     Evaluation ev;
     SweepCase c;
+    const std::vector<std::string> overrides = modelOverrides(requested);
     c.config = parseConfig(toJson(m_base).dump(), "model", overrides);
-    if (m_base.calibration.commonPacking && c.config.protocol.preparationShearModulus == 0 &&
-        c.config.material.shearModulus != m_base.material.shearModulus)
-        c.config.protocol.preparationShearModulus = m_base.material.shearModulus;
     c.hash = ev.hash = configHash(c.config);
     for (const std::string& o : overrides) {
         const auto eq = o.find('=');
@@ -270,7 +279,7 @@ struct CalibrationFunctor : Eigen::DenseFunctor<double> {
             const bool improved = e.error < cal.best.error;
             if (improved) {
                 cal.best = e;
-                cal.bestOverrides = o;
+                cal.bestOverrides = model.modelOverrides(o);
                 bestX = at;
             }
             cal.bestHistory.push_back(cal.best.error);

@@ -79,6 +79,10 @@ public:
     /// With calibration.seeds = k > 1 (and no seed among the overrides), the residual is the
     /// mean over k packings (seeds s, s+1, ...), the error that of the mean residual.
     Evaluation evaluate(const std::vector<std::string>& overrides);
+    /// The overrides as simulated: with calibration.common_packing, a model whose G differs
+    /// from the base's is prepared with the base's (protocol.preparation_shear_modulus_Pa), so
+    /// it shears the base's packing. A config with these overrides reproduces the evaluation.
+    std::vector<std::string> modelOverrides(const std::vector<std::string>& overrides) const;
     const std::vector<MeasuredTest>& measured() const { return m_measured; }
     const SimulationConfig& base() const { return m_base; }
     int simulations() const { return m_simulations; }
