@@ -53,9 +53,7 @@ inline void projectKeepLength(Vec3& v, const Vec3& n) {
 }
 }  // namespace
 
-World::World(const SimulationConfig& config)
-    : m_normalLaw(makeParticleNormalLaw(config)), m_wallLaw(makeWallNormalLaw(config)),
-      m_capillary(makeCapillaryBridge(config)) {
+World::World(const SimulationConfig& config) {
     m_particles.density = config.material.density;
     m_settings.friction = config.material.friction;
     m_settings.platenFriction = config.boundary.platenFriction;

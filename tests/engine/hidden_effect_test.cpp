@@ -68,8 +68,8 @@ void diagnoseHidden(const HiddenEffect& hidden) {
               << cal.history.size() << " simulations;";
     for (const auto& [path, value] : cal.parameters) std::cout << " " << path << "=" << value;
     std::cout << "\n";
-    const double baselineError = std::max(d.errorBefore, d.errorCalibrated);
-    EXPECT_LT(cal.errorAfter, baselineError / 3) << "baseline " << d.errorBefore << " (calibrated " << d.errorCalibrated
+    // The baseline's error as given (its calibration starts there, so never below the calibrated one).
+    EXPECT_LT(cal.errorAfter, d.errorBefore / 3) << "baseline " << d.errorBefore << " (calibrated " << d.errorCalibrated
                                                  << "), with " << effect->name << " " << cal.errorAfter;
     for (std::size_t k = 1; k < cal.bestHistory.size(); ++k) EXPECT_LE(cal.bestHistory[k], cal.bestHistory[k - 1]);
     fs::remove_all(cache);

@@ -562,6 +562,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         d.ranking.push_back(score);
     }
     std::sort(d.ranking.begin(), d.ranking.end(), [](const EffectScore& a, const EffectScore& b) { return a.explained > b.explained; });
+    const bool withinScatter = d.seedScatter > 0 && d.errorCalibrated < 1.5 * d.seedScatter;
     if (d.ranking.empty()) {
         d.conclusion = "every effect of the catalogue is already in the model";
     } else if (d.ranking.front().explained < options.explainedThreshold) {
@@ -571,9 +572,8 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
                       "measurement may be noisy, or the missing physics (grain shape, breakage, ageing...) is outside the catalogue",
                       d.ranking.front().effect.c_str(), 100 * d.ranking.front().explained);
         d.conclusion = buf;
-        if (d.seedScatter > 0 && d.errorCalibrated < 1.5 * d.seedScatter)
-            d.conclusion += "; the residual is also about the model's own seed-to-seed scatter";
-    } else if (d.seedScatter > 0 && d.errorCalibrated < 1.5 * d.seedScatter) {
+        if (withinScatter) d.conclusion += "; the residual is also about the model's own seed-to-seed scatter";
+    } else if (withinScatter) {
         char buf[600];
         std::snprintf(buf, sizeof buf,
                       "%s explains %.0f %% of the residual left after calibration (error %.3f), but that residual is about the "
