@@ -24,15 +24,21 @@ namespace {
 constexpr int kCheckInterval = 100;        // steps between health and convergence checks
 constexpr int kConvergedChecks = 3;        // consecutive converged checks that end consolidation
 
-// The model the specimen is prepared with: the config's, with the preparation's modulus.
+// The model the specimen is prepared with: the config's elastic law, at the preparation's
+// modulus. Contact yield comes only once the specimen is consolidated (stepConsolidation).
 SimulationConfig preparationModel(SimulationConfig c) {
     if (c.protocol.preparationShearModulus > 0) c.material.shearModulus = c.protocol.preparationShearModulus;
+    c.contact.yieldPressure = 0;
     return c;
 }
 
-bool preparedWithOtherModulus(const SimulationConfig& c) {
-    return c.protocol.preparationShearModulus > 0 && c.protocol.preparationShearModulus != c.material.shearModulus;
+bool preparedWithOtherModel(const SimulationConfig& c) {
+    return (c.protocol.preparationShearModulus > 0 && c.protocol.preparationShearModulus != c.material.shearModulus) ||
+           c.contact.yieldPressure > 0;
 }
+
+// Segments of the final lateral boundary; the specimen is prepared in one rigid cylinder.
+int finalSegments(const SimulationConfig& c) { return c.boundary.lateral == "segmented" ? c.boundary.segments : 1; }
 }  // namespace
 
 TriaxialTest::TriaxialTest(const SimulationConfig& config)
@@ -45,8 +51,7 @@ TriaxialTest::TriaxialTest(const SimulationConfig& config)
     m_distribution = buildDistribution(config.grainSize, solid);
     placeSpheres(m_world.particles(), m_distribution, solid, radius, height, config.protocol.initialScale,
                  static_cast<std::uint64_t>(config.specimen.seed));
-    const int segments = config.boundary.lateral == "segmented" ? config.boundary.segments : 1;
-    m_world.walls().setup(radius, 0.0, height, segments);
+    m_world.walls().setup(radius, 0.0, height, 1);
     m_world.setThreads(config.output.threads > 0 ? config.output.threads : 1);
     double rMin = 1e300;
     for (double r : m_world.particles().fullRadius) rMin = std::min(rMin, r);
@@ -78,7 +83,7 @@ TriaxialTest TriaxialTest::withConfiningStress(double confining) const {
 void TriaxialTest::reset() {
     m_world = m_initialWorld;
     m_stage = Stage::Generation;
-    m_ownModel = !preparedWithOtherModulus(m_config);
+    m_ownModel = !preparedWithOtherModel(m_config);
     m_failure.clear();
     m_measurements.clear();
     m_referencePosition.clear();
@@ -161,12 +166,18 @@ void TriaxialTest::stepConsolidation() {
     const double unbalanced = unbalancedRatio();
     const bool converged = worst < m_config.protocol.stressTolerance && unbalanced < m_config.protocol.unbalancedTolerance;
     m_consolidatedChecks = converged ? m_consolidatedChecks + 1 : 0;
-    if (m_consolidatedChecks >= kConvergedChecks && !m_ownModel) {
-        // Prepared with another contact modulus: the material's takes over, and the specimen
-        // settles under it (the same packing, its overlaps re-balanced) before shearing.
-        m_world.setContactModel(m_config);
-        m_world.setTimeStep(m_world.stableTimeStep(m_config.protocol.timestepSafety));
-        m_ownModel = true;
+    const bool splitWall = w.segments() != finalSegments(m_config);
+    if (m_consolidatedChecks >= kConvergedChecks && (!m_ownModel || splitWall)) {
+        // Prepared elastic in one rigid cylinder, at the preparation's modulus: the config's
+        // contact laws (its modulus, its yield) and its lateral segments take over at the same
+        // radius and pressure, and the specimen settles under them (the same packing, its
+        // overlaps re-balanced) before shearing. So models that differ in these share a packing.
+        if (!m_ownModel) {
+            m_world.setContactModel(m_config);
+            m_world.setTimeStep(m_world.stableTimeStep(m_config.protocol.timestepSafety));
+            m_ownModel = true;
+        }
+        if (splitWall) m_world.walls().divide(finalSegments(m_config));
         m_consolidatedChecks = 0;
         m_stageSteps = 0;
     } else if (m_consolidatedChecks >= kConvergedChecks && m_config.boundary.lateral == "membrane" && !w.membrane.active()) {

@@ -38,6 +38,15 @@ void WallSystem::setup(double radius0, double bottom0, double top0, int segmentC
     bottomVelocity = topVelocity = 0;
 }
 
+void WallSystem::divide(int segmentCount) {
+    const double r = radius.front();
+    radius.assign(segmentCount, r);
+    radialVelocity.assign(segmentCount, 0.0);
+    segmentForce.assign(segmentCount, 0.0);
+    segmentStiffness.assign(segmentCount, 0.0);
+    segmentContacts.assign(segmentCount, 0);
+}
+
 namespace {
 // PFC servo: v = alpha (F - F_target) / (K dt), with K the summed contact stiffness; a wall
 // with no contact moves towards the specimen at the clamp speed (PHYSICS.md section 7).

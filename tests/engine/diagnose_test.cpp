@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <iostream>
 #include <set>
 
 #include "triaxlab/io/config_json.h"
@@ -115,6 +116,37 @@ TEST(Calibration, ReportsEachSimulationWithTheBestSoFarAndStopsWhenAsked) {
     EXPECT_GE(improved, 1);    // the start is the first best
     EXPECT_EQ(model.simulations(), 2);
     EXPECT_EQ(cal.errorAfter, cal.best.error);
+}
+
+// A number of segments has no derivative: the calibration walks it one segment at a time while
+// the error falls (an LM step from 5 measures 5 against 7 and stays at 5). The truth is the
+// model itself at 3 segments, noise-free, so the walk must end exactly there.
+TEST(Calibration, WalksAnIntegerParameterToItsTruth) {
+    const std::vector<std::string> coarse{"grain_size.upscaling=14", "protocol.confining_kPa=[200]",
+                                          "protocol.final_axial_strain_pct=4", "output.write_vtk=false",
+                                          "boundary.lateral=segmented"};
+    std::vector<std::string> truth = coarse;
+    truth.push_back("boundary.segments=3");
+    const io::SeriesResult synthetic = io::runSeries(io::loadConfig(kPreset, truth), {});
+    ASSERT_TRUE(synthetic.ok());
+    const auto measured = io::synthesizeMeasurements(synthetic, 0.0, 11);
+    const fs::path cache = fs::temp_directory_path() / "triaxlab_calibration_integer_test";
+    fs::remove_all(cache);
+    io::ModelEvaluator model(io::loadConfig(kPreset, coarse), measured, cache.string(), 0);
+    io::CalibrationOptions options;
+    options.maxEvaluations = 8;
+    io::FreeParameter segments = io::freeParameter("boundary.segments");
+    ASSERT_TRUE(segments.integer);
+    segments.min = 2;   // below the catalogue's range, so 3 is not an end of it
+    const io::Calibration cal = io::calibrate(model, {segments}, {"boundary.segments=5"}, options);
+    ASSERT_EQ(cal.parameters.size(), 1u);
+    std::cout << "segments " << cal.parameters[0].second << " (truth 3), error " << cal.errorBefore << " -> "
+              << cal.errorAfter << " in " << cal.history.size() << " simulations\n";
+    EXPECT_EQ(cal.parameters[0].second, 3.0);
+    EXPECT_LT(cal.errorAfter, 0.1 * cal.errorBefore);
+    // 5, then 4 and 6, then 3, then 2 (worse): the walk stops.
+    EXPECT_EQ(cal.history.size(), 5u);
+    fs::remove_all(cache);
 }
 
 }  // namespace

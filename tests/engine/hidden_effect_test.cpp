@@ -7,8 +7,9 @@
 // specimen, 10-20 minutes on one core. Every model the diagnosis tries shears the packing the
 // baseline prepares (calibration.common_packing), so a change of G or mu is not a new random
 // packing. Friction, rolling resistance, platen friction and bridges act from the start of
-// shearing, so for those the synthetic set shares that packing too; contact yield and the
-// segmented wall also act in consolidation, and their sets start from a packing of their own.
+// shearing; contact yield and the lateral segments take over a consolidated elastic specimen in
+// the rigid cylinder: so the synthetic set shares that packing too, whatever the effect.
+// The truths lie off the diagnosis's probe strengths.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -89,11 +90,11 @@ TEST(HiddenEffect, CapillaryCohesionRanksFirstAndAddingItCutsTheError) {
 }
 
 TEST(HiddenEffect, ContactYieldRanksFirstAndAddingItCutsTheError) {
-    diagnoseHidden({"contact_yield", {"contact.yield_pressure_Pa=1e8"}, "[50,150,400]"});
+    diagnoseHidden({"contact_yield", {"contact.yield_pressure_Pa=6e7"}, "[50,150,400]"});
 }
 
 TEST(HiddenEffect, SegmentedWallRanksFirstAndAddingItCutsTheError) {
-    diagnoseHidden({"segmented_wall", {"boundary.lateral=segmented", "boundary.segments=5"}, "[50,150,400]"});
+    diagnoseHidden({"segmented_wall", {"boundary.lateral=segmented", "boundary.segments=4"}, "[50,150,400]"});
 }
 
 }  // namespace

@@ -159,7 +159,7 @@ void visitFields(Config& c, Visitor&& v) {
     v(FieldSpec{"specimen.porosity", "-", 0.30, 0.80, "target porosity of the generated specimen"}, c.specimen.porosity);
     v(FieldSpec{"specimen.seed", "-", 0, 4e18, "random seed of the placement"}, c.specimen.seed);
     v(FieldSpec{"boundary.lateral", "", 0, 0, "lateral boundary", {"rigid", "segmented", "membrane"}}, c.boundary.lateral);
-    v(FieldSpec{"boundary.segments", "-", 1, 200, "stacked servo segments (segmented)"}, c.boundary.segments);
+    v(FieldSpec{"boundary.segments", "-", 1, 200, "stacked servo segments (segmented); they take over the rigid cylinder at the end of consolidation, which re-settles under them"}, c.boundary.segments);
     v(FieldSpec{"boundary.wall_contact", "", 0, 0, "particle-wall normal law", {"linear", "hertz"}}, c.boundary.wallContact);
     v(FieldSpec{"boundary.wall_stiffness_N_m", "N/m", 1, 1e12, "linear wall normal stiffness"}, c.boundary.wallStiffness);
     v(FieldSpec{"boundary.platen_friction", "-", 0, 10, "particle-platen friction coefficient"}, c.boundary.platenFriction);
@@ -176,7 +176,7 @@ void visitFields(Config& c, Visitor&& v) {
     v(FieldSpec{"contact.restitution", "-", 0.01, 1, "restitution of the viscous damping (1 = none)"}, c.contact.restitution);
     v(FieldSpec{"contact.yield_pressure_Pa", "Pa", 0, 1e11,
                 "Thornton (1997) contact yield between grains: mean contact pressure p_y beyond which Hertz contacts "
-                "grow plastically, Fn = F_y + pi p_y R* (d - d_y), and unload elastically (0 = elastic Hertz; walls never yield)"},
+                "grow plastically, Fn = F_y + pi p_y R* (d - d_y), and unload elastically (0 = elastic Hertz; walls never yield). The specimen consolidates elastic, then re-consolidates with yield on"},
       c.contact.yieldPressure);
     v(FieldSpec{"contact.water_content", "-", 0, 0.3,
                 "water mass / solid mass w (paper: 0.05; 0 = dry). At the start of shearing the water volume "

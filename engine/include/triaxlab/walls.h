@@ -54,6 +54,8 @@ struct WallSystem {
     double lateralStress() const;          ///< area-weighted mean over segments [Pa]
     double platenStress() const;           ///< mean of both platens [Pa]
     void setup(double radius0, double bottom0, double top0, int segmentCount);
+    /// Cuts a single cylinder into segmentCount stacked segments at its radius, each servo at rest.
+    void divide(int segmentCount);
     /// Moves the walls by one step dt [s] according to their modes.
     void control(double dt);
 };

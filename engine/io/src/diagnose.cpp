@@ -79,7 +79,7 @@ const std::vector<EffectInfo>& effectCatalogue() {
         {"contact_yield",
          "Contact yield or grain damage at high stress (Thornton 1997): normal contacts become plastic beyond a "
          "mean contact pressure, so stiffness and strength grow less than elastically with confining stress",
-         "contact.yield_pressure_Pa", "Pa", 1e6, 1e10, true, false, {}, {3e8, 1e8},
+         "contact.yield_pressure_Pa", "Pa", 1e6, 1e10, true, false, {}, {1e8, 3e7},
          [](const json& c) { return numberAt(c, "contact.yield_pressure_Pa") > 0; }},
     };
     return catalogue;
@@ -252,6 +252,7 @@ Eigen::VectorXd asVector(const std::vector<double>& v) { return Eigen::Map<const
 // (MINPACK's lmder). The Jacobian is a forward difference with a step of 5 % of each
 // parameter's (log) range: DEM curves are noisy at small scales, and a step at machine
 // precision would measure the noise. f(x) itself comes from the cache when the point repeats.
+// LM varies the continuous parameters only (`active`); the integer ones stay at `point`.
 struct CalibrationFunctor : Eigen::DenseFunctor<double> {
     ModelEvaluator& model;
     const std::vector<FreeParameter>& free;
@@ -260,20 +261,31 @@ struct CalibrationFunctor : Eigen::DenseFunctor<double> {
     std::vector<double>& bestX;
     const std::function<void(int, double, double)>& onIteration;
     const CalibrationOptions& options;
+    std::vector<int> active;     ///< indices into free that LM varies
+    std::vector<double> point;   ///< the full point in [0, 1]^n; LM's vector fills its active entries
+    double lastError = 0;        ///< error of the last residualAt
     static constexpr double kStep = 0.05;
 
     CalibrationFunctor(ModelEvaluator& m, const std::vector<FreeParameter>& f, const std::vector<std::string>& fx, Calibration& c,
                        std::vector<double>& bx, const std::function<void(int, double, double)>& cb, const CalibrationOptions& o,
-                       int values)
-        : Eigen::DenseFunctor<double>(static_cast<int>(f.size()), values), model(m), free(f), fixed(fx), cal(c), bestX(bx),
-          onIteration(cb), options(o) {}
+                       std::vector<int> activeIndices, std::vector<double> start, int values)
+        : Eigen::DenseFunctor<double>(static_cast<int>(activeIndices.size()), values), model(m), free(f), fixed(fx), cal(c),
+          bestX(bx), onIteration(cb), options(o), active(std::move(activeIndices)), point(std::move(start)) {}
 
-    Eigen::VectorXd residualAt(const Eigen::VectorXd& x) {
+    /// The full point with LM's active entries taken from z.
+    std::vector<double> full(const Eigen::VectorXd& z) const {
+        std::vector<double> x = point;
+        for (std::size_t j = 0; j < active.size(); ++j) x[static_cast<std::size_t>(active[j])] = z[static_cast<Eigen::Index>(j)];
+        return x;
+    }
+    Eigen::VectorXd residualAt(const Eigen::VectorXd& z) { return residualAtPoint(full(z)); }
+    Eigen::VectorXd residualAtPoint(const std::vector<double>& x) {
         std::vector<double> at(free.size());
-        for (std::size_t k = 0; k < free.size(); ++k) at[k] = std::clamp(x[static_cast<Eigen::Index>(k)], 0.0, 1.0);
+        for (std::size_t k = 0; k < free.size(); ++k) at[k] = std::clamp(x[k], 0.0, 1.0);
         const std::vector<std::string> o = overridesAt(free, at, fixed);
         const int before = model.simulations();
         const Evaluation e = model.evaluate(o);
+        lastError = e.error;
         if (model.simulations() > before) {   // a new simulation: one more point of the history
             cal.history.push_back(e.error);
             const bool improved = e.error < cal.best.error;
@@ -335,15 +347,52 @@ Calibration calibrate(ModelEvaluator& model, const std::vector<FreeParameter>& f
     if (options.onStep) options.onStep(CalibrationStep{0, start, cal, true});
     if (options.stopRequested && options.stopRequested()) cal.stopped = true;
     if (n > 0 && !start.residual.empty() && !cal.stopped) {
-        CalibrationFunctor functor(model, free, fixed, cal, bestX, onIteration, options,
+        std::vector<int> continuous, integers;
+        for (std::size_t k = 0; k < n; ++k) (free[k].integer ? integers : continuous).push_back(static_cast<int>(k));
+        CalibrationFunctor functor(model, free, fixed, cal, bestX, onIteration, options, continuous, x,
                                    static_cast<int>(start.residual.size()));
-        Eigen::LevenbergMarquardt<CalibrationFunctor> lm(functor);
-        lm.setMaxfev(options.maxEvaluations);
-        lm.setFtol(options.relativeTolerance);   // relative reduction of the sum of squares
-        lm.setXtol(1e-3);                        // steps below 0.1 % of a range are noise: stop
-        lm.setFactor(1.0);                       // first step at most the size of the start point's scale
-        Eigen::VectorXd z = asVector(x);
-        lm.minimize(z);
+        // An integer parameter (a number of segments) has no derivative, and a change of one
+        // can move the curves more than LM's step measures: walk it one unit at a time, towards
+        // the better neighbour, while the error falls; the others stay where they are.
+        auto walkIntegers = [&] {
+            for (int k : integers) {
+                std::vector<double> at = bestX;
+                const double v = toValue(free[k], at[k]);
+                double current = cal.best.error;
+                int direction = 0;
+                double bestNeighbour = current;
+                for (int d : {-1, 1}) {
+                    if (v + d < free[k].min || v + d > free[k].max || functor.exhausted()) continue;
+                    std::vector<double> next = at;
+                    next[k] = toUnit(free[k], v + d);
+                    functor.residualAtPoint(next);
+                    if (functor.lastError < bestNeighbour) bestNeighbour = functor.lastError, direction = d;
+                }
+                if (direction == 0) continue;
+                current = bestNeighbour;
+                for (double w = v + 2 * direction; w >= free[k].min && w <= free[k].max && !functor.exhausted(); w += direction) {
+                    std::vector<double> next = bestX;
+                    next[k] = toUnit(free[k], w);
+                    functor.residualAtPoint(next);
+                    if (functor.lastError >= current) break;
+                    current = functor.lastError;
+                }
+            }
+            functor.point = bestX;
+        };
+        if (!integers.empty()) walkIntegers();
+        if (!continuous.empty() && !functor.exhausted()) {
+            Eigen::LevenbergMarquardt<CalibrationFunctor> lm(functor);
+            lm.setMaxfev(options.maxEvaluations);
+            lm.setFtol(options.relativeTolerance);   // relative reduction of the sum of squares
+            lm.setXtol(1e-3);                        // steps below 0.1 % of a range are noise: stop
+            lm.setFactor(1.0);                       // first step at most the size of the start point's scale
+            Eigen::VectorXd z(static_cast<Eigen::Index>(continuous.size()));
+            for (std::size_t j = 0; j < continuous.size(); ++j) z[static_cast<Eigen::Index>(j)] = bestX[static_cast<std::size_t>(continuous[j])];
+            lm.minimize(z);
+            // With the continuous ones re-tuned, the integers' best neighbour may have changed.
+            if (!integers.empty() && !functor.exhausted()) walkIntegers();
+        }
     }
     for (std::size_t k = 0; k < n; ++k) cal.parameters.emplace_back(free[k].path, toValue(free[k], bestX[k]));
     cal.errorAfter = cal.best.error;
