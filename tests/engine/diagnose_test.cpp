@@ -65,8 +65,12 @@ TEST(Calibration, FindsAHiddenContactModulusInANoisyMeasurement) {
     for (std::size_t k = 1; k < cal.bestHistory.size(); ++k) EXPECT_LE(cal.bestHistory[k], cal.bestHistory[k - 1]);
     // A second calibration costs no simulation: every point is in the cache.
     const int ran = model.simulations();
-    io::calibrate(model, {io::freeParameter("material.shear_modulus_Pa")}, {}, options);
+    const io::Calibration again = io::calibrate(model, {io::freeParameter("material.shear_modulus_Pa")}, {}, options);
     EXPECT_EQ(model.simulations(), ran);
+    // ... and ends at the same best (the cached points count, not only new simulations).
+    ASSERT_EQ(again.parameters.size(), 1u);
+    EXPECT_EQ(again.parameters[0].second, g);
+    EXPECT_EQ(again.errorAfter, cal.errorAfter);
     std::cout << "G " << g << " Pa (truth 4e8), error " << cal.errorBefore << " -> " << cal.errorAfter << " in "
               << cal.history.size() << " simulations\n";
 }

@@ -286,14 +286,16 @@ struct CalibrationFunctor : Eigen::DenseFunctor<double> {
         const int before = model.simulations();
         const Evaluation e = model.evaluate(o);
         lastError = e.error;
+        // A cached point counts for the best too: a re-run of a cached calibration retraces
+        // its path without a simulation and must end at the same best.
+        const bool improved = e.error < cal.best.error;
+        if (improved) {
+            cal.best = e;
+            cal.bestOverrides = model.modelOverrides(o);
+            bestX = at;
+        }
         if (model.simulations() > before) {   // a new simulation: one more point of the history
             cal.history.push_back(e.error);
-            const bool improved = e.error < cal.best.error;
-            if (improved) {
-                cal.best = e;
-                cal.bestOverrides = model.modelOverrides(o);
-                bestX = at;
-            }
             cal.bestHistory.push_back(cal.best.error);
             const int it = static_cast<int>(cal.history.size()) - 1;
             if (onIteration) onIteration(it, e.error, cal.best.error);
