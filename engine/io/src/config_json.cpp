@@ -176,12 +176,21 @@ json toJson(const SimulationConfig& config) {
     return doc;
 }
 
+namespace {
+// The engine's simulation revision, part of every hash: raise it when a change to the engine
+// makes the same config simulate something else, so caches and sweep resumes do not return
+// results of the old engine. 2: contact yield and lateral segments take over a consolidated
+// elastic, rigid-walled specimen.
+constexpr int kSimulationRevision = 2;
+}  // namespace
+
 std::string configHash(const SimulationConfig& config) {
     // Only the fields that differ from their defaults: a field added to the schema later, whose
     // default keeps the old behaviour, leaves every existing hash (and cache) valid.
     // Field by field (a list is one field: a shorter list differs).
     const json defaults = toJson(SimulationConfig{}), actual = toJson(config);
     json changed = json::object();
+    changed["simulation_revision"] = kSimulationRevision;
     SimulationConfig walk;
     visitFields(walk, [&](const FieldSpec& f, auto&) {
         const json::json_pointer p = fieldPointer(f.path);
