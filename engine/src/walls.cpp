@@ -30,11 +30,8 @@ double WallSystem::platenStress() const { return 0.5 * (bottomForce + topForce) 
 void WallSystem::setup(double radius0, double bottom0, double top0, int segmentCount) {
     bottom = bottom0;
     top = top0;
-    radius.assign(segmentCount, radius0);
-    radialVelocity.assign(segmentCount, 0.0);
-    segmentForce.assign(segmentCount, 0.0);
-    segmentStiffness.assign(segmentCount, 0.0);
-    segmentContacts.assign(segmentCount, 0);
+    radius.assign(1, radius0);
+    divide(segmentCount);
     bottomVelocity = topVelocity = 0;
 }
 

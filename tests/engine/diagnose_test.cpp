@@ -16,6 +16,19 @@ namespace fs = std::filesystem;
 
 const std::string kPreset = std::string(TRIAXLAB_SOURCE_DIR) + "/resources/presets/hai-duong-paper.json";
 
+// A measurement set from the preset with `model` and then `truth` applied, and an empty cache
+// folder `name` in the temp directory for the calibration against it.
+void synthesize(const std::vector<std::string>& model, const std::vector<std::string>& truth, double noisePct,
+                const std::string& name, std::vector<io::MeasuredTest>& measured, fs::path& cache) {
+    std::vector<std::string> overrides = model;
+    overrides.insert(overrides.end(), truth.begin(), truth.end());
+    const io::SeriesResult synthetic = io::runSeries(io::loadConfig(kPreset, overrides), {});
+    ASSERT_TRUE(synthetic.ok());
+    measured = io::synthesizeMeasurements(synthetic, noisePct, 11);
+    cache = fs::temp_directory_path() / name;
+    fs::remove_all(cache);
+}
+
 TEST(EffectCatalogue, EveryEffectSwitchesOnThroughRealConfigFields) {
     SimulationConfig base = io::loadConfig(kPreset, {"contact.rolling=free"});
     const nlohmann::json baseJson = io::toJson(base);
@@ -45,13 +58,9 @@ TEST(EffectCatalogue, EveryEffectSwitchesOnThroughRealConfigFields) {
 TEST(Calibration, FindsAHiddenContactModulusInANoisyMeasurement) {
     const std::vector<std::string> coarse{"grain_size.upscaling=14", "protocol.confining_kPa=[200]",
                                           "protocol.final_axial_strain_pct=3", "output.write_vtk=false"};
-    std::vector<std::string> truth = coarse;
-    truth.push_back("material.shear_modulus_Pa=4e8");
-    const io::SeriesResult synthetic = io::runSeries(io::loadConfig(kPreset, truth), {});
-    ASSERT_TRUE(synthetic.ok());
-    const auto measured = io::synthesizeMeasurements(synthetic, 2.0, 11);
-    const fs::path cache = fs::temp_directory_path() / "triaxlab_calibration_test";
-    fs::remove_all(cache);
+    std::vector<io::MeasuredTest> measured;
+    fs::path cache;
+    ASSERT_NO_FATAL_FAILURE(synthesize(coarse, {"material.shear_modulus_Pa=4e8"}, 2.0, "triaxlab_calibration_test", measured, cache));
     io::ModelEvaluator model(io::loadConfig(kPreset, coarse), measured, cache.string(), 0);   // starts at G = 1e9
     io::CalibrationOptions options;
     options.maxEvaluations = 12;
@@ -90,13 +99,10 @@ TEST(Calibration, AddedEffectIsOneMoreFreeParameterStartingAtItsFirstProbe) {
 TEST(Calibration, ReportsEachSimulationWithTheBestSoFarAndStopsWhenAsked) {
     const std::vector<std::string> coarse{"grain_size.upscaling=14", "protocol.confining_kPa=[200]",
                                           "protocol.final_axial_strain_pct=2", "output.write_vtk=false"};
-    std::vector<std::string> truth = coarse;
-    truth.push_back("material.shear_modulus_Pa=4e8");
-    const io::SeriesResult synthetic = io::runSeries(io::loadConfig(kPreset, truth), {});
-    ASSERT_TRUE(synthetic.ok());
-    const auto measured = io::synthesizeMeasurements(synthetic, 0.0, 11);
-    const fs::path cache = fs::temp_directory_path() / "triaxlab_calibration_stop_test";
-    fs::remove_all(cache);
+    std::vector<io::MeasuredTest> measured;
+    fs::path cache;
+    ASSERT_NO_FATAL_FAILURE(
+        synthesize(coarse, {"material.shear_modulus_Pa=4e8"}, 0.0, "triaxlab_calibration_stop_test", measured, cache));
     io::ModelEvaluator model(io::loadConfig(kPreset, coarse), measured, cache.string(), 0);
     io::CalibrationOptions options;
     options.maxEvaluations = 12;
@@ -129,13 +135,9 @@ TEST(Calibration, WalksAnIntegerParameterToItsTruth) {
     const std::vector<std::string> coarse{"grain_size.upscaling=14", "protocol.confining_kPa=[200]",
                                           "protocol.final_axial_strain_pct=4", "output.write_vtk=false",
                                           "boundary.lateral=segmented"};
-    std::vector<std::string> truth = coarse;
-    truth.push_back("boundary.segments=3");
-    const io::SeriesResult synthetic = io::runSeries(io::loadConfig(kPreset, truth), {});
-    ASSERT_TRUE(synthetic.ok());
-    const auto measured = io::synthesizeMeasurements(synthetic, 0.0, 11);
-    const fs::path cache = fs::temp_directory_path() / "triaxlab_calibration_integer_test";
-    fs::remove_all(cache);
+    std::vector<io::MeasuredTest> measured;
+    fs::path cache;
+    ASSERT_NO_FATAL_FAILURE(synthesize(coarse, {"boundary.segments=3"}, 0.0, "triaxlab_calibration_integer_test", measured, cache));
     io::ModelEvaluator model(io::loadConfig(kPreset, coarse), measured, cache.string(), 0);
     io::CalibrationOptions options;
     options.maxEvaluations = 8;

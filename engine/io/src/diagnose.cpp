@@ -358,26 +358,27 @@ Calibration calibrate(ModelEvaluator& model, const std::vector<FreeParameter>& f
         // the better neighbour, while the error falls; the others stay where they are.
         auto walkIntegers = [&] {
             for (int k : integers) {
-                std::vector<double> at = bestX;
+                const std::vector<double> at = bestX;
                 const double v = toValue(free[k], at[k]);
-                double current = cal.best.error;
-                int direction = 0;
-                double bestNeighbour = current;
-                for (int d : {-1, 1}) {
-                    if (v + d < free[k].min || v + d > free[k].max || functor.exhausted()) continue;
+                auto reachable = [&](double w) { return w >= free[k].min && w <= free[k].max && !functor.exhausted(); };
+                auto errorAt = [&](double w) {   // the others as they are
                     std::vector<double> next = at;
-                    next[k] = toUnit(free[k], v + d);
-                    functor.residualAtPoint(next);
-                    if (functor.lastError < bestNeighbour) bestNeighbour = functor.lastError, direction = d;
-                }
-                if (direction == 0) continue;
-                current = bestNeighbour;
-                for (double w = v + 2 * direction; w >= free[k].min && w <= free[k].max && !functor.exhausted(); w += direction) {
-                    std::vector<double> next = bestX;
                     next[k] = toUnit(free[k], w);
                     functor.residualAtPoint(next);
-                    if (functor.lastError >= current) break;
-                    current = functor.lastError;
+                    return functor.lastError;
+                };
+                int direction = 0;
+                double current = cal.best.error;
+                for (int d : {-1, 1}) {
+                    if (!reachable(v + d)) continue;
+                    const double e = errorAt(v + d);
+                    if (e < current) current = e, direction = d;
+                }
+                if (direction == 0) continue;
+                for (double w = v + 2 * direction; reachable(w); w += direction) {
+                    const double e = errorAt(w);
+                    if (e >= current) break;
+                    current = e;
                 }
             }
             functor.point = bestX;
