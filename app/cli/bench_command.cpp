@@ -1,6 +1,9 @@
-// `bench`: particle-steps per second of the step loop on dense packings, per size and thread
-// count. The packing is made once per size by the lab's own generator (narrow grading, jammed
-// by growth in fixed walls, relaxed under a 100 kPa servo), then stepped under constant walls.
+// `bench`: particle-steps per second of the step loop on dense packings, per size, kernel,
+// rolling mode and thread count. The packing is made once per size by the lab's own generator
+// (narrow grading, jammed by growth in fixed walls, relaxed under a 100 kPa servo). The
+// shearing kernel is what a triaxial test spends its time on: friction with tangential
+// history, platens driven at the strain rate, the lateral servo, rotation blocked or the
+// rolling spring. The consolidation kernel is frictionless with free rolling, every wall servo.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,6 +11,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <string>
 
 #include "commands.h"
 #include "triaxlab/triaxial_test.h"
@@ -35,41 +39,98 @@ SimulationConfig benchConfig(long particles) {
     return c;
 }
 
+// The world of the prepared packing, set to run the kernel to be timed.
+void setKernel(World& world, const SimulationConfig& config, const std::string& kernel, const std::string& rolling) {
+    StepSettings& s = world.settings();
+    WallSystem& w = world.walls();
+    if (kernel == "consolidation") {
+        s.friction = 0;
+        s.rolling = RollingMode::Free;
+        return;
+    }
+    s.friction = config.material.friction;
+    s.rolling = rolling == "blocked" ? RollingMode::Blocked : (rolling == "free" ? RollingMode::Free : RollingMode::Spring);
+    s.rollingFriction = config.contact.rollingFriction;
+    const double speed = 0.5 * config.protocol.strainRate * w.height();
+    w.platenMode = WallMode::Velocity;
+    w.bottomVelocity = speed;
+    w.topVelocity = -speed;
+}
+
+long peakResidentBytes() {
+    std::ifstream status("/proc/self/status");
+    std::string key;
+    long kb = 0;
+    while (status >> key)
+        if (key == "VmHWM:") {
+            status >> kb;
+            break;
+        }
+    return kb * 1024;
+}
+
 }  // namespace
 
 int benchCommand(const BenchOptions& options) {
     nlohmann::json runs = nlohmann::json::array();
-    std::printf("%10s %8s %22s %22s %12s\n", "particles", "threads", "particle_steps_per_s", "contacts_per_particle", "steps");
+    std::printf("%10s %14s %9s %8s %14s %9s %6s %6s %6s %6s %8s %7s\n", "particles", "kernel", "rolling", "threads",
+                "p-steps/s", "contacts", "nbr%", "force%", "integ%", "walls%", "B/part", "steps");
     for (long n : options.sizes) {
-        TriaxialTest test(benchConfig(n));
-        test.world().setThreads(2);
-        test.advance(1LL << 40, true);            // generation
-        test.advance(3000);                        // relax under the servo
+        const SimulationConfig config = benchConfig(n);
+        TriaxialTest test(config);
+        test.world().setThreads(*std::max_element(options.threads.begin(), options.threads.end()));
+        test.advance(1LL << 40, true);                 // generation
+        test.advance(n > 500000 ? 500 : 3000);         // relax under the servo
         if (test.stage() == Stage::Failed) {
             std::fprintf(stderr, "bench: packing of %ld failed: %s\n", n, test.failure().c_str());
             return 1;
         }
         const long actual = static_cast<long>(test.world().particles().size());
         const int steps = options.steps > 0 ? options.steps : static_cast<int>(std::clamp(1e8 / actual, 200.0, 2000.0));
-        for (int threads : options.threads) {
-            World world = test.world();
-            world.setThreads(threads);
-            for (int s = 0; s < 20; ++s) world.step();   // warm caches and the pair list
-            const auto t0 = std::chrono::steady_clock::now();
-            for (int s = 0; s < steps; ++s) world.step();
-            const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            const double rate = double(actual) * steps / secs;
-            const double cpp = 2.0 * double(world.particleContacts()) / actual;
-            std::printf("%10ld %8d %22.0f %22.2f %12d\n", actual, threads, rate, cpp, steps);
-            std::fflush(stdout);
-            runs.push_back({{"particles", actual}, {"threads", threads}, {"particle_steps_per_s", rate},
-                            {"contacts_per_particle", cpp}, {"steps", steps}, {"seconds", secs},
-                            {"pairs_in_list", world.neighbours().pairCount()}});
+        for (const std::string& kernel : options.kernels) {
+            const std::vector<std::string> modes = kernel == "shearing" ? options.rolling : std::vector<std::string>{"free"};
+            for (const std::string& rolling : modes)
+                for (int threads : options.threads) {
+                    World world = test.world();
+                    setKernel(world, config, kernel, rolling);
+                    world.setThreads(threads);
+                    for (int s = 0; s < 20; ++s) world.step();   // warm caches, the pair list, the history
+                    const StepProfile before = world.profile();
+                    const auto t0 = std::chrono::steady_clock::now();
+                    for (int s = 0; s < steps; ++s) world.step();
+                    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                    if (world.instability().detected) {
+                        std::fprintf(stderr, "bench: %s\n", world.instability().message.c_str());
+                        return 1;
+                    }
+                    const StepProfile& after = world.profile();
+                    const double nbr = after.neighbours - before.neighbours, force = after.contacts - before.contacts + after.assemble - before.assemble,
+                                 integ = after.integrate - before.integrate, walls = after.walls - before.walls;
+                    const double total = nbr + force + integ + walls;
+                    const double rate = double(actual) * steps / secs;
+                    const double cpp = 2.0 * double(world.particleContacts()) / actual;
+                    const double bytes = double(world.memoryBytes()) / actual;
+                    std::printf("%10ld %14s %9s %8d %14.4g %9.2f %6.1f %6.1f %6.1f %6.1f %8.0f %7d\n", actual, kernel.c_str(), rolling.c_str(),
+                                threads, rate, cpp, 100 * nbr / total, 100 * force / total, 100 * integ / total, 100 * walls / total, bytes, steps);
+                    std::fflush(stdout);
+                    runs.push_back({{"particles", actual}, {"threads", threads}, {"kernel", kernel}, {"rolling", rolling},
+                                    {"particle_steps_per_s", rate}, {"contacts_per_particle", cpp}, {"steps", steps},
+                                    {"seconds", secs}, {"pairs_in_list", world.neighbours().pairCount()},
+                                    {"rebuilds", after.rebuilds - before.rebuilds},
+                                    {"world_bytes_per_particle", bytes}, {"peak_rss_bytes", peakResidentBytes()},
+                                    {"share", {{"neighbours", nbr / total}, {"forces", force / total},
+                                               {"integrate", integ / total}, {"walls", walls / total}}}});
+                }
         }
     }
     if (!options.json.empty()) {
         std::ofstream out(options.json);
         out << nlohmann::json{{"runs", runs}}.dump(2) << "\n";
+        out.close();
+        if (!out) {
+            std::fprintf(stderr, "bench: cannot write %s\n", options.json.c_str());
+            return 1;
+        }
     }
     return 0;
 }

@@ -25,6 +25,11 @@ struct BenchOptions {
     std::vector<long> sizes{2000, 20000, 200000};
     std::vector<int> threads{1, 2};
     int steps = 0;          ///< timed steps per run; 0 = sized for ~1e8 particle-steps, 200..2000
+    /// What is timed: "shearing" (friction and tangential history, platens at the strain rate,
+    /// the lateral servo) and/or "consolidation" (frictionless, free rolling, all walls servo).
+    std::vector<std::string> kernels{"shearing"};
+    /// Rolling modes of the shearing kernel: "blocked" (the paper's) and "rrlinear" (the spring).
+    std::vector<std::string> rolling{"blocked", "rrlinear"};
     std::string json;
 };
 int benchCommand(const BenchOptions& options);

@@ -27,6 +27,10 @@ int main(int argc, char** argv) {
     benchCmd->add_option("--sizes", bench.sizes, "Particle counts")->delimiter(',')->capture_default_str();
     benchCmd->add_option("--threads", bench.threads, "Thread counts")->delimiter(',')->capture_default_str();
     benchCmd->add_option("--steps", bench.steps, "Timed steps per run (0 = automatic)");
+    benchCmd->add_option("--kernel", bench.kernels, "What to time: shearing, consolidation")
+        ->delimiter(',')->check(CLI::IsMember({"shearing", "consolidation"}))->capture_default_str();
+    benchCmd->add_option("--rolling", bench.rolling, "Rolling modes of the shearing kernel")
+        ->delimiter(',')->check(CLI::IsMember({"blocked", "rrlinear", "free"}))->capture_default_str();
     benchCmd->add_option("--json", bench.json, "Write the figures as JSON");
 
     std::string checkConfig;

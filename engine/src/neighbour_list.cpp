@@ -22,8 +22,9 @@ void NeighbourList::build(const ParticleStore& p, double skin, int threads) {
         hi = hi.cwiseMax(p.position[i]);
         rMax = std::max(rMax, p.radius[i]);
     }
-    double cell = 2.0 * rMax + skin;
-    if (!(lo.allFinite() && hi.allFinite())) {   // NaN state: the integrator reports it
+    const double reach = 2.0 * rMax + skin;
+    double cell = reach;
+    if (!(lo.allFinite() && hi.allFinite()) || n == 0) {   // NaN state: the integrator reports it
         lo.setZero();
         hi.setZero();
     }
@@ -50,6 +51,15 @@ void NeighbourList::build(const ParticleStore& p, double skin, int threads) {
         for (std::int64_t i = 0; i < n; ++i) m_cellParticles[fill[cellOf[i]]++] = static_cast<std::int32_t>(i);
     }
 
+    // Slabs along z, each at least one pair reach thick, so a pair spans at most two
+    // neighbouring slabs. Their number depends on the geometry only, never on the threads.
+    const double height = hi.z() - lo.z();
+    const int slabs = std::clamp(static_cast<int>(std::isfinite(height) ? height / reach : 1.0), 1, 1 << 16);
+    const double thickness = slabs > 1 ? height / slabs : 1.0;
+    std::vector<std::int32_t> slabOf(n);
+    for (std::int64_t i = 0; i < n; ++i)
+        slabOf[i] = slabs > 1 ? std::clamp(static_cast<int>((p.position[i].z() - lo.z()) / thickness), 0, slabs - 1) : 0;
+
     // Two passes over the same search (count, then fill) keep the output independent of the
     // thread count without per-thread buffers.
     auto visit = [&](std::int64_t i, auto&& emit) {
@@ -68,8 +78,8 @@ void NeighbourList::build(const ParticleStore& p, double skin, int threads) {
                     for (std::int32_t s = m_cellStart[c]; s < m_cellStart[c + 1]; ++s) {
                         const std::int32_t j = m_cellParticles[s];
                         if (j <= i) continue;
-                        const double reach = p.radius[i] + p.radius[j] + skin;
-                        if ((p.position[j] - xi).squaredNorm() < reach * reach) emit(j);
+                        const double r = p.radius[i] + p.radius[j] + skin;
+                        if ((p.position[j] - xi).squaredNorm() < r * r) emit(j);
                     }
                 }
             }
@@ -85,29 +95,55 @@ void NeighbourList::build(const ParticleStore& p, double skin, int threads) {
     for (std::int64_t i = 0; i < n; ++i) m_start[i + 1] += m_start[i];
     m_second.resize(m_start[n]);
     m_history.assign(m_start[n], PairHistory{});
+    std::vector<std::int32_t> lowerCount(n, 0);   // partners in the slab below, first in each row
     const bool haveOld = static_cast<std::int64_t>(oldStart.size()) == n + 1;
 #pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
     for (std::int64_t i = 0; i < n; ++i) {
         std::int64_t k = m_start[i];
         visit(i, [&](std::int32_t j) { m_second[k++] = j; });
-        std::sort(m_second.begin() + m_start[i], m_second.begin() + m_start[i + 1]);
+        const std::int32_t si = slabOf[i];
+        auto rowBegin = m_second.begin() + m_start[i], rowEnd = m_second.begin() + m_start[i + 1];
+        std::sort(rowBegin, rowEnd, [&](std::int32_t a, std::int32_t b) {
+            const bool la = slabOf[a] < si, lb = slabOf[b] < si;
+            return la != lb ? la : a < b;
+        });
+        lowerCount[i] = static_cast<std::int32_t>(std::count_if(rowBegin, rowEnd, [&](std::int32_t j) { return slabOf[j] < si; }));
         if (!haveOld) continue;
-        // Both lists are sorted by j: merge to carry the history of surviving pairs.
-        std::int64_t o = oldStart[i];
-        for (std::int64_t q = m_start[i]; q < m_start[i + 1]; ++q) {
-            while (o < oldStart[i + 1] && oldSecond[o] < m_second[q]) ++o;
-            if (o < oldStart[i + 1] && oldSecond[o] == m_second[q]) m_history[q] = oldHistory[o];
-        }
+        // Carry the history of surviving pairs (rows are short: a linear search each).
+        for (std::int64_t q = m_start[i]; q < m_start[i + 1]; ++q)
+            for (std::int64_t o = oldStart[i]; o < oldStart[i + 1]; ++o)
+                if (oldSecond[o] == m_second[q]) {
+                    m_history[q] = oldHistory[o];
+                    break;
+                }
     }
 
-    // Transposed index: for each j, the pairs (i, j).
-    m_reverseStart.assign(n + 1, 0);
-    for (std::int32_t j : m_second) ++m_reverseStart[j + 1];
-    for (std::int64_t i = 0; i < n; ++i) m_reverseStart[i + 1] += m_reverseStart[i];
-    m_reversePair.resize(m_second.size());
-    std::vector<std::int64_t> fill(m_reverseStart.begin(), m_reverseStart.end() - 1);
-    for (std::int64_t i = 0; i < n; ++i)
-        for (std::int64_t k = m_start[i]; k < m_start[i + 1]; ++k) m_reversePair[fill[m_second[k]]++] = k;
+    // The schedule: slab s works on the upper rows of its own spheres, then on the lower rows
+    // of the spheres of slab s + 1 (their partners in slab s), each in index order.
+    std::vector<std::int64_t> slabCount(slabs + 1, 0);
+    for (std::int64_t i = 0; i < n; ++i) ++slabCount[slabOf[i] + 1];
+    for (int s = 0; s < slabs; ++s) slabCount[s + 1] += slabCount[s];
+    std::vector<std::int32_t> bySlab(n);
+    {
+        std::vector<std::int64_t> fill(slabCount.begin(), slabCount.end() - 1);
+        for (std::int64_t i = 0; i < n; ++i) bySlab[fill[slabOf[i]]++] = static_cast<std::int32_t>(i);
+    }
+    m_runs.clear();
+    m_runs.reserve(static_cast<std::size_t>(n) + 1);
+    m_runStart.assign(slabs + 1, 0);
+    for (int s = 0; s < slabs; ++s) {
+        for (std::int64_t q = slabCount[s]; q < slabCount[s + 1]; ++q) {
+            const std::int32_t i = bySlab[q];
+            const std::int64_t b = m_start[i] + lowerCount[i], e = m_start[i + 1];
+            if (b < e) m_runs.push_back({i, b, e});
+        }
+        if (s + 1 < slabs)
+            for (std::int64_t q = slabCount[s + 1]; q < slabCount[s + 2]; ++q) {
+                const std::int32_t i = bySlab[q];
+                if (lowerCount[i] > 0) m_runs.push_back({i, m_start[i], m_start[i] + lowerCount[i]});
+            }
+        m_runStart[s + 1] = static_cast<std::int64_t>(m_runs.size());
+    }
 }
 
 }  // namespace triaxlab

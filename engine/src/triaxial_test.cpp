@@ -154,6 +154,8 @@ void TriaxialTest::beginConsolidation() {
 }
 
 void TriaxialTest::stepConsolidation() {
+    // The convergence check reads the unbalanced force, which needs the step's pair forces.
+    if ((m_stageSteps + 1) % kCheckInterval == 0) m_world.recordPairForces();
     m_world.step();
     ++m_stageSteps;
     ++m_consolidationSteps;
@@ -260,10 +262,20 @@ void TriaxialTest::evaluateBand(double eps) {
 }
 
 void TriaxialTest::stepShearing() {
+    const double final = m_config.protocol.finalAxialStrain_pct / 100.0;
+    {
+        // An output row reads the step's pair forces (particle stress, unbalanced force): ask
+        // for them when this step reaches the next output. The platens move at set speeds, so
+        // the strain after the step is known before it (half a step's margin for rounding).
+        const auto& w = m_world.walls();
+        const double next = m_height0 - (w.height() + (w.topVelocity - w.bottomVelocity) * m_world.timeStep());
+        const double epsNext = m_height0 > 0 ? next / m_height0 : 0.0;
+        const double margin = 0.5 * std::abs(epsNext - axialStrain()) + 1e-12;
+        if (epsNext + margin >= std::min(m_nextOutput, final)) m_world.recordPairForces();
+    }
     m_world.step();
     ++m_stageSteps;
     const double eps = axialStrain();
-    const double final = m_config.protocol.finalAxialStrain_pct / 100.0;
     if (eps >= m_nextOutput || eps >= final) {
         const double bandEvery = m_config.output.bandInterval_pct / 100.0;
         if (bandEvery > 0 && (eps >= m_nextBand || eps >= final)) {

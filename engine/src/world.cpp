@@ -109,12 +109,14 @@ void World::step() {
     auto t0 = Clock::now();
     updateNeighbours();
     auto t1 = Clock::now();
-    computeContactForces();
+    computeForces();
     auto t2 = Clock::now();
-    assembleForces();
+    if (m_walls.membrane.active())
+        m_membraneCoupling.computeForces(m_walls.membrane, m_particles, m_skin, m_rebuiltThisStep, m_particles.force, m_wallForce);
     auto t3 = Clock::now();
     integrate();
     auto t4 = Clock::now();
+    reduceWallForces();
     controlWalls();
     auto t5 = Clock::now();
     m_profile.neighbours += seconds(t0, t1);
@@ -127,6 +129,16 @@ void World::step() {
     m_time += m_dt;
 }
 
+namespace {
+// How far any wall moved since the candidates were found [m].
+double wallShift(const WallSystem& w, double bottom0, double top0, const std::vector<double>& radius0) {
+    double shift = std::max(std::abs(w.bottom - bottom0), std::abs(w.top - top0));
+    if (radius0.size() != w.radius.size()) return 1e300;
+    for (std::size_t s = 0; s < radius0.size(); ++s) shift = std::max(shift, std::abs(w.radius[s] - radius0[s]));
+    return shift;
+}
+}  // namespace
+
 void World::updateNeighbours() {
     const std::size_t n = m_particles.size();
     m_rebuiltThisStep = false;
@@ -136,12 +148,14 @@ void World::updateNeighbours() {
         m_skin = 0.4 * rMin;
     }
     // Verlet criterion: rebuild when two spheres may have closed the skin: each moved up to
-    // the largest displacement and grew up to the largest radius increase since the build.
+    // the largest displacement and grew up to the largest radius increase since the build; or
+    // when a sphere and a wall may have closed it (the wall candidates are a skin away).
     double growth = 0;
     if (m_radiiChanging && m_radiusAtBuild.size() == n)
         for (std::size_t i = 0; i < n; ++i) growth = std::max(growth, m_particles.radius[i] - m_radiusAtBuild[i]);
     const double reach = std::sqrt(m_maxDisplacement2) + growth;
-    if (!m_needRebuild && 2.0 * reach < m_skin && m_positionAtBuild.size() == n) return;
+    const bool wallsMoved = reach + wallShift(m_walls, m_bottomAtBuild, m_topAtBuild, m_radiusOfWallAtBuild) >= m_skin;
+    if (!m_needRebuild && 2.0 * reach < m_skin && !wallsMoved && m_positionAtBuild.size() == n) return;
     if (m_dropHistory) m_neighbours.clearHistory();
     m_threads = static_cast<int>(std::clamp<std::size_t>(n / m_particlesPerThread, 1, static_cast<std::size_t>(m_requestedThreads)));
     m_neighbours.build(m_particles, m_skin, m_threads);
@@ -151,10 +165,7 @@ void World::updateNeighbours() {
     m_maxDisplacement2 = 0;
     m_needRebuild = m_dropHistory = false;
     m_rebuiltThisStep = true;
-    const std::size_t pairs = m_neighbours.pairCount();
-    m_pairForce.assign(pairs, Vec3::Zero());
-    m_pairTorqueI.assign(pairs, Vec3::Zero());
-    m_pairTorqueJ.assign(pairs, Vec3::Zero());
+    m_pairForceStep = -1;
     if (m_platenShearBottom.size() != n) {
         m_platenShearBottom.assign(n, Vec3::Zero());
         m_platenShearTop.assign(n, Vec3::Zero());
@@ -164,26 +175,85 @@ void World::updateNeighbours() {
         m_lateralArm.assign(n * kSegmentSlots, 0.0);
         m_lateralNormal.assign(n * kSegmentSlots, Vec3::Zero());
         m_segmentOf.assign(n * kSegmentSlots, -1);
+        m_nearWall.assign(n, 0);
+        m_wallCandidates.clear();
     }
+    findWallCandidates();
     ++m_profile.rebuilds;
 }
 
-void World::computeContactForces() {
+void World::findWallCandidates() {
+    const auto& p = m_particles;
+    const auto& w = m_walls;
+    // The last candidates' outputs go back to "no wall contact".
+    for (std::int32_t i : m_wallCandidates) {
+        m_nearWall[i] = 0;
+        m_wallForce[i] = m_bottomF[i] = m_topF[i] = m_bottomK[i] = m_topK[i] = 0;
+        for (int slot = 0; slot < kSegmentSlots; ++slot) m_segmentOf[static_cast<std::size_t>(i) * kSegmentSlots + slot] = -1;
+    }
+    m_wallCandidates.clear();
+    const double innermost = w.radius.empty() ? 0.0 : *std::min_element(w.radius.begin(), w.radius.end());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const Vec3& x = p.position[i];
+        const double r = p.radius[i] + m_skin;
+        const bool platen = x.z() - r < w.bottom || x.z() + r > w.top;
+        const bool lateral = std::hypot(x.x(), x.y()) + r > innermost;
+        if (platen || lateral || !x.allFinite()) {
+            m_wallCandidates.push_back(static_cast<std::int32_t>(i));
+            m_nearWall[i] = 1;
+        }
+    }
+    m_bottomAtBuild = w.bottom;
+    m_topAtBuild = w.top;
+    m_radiusOfWallAtBuild = w.radius;
+}
+
+void World::computeForces() {
+    const bool record = m_recordNext;
+    m_recordNext = false;
+    const std::size_t pairs = m_neighbours.pairCount();
+    if (record && m_pairForce.size() != pairs) m_pairForce.assign(pairs, Vec3::Zero());
+    m_slabContacts.assign(static_cast<std::size_t>(m_neighbours.slabCount()), 0);
     // Runtime switches become template flags: a path pays only for the effects it uses.
     auto flag = [](bool on, auto&& next) {
         if (on) next(std::true_type{});
         else next(std::false_type{});
     };
-    std::visit([&](const auto& law) {
-        flag(m_settings.friction > 0, [&](auto friction) {
-            flag(m_settings.rolling == RollingMode::Spring, [&](auto spring) {
-                flag(m_settings.capillary, [&](auto capillary) {
-                    contactKernel<std::decay_t<decltype(law)>, decltype(friction)::value, decltype(spring)::value,
-                                  decltype(capillary)::value>(law);
+    const bool torque = m_settings.rolling != RollingMode::Blocked;
+#pragma omp parallel num_threads(m_threads)
+    {
+        std::visit([&](const auto& law) { wallForces(law); }, m_wallLaw);
+        std::visit([&](const auto& law) {
+            flag(m_settings.friction > 0, [&](auto friction) {
+                flag(m_settings.rolling == RollingMode::Spring, [&](auto spring) {
+                    flag(m_settings.capillary, [&](auto capillary) {
+                        flag(torque || decltype(spring)::value, [&](auto withTorque) {
+                            pairForces<std::decay_t<decltype(law)>, decltype(friction)::value, decltype(spring)::value,
+                                       decltype(capillary)::value, decltype(withTorque)::value>(law, record);
+                        });
+                    });
                 });
             });
-        });
-    }, m_normalLaw);
+        }, m_normalLaw);
+    }
+    std::int64_t contacts = 0;
+    for (std::int64_t c : m_slabContacts) contacts += c;
+    m_particleContacts = contacts;
+    if (record) m_pairForceStep = m_stepCount + 1;   // the state after this step
+}
+
+template <class WallLaw>
+void World::wallForces(const WallLaw& law) {
+    // Inside the parallel region of computeForces: every sphere starts from its wall forces.
+    auto& p = m_particles;
+    const std::int64_t n = static_cast<std::int64_t>(p.size());
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+        Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+        if (m_nearWall[i]) wallContacts(law, i, f, t);
+        p.force[i] = f;
+        p.torque[i] = t;
+    }
 }
 
 namespace {
@@ -193,115 +263,139 @@ inline NormalResponse normalResponse(const Normal& law, double overlap, double r
     if constexpr (std::is_same_v<Normal, ThorntonNormal>) return law.compute(overlap, rStar, history.maxOverlap);
     else return law.compute(overlap, rStar);
 }
+
+inline bool isClear(const PairHistory& h) {
+    return h.shear.isZero(0) && h.rolling.isZero(0) && h.maxOverlap == 0 && h.bridgeVolume == 0;
+}
 }  // namespace
 
-template <class Normal, bool Friction, bool Spring, bool Capillary>
-void World::contactKernel(const Normal& law) {
-    const auto& p = m_particles;
-    const auto& start = m_neighbours.start();
+template <class Normal, bool Friction, bool Spring, bool Capillary, bool Torque>
+void World::pairForces(const Normal& law, bool record) {
+    // Inside the parallel region of computeForces. Slab s writes to the spheres of slabs s
+    // and s + 1 only: the even slabs run side by side, then the odd ones (neighbour_list.h).
+    auto& p = m_particles;
     const auto& second = m_neighbours.second();
+    const auto& runs = m_neighbours.runs();
+    const auto& runStart = m_neighbours.runStart();
     auto& history = m_neighbours.history();
-    const std::int64_t n = static_cast<std::int64_t>(p.size());
+    Vec3* const force = p.force.data();
+    Vec3* const torque = p.torque.data();
+    Vec3* const pairForce = record ? m_pairForce.data() : nullptr;
     const double dt = m_dt, mu = m_settings.friction, muR = m_settings.rollingFriction;
     const double viscous = m_settings.viscousFactor;
     const CapillaryBridge capillary = m_capillary;
     const double newBridge = m_bridgeVolume;
-    std::int64_t contacts = 0;
-#pragma omp parallel for schedule(static, 256) num_threads(m_threads) reduction(+ : contacts)
-    for (std::int64_t i = 0; i < n; ++i) {
-        const Vec3 xi = p.position[i];
-        const Vec3 vi = p.velocity[i];
-        const Vec3 wi = p.angularVelocity[i];
-        const double ri = p.radius[i];
-        for (std::int64_t k = start[i]; k < start[i + 1]; ++k) {
-            const std::int32_t j = second[k];
-            const Vec3 d = p.position[j] - xi;
-            const double rj = p.radius[j];
-            const double dist2 = d.squaredNorm();
-            const double reach = ri + rj;
-            if (dist2 >= reach * reach) {
-                if constexpr (Capillary) {
-                    // An open pair keeps its bridge, and feels its pull, up to the rupture gap.
+    const int slabs = m_neighbours.slabCount();
+    for (int colour = 0; colour < 2; ++colour) {
+#pragma omp for schedule(dynamic, 1)
+        for (int s = colour; s < slabs; s += 2) {
+            std::int64_t contacts = 0;
+            for (std::int64_t r = runStart[s]; r < runStart[s + 1]; ++r) {
+                const std::int32_t i = runs[r].i;
+                const Vec3 xi = p.position[i];
+                const Vec3 vi = p.velocity[i];
+                // With rotation blocked (no torque wanted) every angular velocity is zero.
+                const Vec3 wi = Torque ? Vec3(p.angularVelocity[i]) : Vec3(Vec3::Zero());
+                const double ri = p.radius[i];
+                Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+                for (std::int64_t k = runs[r].begin; k < runs[r].end; ++k) {
+                    const std::int32_t j = second[k];
+                    const Vec3 d = p.position[j] - xi;
+                    const double rj = p.radius[j];
+                    const double dist2 = d.squaredNorm();
+                    const double reach = ri + rj;
                     PairHistory& h = history[k];
-                    if (h.bridgeVolume > 0) {
-                        const double dist = std::sqrt(dist2);
-                        const double gap = dist - reach;
-                        if (gap <= capillary.ruptureDistance(h.bridgeVolume)) {
-                            const double pull = capillary.force(gap, CapillaryBridge::bridgeRadius(ri, rj), h.bridgeVolume);
-                            m_pairForce[k] = (pull / dist) * d;   // on i, towards j; central: no torque
-                            m_pairTorqueI[k].setZero();
-                            m_pairTorqueJ[k].setZero();
-                            const double volume = h.bridgeVolume;
-                            h = PairHistory{};                    // the solid contact is open
-                            h.bridgeVolume = volume;
-                            continue;
+                    if (dist2 >= reach * reach) {
+                        if constexpr (Capillary) {
+                            // An open pair keeps its bridge, and feels its pull, up to the rupture gap.
+                            if (h.bridgeVolume > 0) {
+                                const double dist = std::sqrt(dist2);
+                                const double gap = dist - reach;
+                                if (gap <= capillary.ruptureDistance(h.bridgeVolume)) {
+                                    const Vec3 pull = (capillary.force(gap, CapillaryBridge::bridgeRadius(ri, rj), h.bridgeVolume) / dist) * d;
+                                    fi += pull;   // on i, towards j; central: no torque
+                                    force[j] -= pull;
+                                    if (pairForce) pairForce[k] = pull;
+                                    const double volume = h.bridgeVolume;
+                                    h = PairHistory{};   // the solid contact is open
+                                    h.bridgeVolume = volume;
+                                    continue;
+                                }
+                            }
                         }
+                        if (pairForce) pairForce[k].setZero();
+                        if (!isClear(h)) h = PairHistory{};
+                        continue;
                     }
+                    const double dist = std::sqrt(dist2);
+                    const double invReach = 1.0 / reach;
+                    const Vec3 nrm = d * (1.0 / dist);   // from i to j
+                    const double overlap = reach - dist;
+                    const double rStar = ri * rj * invReach;
+                    const NormalResponse resp = normalResponse(law, overlap, rStar, h);
+                    const double armI = ri - 0.5 * overlap, armJ = rj - 0.5 * overlap;
+                    // Velocity of j's surface relative to i's at the contact point.
+                    Vec3 vRel = p.velocity[j] - vi;
+                    if constexpr (Torque) vRel -= (armI * wi + armJ * p.angularVelocity[j]).cross(nrm);
+                    const double vn = vRel.dot(nrm);
+                    double fn = resp.force;
+                    double damp = 0;
+                    if (viscous > 0) {
+                        const double mStar = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+                        damp = viscous * std::sqrt(resp.stiffness * mStar);
+                        fn = std::max(0.0, fn - damp * vn);
+                    }
+                    Vec3 f = -fn * nrm;   // on i
+                    if constexpr (Capillary) {
+                        // A bridge forms on contact. Its pull acts through the meniscus, outside the
+                        // solid contact, so the Coulomb cap below stays mu times the repulsive force
+                        // (which the pull raises by pressing the grains together); capping with the
+                        // net force would leave a pair held only by its bridge without friction.
+                        double& volume = h.bridgeVolume;
+                        if (volume == 0) volume = newBridge;
+                        if (volume > 0) f += capillary.force(0.0, CapillaryBridge::bridgeRadius(ri, rj), volume) * nrm;
+                    }
+                    if constexpr (Friction) {
+                        Vec3& shear = h.shear;
+                        projectKeepLength(shear, nrm);
+                        const Vec3 vt = vRel - vn * nrm;
+                        shear += resp.tangentialStiffness * dt * vt;
+                        const double cap = mu * resp.force;
+                        const double s2 = shear.squaredNorm();
+                        if (s2 > cap * cap) shear *= cap / std::sqrt(s2);   // Coulomb slip
+                        else if (viscous > 0) f += damp * vt;
+                        f += shear;
+                    }
+                    fi += f;
+                    force[j] -= f;
+                    if constexpr (Torque) {
+                        const Vec3 c = nrm.cross(f);
+                        Vec3 torqueI = armI * c;
+                        Vec3 torqueJ = armJ * c;
+                        if constexpr (Spring) {
+                            Vec3& moment = h.rolling;   // on j
+                            projectKeepLength(moment, nrm);
+                            Vec3 dTheta = (p.angularVelocity[j] - wi) * dt;
+                            dTheta -= dTheta.dot(nrm) * nrm;     // twisting is not rolling
+                            moment -= resp.tangentialStiffness * rStar * rStar * dTheta;
+                            const double capR = muR * rStar * resp.force;
+                            const double m2 = moment.squaredNorm();
+                            if (m2 > capR * capR) moment *= capR / std::sqrt(m2);
+                            torqueI -= moment;
+                            torqueJ += moment;
+                        }
+                        ti += torqueI;
+                        torque[j] += torqueJ;
+                    }
+                    if (pairForce) pairForce[k] = f;
+                    ++contacts;
                 }
-                m_pairForce[k].setZero();
-                m_pairTorqueI[k].setZero();
-                m_pairTorqueJ[k].setZero();
-                history[k] = PairHistory{};
-                continue;
+                force[i] += fi;
+                if constexpr (Torque) torque[i] += ti;
             }
-            const double dist = std::sqrt(dist2);
-            const Vec3 nrm = d / dist;   // from i to j
-            const double overlap = reach - dist;
-            const double rStar = ri * rj / reach;
-            const NormalResponse resp = normalResponse(law, overlap, rStar, history[k]);
-            const double armI = ri - 0.5 * overlap, armJ = rj - 0.5 * overlap;
-            // Velocity of j's surface relative to i's at the contact point.
-            const Vec3 vRel = p.velocity[j] - vi - (armI * wi + armJ * p.angularVelocity[j]).cross(nrm);
-            const double vn = vRel.dot(nrm);
-            double fn = resp.force;
-            double damp = 0;
-            if (viscous > 0) {
-                const double mStar = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-                damp = viscous * std::sqrt(resp.stiffness * mStar);
-                fn = std::max(0.0, fn - damp * vn);
-            }
-            Vec3 force = -fn * nrm;   // on i
-            if constexpr (Capillary) {
-                // A bridge forms on contact. Its pull acts through the meniscus, outside the
-                // solid contact, so the Coulomb cap below stays mu times the repulsive force
-                // (which the pull raises by pressing the grains together); capping with the
-                // net force would leave a pair held only by its bridge without friction.
-                double& volume = history[k].bridgeVolume;
-                if (volume == 0) volume = newBridge;
-                if (volume > 0) force += capillary.force(0.0, CapillaryBridge::bridgeRadius(ri, rj), volume) * nrm;
-            }
-            if constexpr (Friction) {
-                Vec3& shear = history[k].shear;
-                projectKeepLength(shear, nrm);
-                const Vec3 vt = vRel - vn * nrm;
-                shear += resp.tangentialStiffness * dt * vt;
-                const double cap = mu * resp.force;
-                const double s2 = shear.squaredNorm();
-                if (s2 > cap * cap) shear *= cap / std::sqrt(s2);   // Coulomb slip
-                else if (viscous > 0) force += damp * vt;
-                force += shear;
-            }
-            Vec3 torqueI = armI * nrm.cross(force);
-            Vec3 torqueJ = armJ * nrm.cross(force);
-            if constexpr (Spring) {
-                Vec3& moment = history[k].rolling;   // on j
-                projectKeepLength(moment, nrm);
-                Vec3 dTheta = (p.angularVelocity[j] - wi) * dt;
-                dTheta -= dTheta.dot(nrm) * nrm;     // twisting is not rolling
-                moment -= resp.tangentialStiffness * rStar * rStar * dTheta;
-                const double cap = muR * rStar * resp.force;
-                const double m2 = moment.squaredNorm();
-                if (m2 > cap * cap) moment *= cap / std::sqrt(m2);
-                torqueI -= moment;
-                torqueJ += moment;
-            }
-            m_pairForce[k] = force;
-            m_pairTorqueI[k] = torqueI;
-            m_pairTorqueJ[k] = torqueJ;
-            ++contacts;
+            m_slabContacts[s] = contacts;
         }
     }
-    m_particleContacts = contacts;
 }
 
 template <class WallLaw>
@@ -385,43 +479,15 @@ void World::wallContacts(const WallLaw& law, std::int64_t i, Vec3& force, Vec3& 
     m_wallForce[i] = wallTotal;
 }
 
-void World::assembleForces() {
-    std::visit([&](const auto& law) { assembleForces(law); }, m_wallLaw);
-}
-
-template <class WallLaw>
-void World::assembleForces(const WallLaw& law) {
-    auto& p = m_particles;
-    const auto& start = m_neighbours.start();
-    const auto& rstart = m_neighbours.reverseStart();
-    const auto& rpair = m_neighbours.reversePair();
-    const std::int64_t n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static) num_threads(m_threads)
-    for (std::int64_t i = 0; i < n; ++i) {
-        Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-        for (std::int64_t k = start[i]; k < start[i + 1]; ++k) {
-            f += m_pairForce[k];
-            t += m_pairTorqueI[k];
-        }
-        for (std::int64_t r = rstart[i]; r < rstart[i + 1]; ++r) {
-            const std::int64_t k = rpair[r];
-            f -= m_pairForce[k];
-            t += m_pairTorqueJ[k];
-        }
-        wallContacts(law, i, f, t);
-        p.force[i] = f;
-        p.torque[i] = t;
-    }
-    auto& w = m_walls;
-    if (w.membrane.active())
-        m_membraneCoupling.computeForces(w.membrane, p, m_skin, m_rebuiltThisStep, p.force, m_wallForce);
+void World::reduceWallForces() {
     // Serial reduction in particle order: wall forces do not depend on the thread count.
+    auto& w = m_walls;
     w.bottomForce = w.topForce = w.bottomStiffness = w.topStiffness = 0;
     w.bottomContacts = w.topContacts = 0;
     std::fill(w.segmentForce.begin(), w.segmentForce.end(), 0.0);
     std::fill(w.segmentStiffness.begin(), w.segmentStiffness.end(), 0.0);
     std::fill(w.segmentContacts.begin(), w.segmentContacts.end(), 0);
-    for (std::int64_t i = 0; i < n; ++i) {
+    for (const std::int32_t i : m_wallCandidates) {
         if (m_bottomF[i] > 0) { w.bottomForce += m_bottomF[i]; w.bottomStiffness += m_bottomK[i]; ++w.bottomContacts; }
         if (m_topF[i] > 0) { w.topForce += m_topF[i]; w.topStiffness += m_topK[i]; ++w.topContacts; }
         for (int slot = 0; slot < kSegmentSlots; ++slot) {
@@ -492,14 +558,56 @@ void World::integrate() {
     }
 }
 
+const std::vector<Vec3>& World::pairForces() const {
+    if (m_pairForceStep != m_stepCount || m_pairForce.size() != m_neighbours.pairCount()) evaluatePairForces();
+    return m_pairForce;
+}
+
+void World::evaluatePairForces() const {
+    // The state between recorded steps: the normal law at the current overlaps plus the
+    // stored tangential springs and bridges (no damping, no history update).
+    const auto& p = m_particles;
+    const auto& start = m_neighbours.start();
+    const auto& second = m_neighbours.second();
+    const auto& history = m_neighbours.history();
+    m_pairForce.assign(second.size(), Vec3::Zero());
+    std::visit([&](const auto& law) {
+        for (std::size_t i = 0; i + 1 < start.size(); ++i)
+            for (std::int64_t k = start[i]; k < start[i + 1]; ++k) {
+                const std::int32_t j = second[k];
+                const Vec3 d = p.position[j] - p.position[i];
+                const double reach = p.radius[i] + p.radius[j];
+                const double dist = d.norm();
+                const PairHistory& h = history[k];
+                const double rb = CapillaryBridge::bridgeRadius(p.radius[i], p.radius[j]);
+                if (dist >= reach || dist <= 0) {
+                    if (m_settings.capillary && h.bridgeVolume > 0 && dist > 0 && dist - reach <= m_capillary.ruptureDistance(h.bridgeVolume))
+                        m_pairForce[k] = (m_capillary.force(dist - reach, rb, h.bridgeVolume) / dist) * d;
+                    continue;
+                }
+                const Vec3 nrm = d / dist;
+                const double overlap = reach - dist, rStar = p.radius[i] * p.radius[j] / reach;
+                double maxOverlap = h.maxOverlap;
+                NormalResponse resp;
+                if constexpr (std::is_same_v<std::decay_t<decltype(law)>, ThorntonNormal>) resp = law.compute(overlap, rStar, maxOverlap);
+                else resp = law.compute(overlap, rStar);
+                Vec3 f = -resp.force * nrm + h.shear;
+                if (m_settings.capillary && h.bridgeVolume > 0) f += m_capillary.force(0.0, rb, h.bridgeVolume) * nrm;
+                m_pairForce[k] = f;
+            }
+    }, m_normalLaw);
+    m_pairForceStep = m_stepCount;
+}
+
 std::vector<double> World::contactForcePerParticle() const {
     std::vector<double> f(m_particles.size(), 0.0);
     const auto& start = m_neighbours.start();
     const auto& second = m_neighbours.second();
-    if (m_pairForce.size() == second.size()) {
+    const auto& forces = pairForces();
+    if (forces.size() == second.size()) {
         for (std::size_t i = 0; i + 1 < start.size(); ++i)
             for (std::int64_t k = start[i]; k < start[i + 1]; ++k) {
-                const double m = m_pairForce[k].norm();
+                const double m = forces[k].norm();
                 f[i] += m;
                 f[second[k]] += m;
             }
@@ -511,7 +619,7 @@ std::vector<double> World::contactForcePerParticle() const {
 double World::contactForceSum() const {
     // Serial, in pair order: the same sum for any thread count.
     double sum = 0;
-    for (const Vec3& f : m_pairForce) sum += f.norm();
+    for (const Vec3& f : pairForces()) sum += f.norm();
     return sum;
 }
 
@@ -520,10 +628,11 @@ void World::particleStress(double out[6]) const {
     const auto& p = m_particles;
     const auto& start = m_neighbours.start();
     const auto& second = m_neighbours.second();
-    if (m_pairForce.size() == second.size()) {
+    const auto& forces = pairForces();
+    if (forces.size() == second.size()) {
         for (std::size_t i = 0; i + 1 < start.size(); ++i)
             for (std::int64_t k = start[i]; k < start[i + 1]; ++k)
-                sigma -= m_pairForce[k] * (p.position[second[k]] - p.position[i]).transpose();  // f on j = -f on i
+                sigma -= forces[k] * (p.position[second[k]] - p.position[i]).transpose();  // f on j = -f on i
     }
     if (m_bottomF.size() == p.size()) {
         for (std::size_t i = 0; i < p.size(); ++i) {
@@ -617,6 +726,25 @@ double World::bridgeWaterVolume() const {
     double v = 0;
     for (const PairHistory& h : m_neighbours.history()) v += h.bridgeVolume;
     return v;
+}
+
+namespace {
+template <class T>
+std::size_t bytesOf(const std::vector<T>& v) { return v.capacity() * sizeof(T); }
+}  // namespace
+
+std::size_t World::memoryBytes() const {
+    const auto& p = m_particles;
+    std::size_t b = 0;
+    for (const std::vector<Vec3>* v : std::initializer_list<const std::vector<Vec3>*>{&p.position, &p.velocity, &p.angularVelocity, &p.rotation, &p.force, &p.torque, &m_positionAtBuild,
+                          &m_platenShearBottom, &m_platenShearTop, &m_lateralNormal, &m_pairForce})
+        b += bytesOf(*v);
+    for (const std::vector<double>* v : std::initializer_list<const std::vector<double>*>{&p.radius, &p.mass, &p.inertia, &p.fullRadius, &m_radiusAtBuild, &m_wallForce, &m_bottomF, &m_topF,
+                          &m_bottomK, &m_topK, &m_lateralF, &m_lateralK, &m_lateralArm})
+        b += bytesOf(*v);
+    b += bytesOf(m_segmentOf) + bytesOf(m_nearWall) + bytesOf(m_wallCandidates);
+    b += m_neighbours.memoryBytes();
+    return b;
 }
 
 }  // namespace triaxlab

@@ -1,5 +1,12 @@
+cmake_policy(SET CMP0057 NEW)   # if(... IN_LIST ...)
 # Every preset parses and validates (a zero-step run is not needed: the config loader is the check).
 file(GLOB presets ${PRESETS}/*.json)
+# The shipped presets: a glob that finds nothing (a wrong folder) must not pass.
+foreach(name hai-duong-paper karlsruhe-fine-sand)
+  if(NOT "${PRESETS}/${name}.json" IN_LIST presets)
+    message(FATAL_ERROR "preset ${name}.json not found in ${PRESETS} (found: ${presets})")
+  endif()
+endforeach()
 foreach(p ${presets})
   execute_process(COMMAND ${CLI} check ${p} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)

@@ -2,6 +2,7 @@
 // unstable run instead of producing results.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <thread>
 
 #include "test_support.h"
@@ -35,11 +36,18 @@ TEST(Control, RequestStopFromAnotherThreadPausesARun) {
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
         t.requestStop();
     });
+    const auto start = std::chrono::steady_clock::now();
     const std::int64_t done = t.advance(1LL << 40);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     stopper.join();
     EXPECT_GT(done, 0);
-    EXPECT_LT(done, 1LL << 40);
+    // Without the stop the run goes on to the end of shearing (tens of thousands of steps):
+    // it paused in the middle, soon after the request, and goes on when asked.
+    EXPECT_NE(t.stage(), Stage::Finished);
     EXPECT_NE(t.stage(), Stage::Failed);
+    EXPECT_LT(seconds, 5.0);
+    const std::int64_t more = t.advance(100);
+    EXPECT_EQ(more, 100);
 }
 
 TEST(Stability, TooLargeATimeStepStopsTheRunWithAMessage) {

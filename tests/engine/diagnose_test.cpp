@@ -2,6 +2,7 @@
 // calibration finds a hidden contact modulus in a noisy synthetic measurement.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <set>
@@ -55,12 +56,17 @@ TEST(EffectCatalogue, EveryEffectSwitchesOnThroughRealConfigFields) {
     EXPECT_THROW(io::freeParameter("boundary.lateral"), ConfigError);   // text: not calibratable
 }
 
+// The truth shares the model's packing (prepared at the base's modulus, as the calibration's
+// common packing prepares every model), so what is tested is finding the modulus under 2 %
+// noise. A truth on a packing of its own leaves the packing's scatter (an error of 0.02-0.08
+// here, rounding by rounding) on top: that belongs to the acceptance study, not this test.
 TEST(Calibration, FindsAHiddenContactModulusInANoisyMeasurement) {
     const std::vector<std::string> coarse{"grain_size.upscaling=14", "protocol.confining_kPa=[200]",
                                           "protocol.final_axial_strain_pct=3", "output.write_vtk=false"};
     std::vector<io::MeasuredTest> measured;
     fs::path cache;
-    ASSERT_NO_FATAL_FAILURE(synthesize(coarse, {"material.shear_modulus_Pa=4e8"}, 2.0, "triaxlab_calibration_test", measured, cache));
+    ASSERT_NO_FATAL_FAILURE(synthesize(coarse, {"material.shear_modulus_Pa=4e8", "protocol.preparation_shear_modulus_Pa=1e9"}, 2.0,
+                                       "triaxlab_calibration_test", measured, cache));
     io::ModelEvaluator model(io::loadConfig(kPreset, coarse), measured, cache.string(), 0);   // starts at G = 1e9
     io::CalibrationOptions options;
     options.maxEvaluations = 12;
@@ -71,7 +77,15 @@ TEST(Calibration, FindsAHiddenContactModulusInANoisyMeasurement) {
     EXPECT_LT(g, 4e8 * 1.5);
     EXPECT_LT(cal.errorAfter, cal.errorBefore / 3) << "from " << cal.errorBefore << " to " << cal.errorAfter;
     EXPECT_LE(static_cast<int>(cal.history.size()), options.maxEvaluations);
-    for (std::size_t k = 1; k < cal.bestHistory.size(); ++k) EXPECT_LE(cal.bestHistory[k], cal.bestHistory[k - 1]);
+    // The best so far is the running minimum of the simulated errors (a fresh cache: every
+    // point is a simulation), and the calibration ends at it.
+    ASSERT_EQ(cal.bestHistory.size(), cal.history.size());
+    double lowest = 1e300;
+    for (std::size_t k = 0; k < cal.history.size(); ++k) {
+        lowest = std::min(lowest, cal.history[k]);
+        EXPECT_EQ(cal.bestHistory[k], lowest) << "evaluation " << k;
+    }
+    EXPECT_EQ(cal.errorAfter, lowest);
     // A second calibration costs no simulation: every point is in the cache.
     const int ran = model.simulations();
     const io::Calibration again = io::calibrate(model, {io::freeParameter("material.shear_modulus_Pa")}, {}, options);
@@ -81,7 +95,9 @@ TEST(Calibration, FindsAHiddenContactModulusInANoisyMeasurement) {
     EXPECT_EQ(again.parameters[0].second, g);
     EXPECT_EQ(again.errorAfter, cal.errorAfter);
     std::cout << "G " << g << " Pa (truth 4e8), error " << cal.errorBefore << " -> " << cal.errorAfter << " in "
-              << cal.history.size() << " simulations\n";
+              << cal.history.size() << " simulations; errors";
+    for (double e : cal.history) std::cout << " " << e;
+    std::cout << "\n";
 }
 
 TEST(Calibration, AddedEffectIsOneMoreFreeParameterStartingAtItsFirstProbe) {
@@ -129,8 +145,11 @@ TEST(Calibration, ReportsEachSimulationWithTheBestSoFarAndStopsWhenAsked) {
 }
 
 // A number of segments has no derivative: the calibration walks it one segment at a time while
-// the error falls (an LM step from 5 measures 5 against 7 and stays at 5). The truth is the
-// model itself at 3 segments, noise-free, so the walk must end exactly there.
+// the error falls (an LM step measures 4 against 6 and stays at 4). The truth is the model
+// itself at 3 segments, noise-free, so its error there is zero and the walk must end exactly
+// there. The start is its neighbour: two segments away, whether 4 or 6 is nearer the truth is
+// the packing's chaos (3-6 segments differ by about as much as a re-consolidation moves the
+// grains), not a test of the walk.
 TEST(Calibration, WalksAnIntegerParameterToItsTruth) {
     const std::vector<std::string> coarse{"grain_size.upscaling=14", "protocol.confining_kPa=[200]",
                                           "protocol.final_axial_strain_pct=4", "output.write_vtk=false",
@@ -144,14 +163,14 @@ TEST(Calibration, WalksAnIntegerParameterToItsTruth) {
     io::FreeParameter segments = io::freeParameter("boundary.segments");
     ASSERT_TRUE(segments.integer);
     segments.min = 2;   // below the catalogue's range, so 3 is not an end of it
-    const io::Calibration cal = io::calibrate(model, {segments}, {"boundary.segments=5"}, options);
+    const io::Calibration cal = io::calibrate(model, {segments}, {"boundary.segments=4"}, options);
     ASSERT_EQ(cal.parameters.size(), 1u);
     std::cout << "segments " << cal.parameters[0].second << " (truth 3), error " << cal.errorBefore << " -> "
               << cal.errorAfter << " in " << cal.history.size() << " simulations\n";
     EXPECT_EQ(cal.parameters[0].second, 3.0);
-    EXPECT_LT(cal.errorAfter, 0.1 * cal.errorBefore);
-    // 5, then 4 and 6, then 3, then 2 (worse): the walk stops.
-    EXPECT_EQ(cal.history.size(), 5u);
+    EXPECT_LT(cal.errorAfter, 1e-6 * cal.errorBefore);
+    // 4, then 3 and 5, then 2 (worse): the walk stops.
+    EXPECT_EQ(cal.history.size(), 4u);
     fs::remove_all(cache);
 }
 

@@ -12,6 +12,7 @@
 // The truths lie off the diagnosis's probe strengths.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -72,7 +73,15 @@ void diagnoseHidden(const HiddenEffect& hidden) {
     // The baseline's error as given (its calibration starts there, so never below the calibrated one).
     EXPECT_LT(cal.errorAfter, d.errorBefore / 3) << "baseline " << d.errorBefore << " (calibrated " << d.errorCalibrated
                                                  << "), with " << effect->name << " " << cal.errorAfter;
-    for (std::size_t k = 1; k < cal.bestHistory.size(); ++k) EXPECT_LE(cal.bestHistory[k], cal.bestHistory[k - 1]);
+    // The best so far is never worse than any simulated error up to then (points cached by the
+    // diagnosis may be better still), and the calibration ends at the best.
+    ASSERT_EQ(cal.bestHistory.size(), cal.history.size());
+    double lowest = 1e300;
+    for (std::size_t k = 0; k < cal.history.size(); ++k) {
+        lowest = std::min(lowest, cal.history[k]);
+        EXPECT_LE(cal.bestHistory[k], lowest) << "evaluation " << k;
+    }
+    EXPECT_EQ(cal.errorAfter, cal.bestHistory.back());
     fs::remove_all(cache);
 }
 

@@ -46,6 +46,49 @@ TEST(SegmentedWall, SegmentWithoutContactMovesInwardAtTheClampSpeed) {
     EXPECT_GT(w.radialVelocity[2], 0.0);            // overloaded: moves out
 }
 
+// Walls are checked only for the spheres that were within a skin of them at the last list
+// rebuild (World::findWallCandidates); walls and spheres closing on each other must force a
+// rebuild before a contact is missed. Two spheres fly at a closing platen and a shrinking
+// cylinder: on every step the wall force is there exactly when the sphere overlaps the wall.
+TEST(WallContact, NoContactIsMissedWhileWallsAndSpheresCloseIn) {
+    SimulationConfig c = test::contactConfig();
+    c.boundary.wallContact = "linear";
+    World w(c);
+    w.particles().add(Vec3(0, 0, 0.004), 1e-3);        // towards the bottom platen
+    w.particles().add(Vec3(0.004, 0, 0.020), 1e-3);    // towards the lateral wall
+    w.walls().setup(0.008, 0.0, 0.03, 1);
+    w.settings().localDamping = 0.0;
+    w.setTimeStep(1e-6);
+    // Slow spheres, fast walls: the spheres' own travel rarely asks for a rebuild.
+    w.particles().velocity[0] = Vec3(0, 0, -0.1);
+    w.particles().velocity[1] = Vec3(0.1, 0, 0);
+    w.walls().platenMode = WallMode::Velocity;
+    w.walls().bottomVelocity = 2.0;
+    w.walls().lateralMode = WallMode::Velocity;
+    w.walls().radialVelocity = {-2.0};
+    int touching[2] = {0, 0};
+    for (int step = 0; step < 2500; ++step) {
+        w.step();
+        const auto& p = w.particles();
+        const double overlaps[2] = {w.walls().bottom + p.radius[0] - p.position[0].z(),
+                                    std::hypot(p.position[1].x(), p.position[1].y()) + p.radius[1] - w.walls().radius[0]};
+        for (int i = 0; i < 2; ++i) {
+            // The force of the step belongs to the positions before it moved them: compare
+            // with the overlap one step back, within that step's travel.
+            const double travel = 8e-6;
+            if (overlaps[i] > travel) {
+                ++touching[i];
+                EXPECT_GT(w.wallForceMagnitude()[i], 0.0) << "sphere " << i << " step " << step;
+            } else if (overlaps[i] < -travel) {
+                EXPECT_EQ(w.wallForceMagnitude()[i], 0.0) << "sphere " << i << " step " << step;
+            }
+        }
+    }
+    EXPECT_GT(touching[0], 10);
+    EXPECT_GT(touching[1], 10);
+    EXPECT_GT(w.profile().rebuilds, 2);   // the walls' travel alone forced rebuilds
+}
+
 TEST(Servo, ConsolidationReachesAndHoldsTheConfiningStress) {
     for (const char* lateral : {"rigid", "segmented"}) {
         SimulationConfig c = test::smallSpecimen();

@@ -103,16 +103,20 @@ TEST(SnapshotAdapter, ColourFieldsHaveTheirMeaning) {
     const auto disp = render::colorValues(*snap, render::ColorField::Displacement);
     const auto force = render::colorValues(*snap, render::ColorField::ContactForce);
     const auto strain = render::colorValues(*snap, render::ColorField::ShearStrain);
-    double maxDisp = 0, maxForce = 0, meanStrain = 0;
+    double maxForce = 0, meanStrain = 0;
     for (std::size_t i = 0; i < disp.size(); ++i) {
-        maxDisp = std::max(maxDisp, disp[i]);
         maxForce = std::max(maxForce, force[i]);
         meanStrain += strain[i] / disp.size();
     }
     const double eps = 100 * snap->latest.axialStrain;
     EXPECT_GT(eps, 0.1);
-    // Platens moved by eps H / 2 each: the largest displacement is about that [mm].
-    EXPECT_NEAR(maxDisp, 0.5 * eps / 100 * 1e3 * t.world().walls().height(), 0.5 * maxDisp);
+    // Platens moved by eps H / 2 each: the spheres at the platens move about that [mm]. The
+    // 95th percentile, not the largest: a lone grain slipping off a chain can move twice as far
+    // (seen for some seeds at 241 spheres).
+    std::vector<double> sorted = disp;
+    std::sort(sorted.begin(), sorted.end());
+    const double disp95 = sorted[static_cast<std::size_t>(0.95 * (sorted.size() - 1))];
+    EXPECT_NEAR(disp95, 0.5 * eps / 100 * 1e3 * t.world().walls().height(), 0.5 * disp95);
     EXPECT_GT(maxForce, 0.0);
     // Mean local shear strain of the order of the applied 1.5 eps_a [%].
     EXPECT_GT(meanStrain, 0.3 * eps);

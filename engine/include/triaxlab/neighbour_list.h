@@ -1,7 +1,14 @@
 #pragma once
 // Verlet pair list over a sorted cell grid. Pairs (i, j > i) closer than R_i + R_j + skin are
-// stored in CSR order (by i, then j), with a transposed index so a particle finds the pairs
-// where it is the second member. Per-pair contact history travels with the pairs.
+// stored in CSR rows by i; per-pair contact history travels with the pairs.
+//
+// The list also carries the schedule of the fused force loop (World::step): the specimen is
+// cut along z into slabs at least one pair reach thick, fixed at each build and independent of
+// the thread count. A pair is worked on by the lower of its two spheres' slabs, so slab s
+// writes forces only to the spheres of slabs s and s + 1: the even slabs run in parallel, then
+// the odd ones, each slab by one thread in a fixed order. Every force sum is therefore taken in
+// the same order whatever the number of threads (bit-identical results), without atomics and
+// without a per-pair force buffer to gather.
 #include <cstdint>
 #include <vector>
 
@@ -9,11 +16,19 @@
 
 namespace triaxlab {
 
-struct PairHistory {
+/// Aligned to a cache line: one pair's history is one line, never two.
+struct alignas(64) PairHistory {
     Vec3 shear = Vec3::Zero();     ///< stored tangential force on i [N]
     Vec3 rolling = Vec3::Zero();   ///< stored rolling moment on j [N m]
     double maxOverlap = 0;         ///< largest overlap of the contact (Thornton yield) [m]
     double bridgeVolume = 0;       ///< liquid bridge volume, 0 = none (capillary) [m^3]
+};
+
+/// A run of consecutive pairs [begin, end) of the row of sphere i, worked on in one go: the
+/// force on i is summed in registers and added once.
+struct PairRun {
+    std::int32_t i;
+    std::int64_t begin, end;
 };
 
 class NeighbourList {
@@ -23,20 +38,34 @@ public:
     void build(const ParticleStore& particles, double skin, int threads);
 
     std::size_t pairCount() const { return m_second.size(); }
-    const std::vector<std::int64_t>& start() const { return m_start; }        ///< CSR offsets by i
+    /// CSR offsets by i: the pairs (i, second[k]) for k in [start[i], start[i + 1]). Within a
+    /// row the partners in the slab below come first, each group sorted by j.
+    const std::vector<std::int64_t>& start() const { return m_start; }
     const std::vector<std::int32_t>& second() const { return m_second; }      ///< j of each pair
-    const std::vector<std::int64_t>& reverseStart() const { return m_reverseStart; }
-    const std::vector<std::int64_t>& reversePair() const { return m_reversePair; }  ///< pair ids by j
     std::vector<PairHistory>& history() { return m_history; }
     const std::vector<PairHistory>& history() const { return m_history; }
     /// Forgets all history (e.g. after the radii changed).
     void clearHistory();
     std::int64_t builds() const { return m_builds; }
+    /// Bytes held by the list, its history, schedule and cell grid [B].
+    std::size_t memoryBytes() const {
+        return m_start.capacity() * sizeof(std::int64_t) + m_second.capacity() * sizeof(std::int32_t) +
+               m_history.capacity() * sizeof(PairHistory) + m_runStart.capacity() * sizeof(std::int64_t) +
+               m_runs.capacity() * sizeof(PairRun) + (m_cellStart.capacity() + m_cellParticles.capacity()) * sizeof(std::int32_t);
+    }
+
+    /// Slabs of the force loop's schedule, and the pair runs of each:
+    /// runs()[runStart()[s] .. runStart()[s + 1]).
+    int slabCount() const { return static_cast<int>(m_runStart.size()) - 1; }
+    const std::vector<std::int64_t>& runStart() const { return m_runStart; }
+    const std::vector<PairRun>& runs() const { return m_runs; }
 
 private:
-    std::vector<std::int64_t> m_start, m_reverseStart, m_reversePair;
+    std::vector<std::int64_t> m_start;
     std::vector<std::int32_t> m_second;
     std::vector<PairHistory> m_history;
+    std::vector<std::int64_t> m_runStart;
+    std::vector<PairRun> m_runs;
     // Cell grid.
     std::vector<std::int32_t> m_cellStart, m_cellParticles;
     std::int64_t m_builds = 0;

@@ -1,7 +1,8 @@
 #pragma once
 // The DEM world: spheres, walls, contact laws and the explicit time step. One step reads like
-// its table of contents (Box2D's b2World_Step): updateNeighbours, computeContactForces,
-// assembleForces, integrate, controlWalls; each stage is timed into a StepProfile.
+// its table of contents (Box2D's b2World_Step): updateNeighbours, computeForces (walls, then
+// the pairs summed straight into the spheres' forces, slab by slab: neighbour_list.h),
+// integrate, controlWalls; each stage is timed into a StepProfile.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -16,7 +17,10 @@ namespace triaxlab {
 
 /// Accumulated wall-clock time of each stage of the step [s].
 struct StepProfile {
-    double neighbours = 0, contacts = 0, assemble = 0, integrate = 0, walls = 0;
+    double neighbours = 0;   ///< Verlet check and list rebuilds
+    double contacts = 0;     ///< wall and pair forces, summed into the spheres
+    double assemble = 0;     ///< the membrane's forces (serial)
+    double integrate = 0, walls = 0;
     std::int64_t steps = 0;
     std::int64_t rebuilds = 0;
     double total() const { return neighbours + contacts + assemble + integrate + walls; }
@@ -84,8 +88,13 @@ public:
     std::int64_t particleContacts() const { return m_particleContacts; }
     /// Total |force| carried by particle-particle contacts at the last step [N].
     double contactForceSum() const;
-    /// Per-pair force on the first particle at the last step (pair order of neighbours()) [N].
-    const std::vector<Vec3>& pairForces() const { return m_pairForce; }
+    /// Per-pair force on the first particle (pair order of neighbours()) [N]: those of the last
+    /// step when it recorded them (recordPairForces), else evaluated for the current state
+    /// from the overlaps and the stored tangential springs.
+    const std::vector<Vec3>& pairForces() const;
+    /// The next step keeps its per-pair forces (for contactForceSum, particleStress and the
+    /// force chains); other steps sum them into the spheres only.
+    void recordPairForces() { m_recordNext = true; }
     /// Per-particle wall force magnitude at the last step (platen + lateral) [N].
     const std::vector<double>& wallForceMagnitude() const { return m_wallForce; }
     /// Average stress of the particles, (1/V) sum over contacts f (x) l, walls included,
@@ -112,22 +121,26 @@ public:
     /// reality; the dynamics only has to follow the grains).
     void attachMembrane(double pressure, double modulus, double spacing, double contactStiffness);
     const std::vector<MembraneContact>& membraneContacts() const { return m_membraneCoupling.contacts(); }
+    /// Bytes held by the world's arrays (spheres, pairs and their history, walls) [B].
+    std::size_t memoryBytes() const;
     /// Verlet skin [m].
     double skin() const { return m_skin; }
     void setSkin(double skin) { m_skin = skin; }
 
 private:
     void updateNeighbours();
-    void computeContactForces();
-    void assembleForces();
+    void findWallCandidates();
+    void computeForces();
     void integrate();
+    void reduceWallForces();
     void controlWalls();
-    template <class Normal, bool Friction, bool Spring, bool Capillary>
-    void contactKernel(const Normal& law);
+    template <class Normal, bool Friction, bool Spring, bool Capillary, bool Torque>
+    void pairForces(const Normal& law, bool record);
     template <class WallLaw>
-    void assembleForces(const WallLaw& law);
+    void wallForces(const WallLaw& law);
     template <class WallLaw>
     void wallContacts(const WallLaw& law, std::int64_t i, Vec3& force, Vec3& torque);
+    void evaluatePairForces() const;
 
     ParticleStore m_particles;
     WallSystem m_walls;
@@ -154,8 +167,16 @@ private:
     std::vector<Vec3> m_positionAtBuild;
     std::vector<double> m_radiusAtBuild;
     double m_maxDisplacement2 = 0;
-    // Per-pair outputs of the contact phase (written once per pair, so no races).
-    std::vector<Vec3> m_pairForce, m_pairTorqueI, m_pairTorqueJ;
+    // Per-pair forces of a recorded step (or evaluated on demand: pairForces()).
+    mutable std::vector<Vec3> m_pairForce;
+    mutable std::int64_t m_pairForceStep = -1;   ///< step count they belong to
+    bool m_recordNext = false;
+    std::vector<std::int64_t> m_slabContacts;
+    // Spheres that may touch a wall before the next rebuild (ascending), and the walls then.
+    std::vector<std::int32_t> m_wallCandidates;
+    std::vector<std::uint8_t> m_nearWall;
+    double m_bottomAtBuild = 0, m_topAtBuild = 0;
+    std::vector<double> m_radiusOfWallAtBuild;
     // Per-particle wall outputs, reduced serially so sums do not depend on the thread count.
     std::vector<Vec3> m_platenShearBottom, m_platenShearTop;
     std::vector<double> m_wallForce;

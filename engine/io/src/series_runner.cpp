@@ -53,8 +53,12 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
 
     const auto& pressures = config.protocol.confining_kPa;
     const int tests = static_cast<int>(pressures.size());
-    const int workers = std::min(cores, tests);
+    // Every test of a short series runs at once, so all cores stay busy until the end (with
+    // three tests on two cores, running two and then the third leaves one core idle for a
+    // third of the time); longer series run a core's worth at a time.
+    const int workers = tests <= 2 * cores ? tests : cores;
     const int threadsPerTest = config.output.threads > 0 ? config.output.threads : std::max(1, cores / std::max(1, workers));
+    // Results do not depend on the thread count, so this only moves cores around.
     std::atomic<int> running{0};
     result.tests.resize(tests);
     std::atomic<int> next{0};
