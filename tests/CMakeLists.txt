@@ -13,6 +13,7 @@ add_executable(triaxlab_tests
   engine/sweep_test.cpp
   engine/diagnose_test.cpp
   engine/walls_test.cpp
+  engine/integrator_test.cpp
   engine/common_packing_test.cpp
   engine/membrane_test.cpp
   engine/band_formation_test.cpp

@@ -286,8 +286,11 @@ void World::pairForces(const Normal& law, bool record) {
     const CapillaryBridge capillary = m_capillary;
     const double newBridge = m_bridgeVolume;
     const int slabs = m_neighbours.slabCount();
+    // Static blocks of slabs: each thread keeps the same stretch of the specimen in both
+    // colours and from step to step (its spheres stay in its core's cache); the particle
+    // loops' static blocks cover about the same spheres (they are stored in z order).
     for (int colour = 0; colour < 2; ++colour) {
-#pragma omp for schedule(dynamic, 1)
+#pragma omp for schedule(static)
         for (int s = colour; s < slabs; s += 2) {
             std::int64_t contacts = 0;
             for (std::int64_t r = runStart[s]; r < runStart[s + 1]; ++r) {

@@ -15,7 +15,7 @@ struct ParticleStore {
     std::vector<Vec3> angularVelocity;  ///< [rad/s]
     std::vector<Vec3> rotation;         ///< accumulated rotation vector, integral of omega dt [rad]
     std::vector<Vec3> force;            ///< net force of the last step, before damping [N]
-    std::vector<Vec3> torque;           ///< net torque of the last step, before damping [N m]
+    std::vector<Vec3> torque;           ///< net torque of the last step, before damping; 0 while rotation is blocked [N m]
     std::vector<double> radius;         ///< [m]
     std::vector<double> mass;           ///< [kg]
     std::vector<double> inertia;        ///< moment of inertia 2/5 m R^2 [kg m^2]
