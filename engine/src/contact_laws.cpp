@@ -49,10 +49,12 @@ std::string_view roleName(ContactRole role) {
     return "?";
 }
 
-static WallNormalLaw makeNormal(const std::string& name, const std::string& field, const SimulationConfig& c) {
+static WallNormalLaw makeNormal(const std::string& name, const std::string& field, const SimulationConfig& c, bool wall) {
     if (!findContactLaw(ContactRole::Normal, name))
         throw ConfigError(field, "unknown normal contact law '" + name + "'");
-    if (name == "hertz") return HertzNormal::fromMaterial(c.material.shearModulus, c.material.poissonRatio);
+    if (name == "hertz")
+        return wall ? HertzNormal::againstRigidWall(c.material.shearModulus, c.material.poissonRatio)
+                    : HertzNormal::fromMaterial(c.material.shearModulus, c.material.poissonRatio);
     return LinearNormal{c.boundary.wallStiffness};
 }
 
@@ -62,9 +64,9 @@ NormalLaw makeParticleNormalLaw(const SimulationConfig& c) {
             throw ConfigError("contact.yield_pressure_Pa", "the yield limit applies to Hertz contacts (contact.normal = hertz)");
         return ThorntonNormal::fromMaterial(c.material.shearModulus, c.material.poissonRatio, c.contact.yieldPressure);
     }
-    return std::visit([](const auto& law) -> NormalLaw { return law; }, makeNormal(c.contact.normal, "contact.normal", c));
+    return std::visit([](const auto& law) -> NormalLaw { return law; }, makeNormal(c.contact.normal, "contact.normal", c, false));
 }
-WallNormalLaw makeWallNormalLaw(const SimulationConfig& c) { return makeNormal(c.boundary.wallContact, "boundary.wall_contact", c); }
+WallNormalLaw makeWallNormalLaw(const SimulationConfig& c) { return makeNormal(c.boundary.wallContact, "boundary.wall_contact", c, true); }
 
 CapillaryBridge makeCapillaryBridge(const SimulationConfig& c) {
     const double scale = c.contact.scaleSurfaceTension ? c.grainSize.upscaling : 1.0;

@@ -342,10 +342,11 @@ void World::pairForces(const Normal& law, bool record) {
                     if constexpr (Torque) vRel -= (armI * wi + armJ * p.angularVelocity[j]).cross(nrm);
                     const double vn = vRel.dot(nrm);
                     double fn = resp.force;
-                    double damp = 0;
+                    double damp = 0, dampT = 0;   // normal and tangential dashpots (Tsuji: sqrt(k m*) each)
                     if (viscous > 0) {
                         const double mStar = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
                         damp = viscous * std::sqrt(resp.stiffness * mStar);
+                        dampT = viscous * std::sqrt(resp.tangentialStiffness * mStar);
                         fn = std::max(0.0, fn - damp * vn);
                     }
                     Vec3 f = -fn * nrm;   // on i
@@ -366,7 +367,7 @@ void World::pairForces(const Normal& law, bool record) {
                         const double cap = mu * resp.force;
                         const double s2 = shear.squaredNorm();
                         if (s2 > cap * cap) shear *= cap / std::sqrt(s2);   // Coulomb slip
-                        else if (viscous > 0) f += damp * vt;
+                        else if (viscous > 0) f += dampT * vt;
                         f += shear;
                     }
                     fi += f;

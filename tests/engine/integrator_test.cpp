@@ -148,3 +148,52 @@ TEST(TimeStep, RayleighStepOfTheSmallestSphere) {
 
 }  // namespace
 }  // namespace triaxlab
+
+namespace triaxlab {
+namespace {
+
+// A sphere pressed into a Hertz platen: the wall is rigid, so E* = E / (1 - nu^2) and the
+// force is 4/3 E* sqrt(r) d^1.5 (twice the force between two such spheres of R* = r).
+TEST(HertzWall, RigidPlatenUsesTheSpheresModulusAlone) {
+    SimulationConfig c = test::contactConfig();
+    c.boundary.wallContact = "hertz";
+    World w(c);
+    const double r = 1e-3, overlap = 3e-6, G = c.material.shearModulus, nu = c.material.poissonRatio;
+    w.particles().add(Vec3(0, 0, r - overlap), r);
+    w.walls().setup(0.01, 0.0, 0.01, 1);
+    w.setTimeStep(1e-9);
+    w.step();
+    const double E = 2 * G * (1 + nu);
+    const double expected = 4.0 / 3.0 * E / (1 - nu * nu) * std::sqrt(r) * std::pow(overlap, 1.5);
+    EXPECT_NEAR(w.walls().bottomForce, expected, 1e-9 * expected);
+    EXPECT_NEAR(w.particles().force[0].z(), expected, 1e-9 * expected);
+    // Its tangential stiffness is Mindlin's for a rigid wall, 8 G / (2 - nu) a.
+    const NormalResponse resp = HertzNormal::againstRigidWall(G, nu).compute(overlap, r);
+    EXPECT_NEAR(resp.tangentialStiffness, 8 * G / (2 - nu) * std::sqrt(r * overlap), 1e-9 * resp.tangentialStiffness);
+}
+
+// The viscous damping of a contact (restitution e < 1) has a normal and a tangential dashpot,
+// each 2 sqrt(5/6) beta sqrt(k m*) with its own spring's stiffness (Tsuji; LIGGGHTS' gamma_t
+// uses S_t = kt). First step of a sliding contact: Ft = kt dt vt + eta_t vt.
+TEST(ViscousDamping, TangentialDashpotUsesTheTangentialStiffness) {
+    SimulationConfig c = test::contactConfig();
+    c.contact.restitution = 0.5;
+    const double r = 1e-3, overlap = 4e-6, v = 1e-3, dt = 1e-9;
+    World w = test::twoSpheres(c, r, r, 2 * r - overlap);
+    w.settings().friction = 10.0;   // no slip
+    w.settings().rolling = RollingMode::Blocked;
+    w.setTimeStep(dt);
+    w.particles().velocity[1] = Vec3(0, v, 0);
+    w.step();
+    const NormalResponse resp = HertzNormal::fromMaterial(c.material.shearModulus, c.material.poissonRatio).compute(overlap, 0.5 * r);
+    const double m = w.particles().mass[0], mStar = 0.5 * m;
+    const double eta = viscousDampingFactor(0.5) * std::sqrt(resp.tangentialStiffness * mStar);
+    const double expected = resp.tangentialStiffness * dt * v + eta * v;
+    EXPECT_NEAR(w.particles().force[0].y(), expected, 1e-9 * expected);
+    // With the normal stiffness instead the dashpot would be sqrt(kn / kt) times stronger.
+    const double wrong = resp.tangentialStiffness * dt * v + viscousDampingFactor(0.5) * std::sqrt(resp.stiffness * mStar) * v;
+    EXPECT_GT(std::abs(wrong - expected), 1e-3 * expected);
+}
+
+}  // namespace
+}  // namespace triaxlab

@@ -31,6 +31,11 @@ struct HertzNormal {
     static HertzNormal fromMaterial(double shearModulus, double poissonRatio) {
         return {shearModulus / (1.0 - poissonRatio), shearModulus / (2.0 * (2.0 - poissonRatio)), shearModulus, poissonRatio};
     }
+    /// A sphere of this material against a rigid wall: E* = E / (1 - nu^2) = 2 G / (1 - nu)
+    /// and G* = G / (2 - nu), twice the values of two equal spheres (the wall does not deform).
+    static HertzNormal againstRigidWall(double shearModulus, double poissonRatio) {
+        return {2.0 * shearModulus / (1.0 - poissonRatio), shearModulus / (2.0 - poissonRatio), shearModulus, poissonRatio};
+    }
     /// overlap [m] > 0, effectiveRadius R* [m]
     NormalResponse compute(double overlap, double effectiveRadius) const {
         const double a = std::sqrt(effectiveRadius * overlap);  // contact radius
