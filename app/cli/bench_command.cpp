@@ -51,6 +51,8 @@ void setKernel(World& world, const SimulationConfig& config, const std::string& 
     s.friction = config.material.friction;
     s.rolling = rolling == "blocked" ? RollingMode::Blocked : (rolling == "free" ? RollingMode::Free : RollingMode::Spring);
     s.rollingFriction = config.contact.rollingFriction;
+    if (s.rolling == RollingMode::Blocked)
+        for (Vec3& omega : world.particles().angularVelocity) omega.setZero();
     const double speed = 0.5 * config.protocol.strainRate * w.height();
     w.platenMode = WallMode::Velocity;
     w.bottomVelocity = speed;

@@ -53,8 +53,10 @@ void NeighbourList::build(const ParticleStore& p, double skin, int threads) {
 
     // Slabs along z, each at least one pair reach thick, so a pair spans at most two
     // neighbouring slabs. Their number depends on the geometry only, never on the threads.
+    // (A margin of 1e-9 keeps the rounded thickness from falling below the reach.)
     const double height = hi.z() - lo.z();
-    const int slabs = std::clamp(static_cast<int>(std::isfinite(height) ? height / reach : 1.0), 1, 1 << 16);
+    const double perSlab = height / (reach * (1.0 + 1e-9));
+    const int slabs = reach > 0 && std::isfinite(perSlab) ? static_cast<int>(std::clamp(perSlab, 1.0, double(1 << 16))) : 1;
     const double thickness = slabs > 1 ? height / slabs : 1.0;
     std::vector<std::int32_t> slabOf(n);
     for (std::int64_t i = 0; i < n; ++i)

@@ -216,6 +216,10 @@ void TriaxialTest::beginShearing() {
     auto& s = m_world.settings();
     s.friction = m_config.material.friction;   // final micro parameters (PHYSICS.md section 8)
     s.rolling = rollingModeFromName(m_config.contact.rolling);
+    // Blocked rotation: the spheres stop spinning now (the force loop takes them as not
+    // spinning from this step on, and so do the platen contacts).
+    if (s.rolling == RollingMode::Blocked)
+        for (Vec3& w : m_world.particles().angularVelocity) w.setZero();
     s.platenFriction = m_config.boundary.platenFriction;
     if (m_config.contact.waterContent > 0) {
         // The bridges come with the friction, at the end of consolidation: the wet test shears

@@ -247,10 +247,14 @@ void World::wallForces(const WallLaw& law) {
     // Inside the parallel region of computeForces: every sphere starts from its wall forces.
     auto& p = m_particles;
     const std::int64_t n = static_cast<std::int64_t>(p.size());
+    // The membrane adds its contacts to the wall force of any sphere (it bulges past the
+    // candidates' cylinder): every sphere's starts from zero then.
+    const bool membrane = m_walls.membrane.active();
 #pragma omp for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
         Vec3 f = Vec3::Zero(), t = Vec3::Zero();
         if (m_nearWall[i]) wallContacts(law, i, f, t);
+        else if (membrane) m_wallForce[i] = 0;
         p.force[i] = f;
         p.torque[i] = t;
     }

@@ -137,6 +137,13 @@ TEST(Membrane, SpecimenShearsInsideItAtTheConfiningStress) {
     // Volume from the membrane: consolidated porosity of a dense packing.
     EXPECT_GT(t.consolidatedPorosity(), 0.3);
     EXPECT_LT(t.consolidatedPorosity(), 0.45);
+    // Each sphere's wall force is the step's own: platens (frictionless, normal forces) plus
+    // the membrane's contacts, nothing carried over from earlier steps.
+    const auto& w = t.world();
+    double perSphere = 0, contacts = w.walls().bottomForce + w.walls().topForce;
+    for (double f : w.wallForceMagnitude()) perSphere += f;
+    for (const MembraneContact& mc : w.membraneContacts()) contacts += mc.force;
+    EXPECT_NEAR(perSphere, contacts, 1e-9 * contacts);
 }
 
 }  // namespace
