@@ -595,10 +595,8 @@ void World::evaluatePairForces() const {
                 }
                 const Vec3 nrm = d / dist;
                 const double overlap = reach - dist, rStar = p.radius[i] * p.radius[j] / reach;
-                double maxOverlap = h.maxOverlap;
-                NormalResponse resp;
-                if constexpr (std::is_same_v<std::decay_t<decltype(law)>, ThorntonNormal>) resp = law.compute(overlap, rStar, maxOverlap);
-                else resp = law.compute(overlap, rStar);
+                PairHistory state = h;   // a copy: evaluating leaves the contact's plastic state as it is
+                const NormalResponse resp = normalResponse(law, overlap, rStar, state);
                 Vec3 f = -resp.force * nrm + h.shear;
                 if (m_settings.capillary && h.bridgeVolume > 0) f += m_capillary.force(0.0, rb, h.bridgeVolume) * nrm;
                 m_pairForce[k] = f;

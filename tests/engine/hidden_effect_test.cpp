@@ -85,9 +85,10 @@ void diagnoseHidden(const HiddenEffect& hidden) {
     // never fall to a third (capillary bridges at 5-20 kPa).
     const double bound = floor + (d.errorBefore - floor) / 3;
     std::cout << "  noise floor " << floor << ", bound " << bound << "\n";
-    if (hidden.errorMustFall)
+    if (hidden.errorMustFall) {
         EXPECT_LT(cal.errorAfter, bound) << "baseline " << d.errorBefore << " (calibrated " << d.errorCalibrated << "), with "
                                          << effect->name << " " << cal.errorAfter << ", noise floor " << floor;
+    }
     // The best so far is never worse than any simulated error up to then (points cached by the
     // diagnosis may be better still), and the calibration ends at the best.
     ASSERT_EQ(cal.bestHistory.size(), cal.history.size());

@@ -47,7 +47,9 @@ TEST(TriaxialSeries, DenseSandContractsDilatesPeaksAndDilatesLessUnderPressure) 
         // q peaks inside the strain range; at 100 kPa it also softens past the peak (at 400 kPa
         // the softening of 1,500 spheres by 10 % strain is 0-3 %, packing by packing).
         EXPECT_LT(t.features.eps_a_peak_pct, 0.9 * c.protocol.finalAxialStrain_pct) << t.sigma3;
-        if (t.sigma3 < 200e3) EXPECT_TRUE(t.features.hasPeak) << t.sigma3;
+        if (t.sigma3 < 200e3) {
+            EXPECT_TRUE(t.features.hasPeak) << t.sigma3;
+        }
         EXPECT_GT(t.features.phi_peak_deg, 28.0);
         EXPECT_LT(t.features.phi_peak_deg, 48.0);
         EXPECT_TRUE(t.quasiStatic) << t.maxInertialNumber;
