@@ -11,6 +11,7 @@ add_library(triaxlab_engine
   src/neighbour_list.cpp
   src/walls.cpp
   src/world.cpp
+  src/specimen_state.cpp
   src/triaxial_test.cpp
 )
 target_include_directories(triaxlab_engine PUBLIC include PRIVATE src)

@@ -14,6 +14,7 @@ add_executable(triaxlab_tests
   engine/diagnose_test.cpp
   engine/walls_test.cpp
   engine/integrator_test.cpp
+  engine/specimen_state_test.cpp
   engine/common_packing_test.cpp
   engine/membrane_test.cpp
   engine/band_formation_test.cpp
@@ -37,6 +38,16 @@ gtest_discover_tests(triaxlab_hidden_effect_tests DISCOVERY_TIMEOUT 60 PROPERTIE
 add_test(NAME cli_run_writes_summary_csv_and_vtk
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_run -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_check.cmake)
+# `run --seeds`: packings in parallel, their scatter in summary.json, the mean with a band in the plots.
+if(TRIAXLAB_BUILD_GUI)
+  set(TRIAXLAB_SEED_PLOTS ON)
+else()
+  set(TRIAXLAB_SEED_PLOTS OFF)
+endif()
+add_test(NAME cli_run_seeds_reports_their_scatter
+  COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
+          -DPLOTS=${TRIAXLAB_SEED_PLOTS} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_seeds -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/seeds_check.cmake)
+set_tests_properties(cli_run_seeds_reports_their_scatter PROPERTIES TIMEOUT 600)
 add_test(NAME cli_bad_config_exits_2
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_config_check.cmake)

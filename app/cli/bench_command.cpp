@@ -36,6 +36,11 @@ SimulationConfig benchConfig(long particles) {
     c.protocol.growthStages = 8;
     c.protocol.relaxSteps = 200;
     c.protocol.consolidationMaxSteps = 1000000;
+    // Grown to 0.37 in the cylinder and compacted frictionless, rolling freely: a dense packing,
+    // the same since the first benchmarks (docs/speed.md).
+    c.protocol.preparation = "friction";
+    c.protocol.preparationFriction = 0;
+    c.protocol.preparationRolling = "free";
     return c;
 }
 

@@ -14,6 +14,7 @@ struct RunOptions {
     std::string outDir = "out";
     std::vector<std::string> overrides;
     int cores = 0;
+    int seeds = 1;                    ///< packings per confining stress (specimen.seed, seed + 1, ...)
     bool quiet = false;
     std::int64_t snapshotEvery = 0;   ///< steps between PNG frames (0 = none)
     std::string colorBy = "displacement";

@@ -17,6 +17,11 @@ int main(int argc, char** argv) {
     runCmd->add_option("--out", run.outDir, "Output folder")->capture_default_str();
     runCmd->add_option("--set", run.overrides, "Override a field: path.to.field=value (repeatable)");
     runCmd->add_option("--cores", run.cores, "Cores to use (0 = all)")->capture_default_str();
+    runCmd->add_option("--seeds", run.seeds,
+                       "Packings per confining stress (seeds specimen.seed, +1, ...), run in parallel; summary.json gets "
+                       "seed_stats (mean, sd, n) and the plots a band of one sd")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 64));
     runCmd->add_flag("--quiet", run.quiet, "No progress bars");
     runCmd->add_option("--snapshot-every", run.snapshotEvery, "Write a PNG frame every N steps (headless rendering)");
     runCmd->add_option("--color-by", run.colorBy, "Colour field of the frames")->capture_default_str();

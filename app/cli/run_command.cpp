@@ -19,11 +19,15 @@ namespace triaxlab::cli {
 int runCommand(const RunOptions& options) {
     const SimulationConfig config = io::loadConfig(options.config, options.overrides);
     std::vector<std::string> labels;
-    for (double s : config.protocol.confining_kPa) labels.push_back("sigma3 " + std::to_string(static_cast<int>(s)) + " kPa");
+    for (int k = 0; k < options.seeds; ++k)
+        for (double s : config.protocol.confining_kPa)
+            labels.push_back("sigma3 " + std::to_string(static_cast<int>(s)) + " kPa" +
+                             (options.seeds > 1 ? ", seed " + std::to_string(config.specimen.seed + k) : ""));
     ProgressDisplay progress(labels, !options.quiet);
     io::SeriesOptions series;
     series.outDir = options.outDir;
     series.cores = options.cores;
+    series.seeds = options.seeds;
     series.progress = [&](int test, Stage stage, double fraction, const Measurement* latest) {
         progress.update(test, stage, fraction, latest);
     };
@@ -40,27 +44,58 @@ int runCommand(const RunOptions& options) {
 
     std::printf("\n%s: %lld particles, d50 %.2f mm, %.1f s wall time\n", config.name.c_str(),
                 static_cast<long long>(result.particles), result.d50 * 1e3, result.wallSeconds);
-    std::printf("%10s %10s %10s %9s %8s %9s %9s %10s %10s %9s\n", "sigma3kPa", "q_peakkPa", "eps_pk%", "E50MPa", "nu",
-                "psi_deg", "phi_deg", "q_reskPa", "eps_v_end%", "I_max");
+    const bool seeded = result.seeds > 1;
+    std::printf("%10s%s %8s %10s %10s %9s %8s %9s %9s %10s %10s %9s\n", "sigma3kPa", seeded ? "   seed" : "", "porosity",
+                "q_peakkPa", "eps_pk%", "E50MPa", "nu", "psi_deg", "phi_deg", "q_reskPa", "eps_v_end%", "I_max");
     int failures = 0;
     for (const auto& t : result.tests) {
+        char seed[32] = "";
+        if (seeded) std::snprintf(seed, sizeof seed, " %6lld", static_cast<long long>(t.seed));
         if (t.stage != Stage::Finished) {
             ++failures;
-            std::printf("%10.0f  FAILED: %s\n", t.sigma3 / 1e3, t.failure.c_str());
+            std::printf("%10.0f%s  FAILED: %s\n", t.sigma3 / 1e3, seed, t.failure.c_str());
             continue;
         }
         const auto& f = t.features;
-        std::printf("%10.0f %10.1f %10.2f %9.1f %8.3f %9.2f %9.2f %10.1f %10.2f %9.2e%s\n", t.sigma3 / 1e3, f.q_peak_kPa,
-                    f.eps_a_peak_pct, f.E50_MPa, f.poisson, f.psi_max_deg, f.phi_peak_deg, f.q_res_kPa, f.eps_v_end_pct,
-                    t.maxInertialNumber, t.quasiStatic ? "" : "  NOT quasi-static");
+        std::printf("%10.0f%s %8.4f %10.1f %10.2f %9.1f %8.3f %9.2f %9.2f %10.1f %10.2f %9.2e%s\n", t.sigma3 / 1e3, seed,
+                    t.porosityAtShearing, f.q_peak_kPa, f.eps_a_peak_pct, f.E50_MPa, f.poisson, f.psi_max_deg, f.phi_peak_deg,
+                    f.q_res_kPa, f.eps_v_end_pct, t.maxInertialNumber, t.quasiStatic ? "" : "  NOT quasi-static");
+        if (!t.preparationNote.empty())
+            std::fprintf(stderr, "warning: sigma3 %.0f kPa: the target porosity was not reached: %s\n", t.sigma3 / 1e3,
+                         t.preparationNote.c_str());
         if (!t.quasiStatic)
             std::fprintf(stderr, "warning: sigma3 %.0f kPa: inertial number %.2e exceeds protocol.max_inertial_number %.1e; "
                                  "the result is not quasi-static (lower protocol.strain_rate_per_s)\n",
                          t.sigma3 / 1e3, t.maxInertialNumber, config.protocol.maxInertialNumber);
     }
+    if (seeded) {
+        std::printf("\nmean +- sd over %d packings:\n%10s %16s %16s %14s %14s %14s\n", result.seeds, "sigma3kPa", "porosity",
+                    "q_peakkPa", "E50MPa", "psi_deg", "phi_deg");
+        for (double s : config.protocol.confining_kPa) {
+            std::vector<double> n, q, e, psi, phi;
+            for (const auto& t : result.tests) {
+                if (t.stage != Stage::Finished || std::abs(t.sigma3 - 1e3 * s) > 1e-6 * t.sigma3) continue;
+                n.push_back(t.porosityAtShearing), q.push_back(t.features.q_peak_kPa), e.push_back(t.features.E50_MPa);
+                psi.push_back(t.features.psi_max_deg), phi.push_back(t.features.phi_peak_deg);
+            }
+            auto ms = [](const std::vector<double>& v, int digits) {
+                double m = 0, var = 0;
+                for (double x : v) m += x;
+                m /= std::max<std::size_t>(1, v.size());
+                for (double x : v) var += (x - m) * (x - m);
+                char text[64];
+                std::snprintf(text, sizeof text, "%.*f +- %.*f", digits, m, digits, v.size() > 1 ? std::sqrt(var / (v.size() - 1)) : 0.0);
+                return std::string(text);
+            };
+            std::printf("%10.0f %16s %16s %14s %14s %14s\n", s, ms(n, 4).c_str(), ms(q, 1).c_str(), ms(e, 1).c_str(),
+                        ms(psi, 2).c_str(), ms(phi, 2).c_str());
+        }
+    }
     if (result.envelope.valid)
-        std::printf("failure envelope: phi = %.2f deg, c = %.2f kPa (R^2 %.4f)\n", result.envelope.phi_deg,
-                    result.envelope.c_kPa, result.envelope.r2);
+        std::printf("failure envelope%s: phi = %.2f deg, c = %.2f kPa (R^2 %.4f)\n", seeded ? " of all packings" : "",
+                    result.envelope.phi_deg, result.envelope.c_kPa, result.envelope.r2);
+    if (seeded && !options.outDir.empty())
+        std::printf("mean and sd over the %d packings: seed_stats and envelope_stats in summary.json\n", result.seeds);
     if (!options.outDir.empty()) std::printf("results in %s/ (summary.json, test_*.csv, *_particles.vtp)\n", options.outDir.c_str());
     return failures == 0 ? 0 : 1;
 }
@@ -73,8 +108,7 @@ int compareCommand(const CompareOptions& o) {
         throw ConfigError("", e.what());
     }
     SimulationConfig config = io::loadConfig(o.config, o.overrides);
-    config.protocol.confining_kPa.clear();
-    for (const auto& m : set) config.protocol.confining_kPa.push_back(m.sigma3_kPa);
+    if (io::takeMeasuredState(config, set)) std::printf("the model starts shearing at each test's measured e0\n");
     validate(config);   // e.g. two measured tests at the same pressure
     io::SeriesOptions series;
     series.cores = o.cores;

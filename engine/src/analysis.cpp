@@ -113,7 +113,10 @@ double strainAtFirstCrossing(const TestCurve& curve, double level) {
     return eps.back(); // unreachable for level <= max(q)
 }
 
-double poissonRatio(const TestCurve& curve, double halfPeak) {
+// The initial slope of the paper's Figure 4: the points up to this share of q_peak.
+constexpr double kInitialShare = 0.2;
+
+double poissonRatio(const TestCurve& curve, double qLimit) {
     const std::size_t n = curve.axialStrain.size();
     std::vector<double> radial(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -123,7 +126,7 @@ double poissonRatio(const TestCurve& curve, double halfPeak) {
     // Only the leading run counts: points after the peak that drop below q_peak/2 again
     // belong to softening, not to the initial elastic slope.
     std::size_t leading = 0;
-    while (leading < n && curve.deviatoricStress[leading] <= halfPeak) {
+    while (leading < n && curve.deviatoricStress[leading] <= qLimit) {
         ++leading;
     }
     const std::size_t count = std::max(leading, kMinPoints);
@@ -195,6 +198,7 @@ TestFeatures deriveFeatures(const TestCurve& curve, const FeatureOptions& option
         }
     }
     f.poisson = poissonRatio(curve, halfPeak);
+    f.poisson_initial = poissonRatio(curve, kInitialShare * qPeak);
     f.psi_max_deg = maxDilatancyAngleDeg(curve, options.dilatancyWindow);
 
     const double sumPrincipal = qPeak + 2.0 * sigma3[peak]; // sigma1 + sigma3
@@ -217,7 +221,7 @@ TestFeatures deriveFeatures(const TestCurve& curve, const FeatureOptions& option
     return f;
 }
 
-FailureEnvelope fitFailureEnvelope(const std::vector<FailurePoint>& points) {
+FailureEnvelope fitFailureEnvelope(const std::vector<FailurePoint>& points, bool cohesionless) {
     FailureEnvelope env;
     if (points.empty()) {
         return env;
@@ -242,7 +246,19 @@ FailureEnvelope fitFailureEnvelope(const std::vector<FailurePoint>& points) {
     double slopeN = 0.0;
     double intercept = 0.0;
     const bool distinct = maxS3 - minS3 > kRelTolerance * std::max(std::abs(maxS3), std::abs(minS3));
-    if (distinct) {
+    if (cohesionless && distinct) {
+        // The line sigma1 = N sigma3 through the origin, least squares.
+        double sxx = 0.0;
+        double sxy = 0.0;
+        for (const FailurePoint& p : points) {
+            sxx += p.sigma3 * p.sigma3;
+            sxy += p.sigma3 * p.sigma1;
+        }
+        if (!(sxx > 0.0)) {
+            return env;
+        }
+        slopeN = sxy / sxx;
+    } else if (distinct) {
         double sxx = 0.0;
         double sxy = 0.0;
         for (const FailurePoint& p : points) {

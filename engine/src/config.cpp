@@ -54,8 +54,25 @@ void validate(const SimulationConfig& c) {
         throw ConfigError("contact.surface_tension_N_m", "must be > 0 for liquid bridges (contact.water_content > 0)");
     if (c.specimen.height_mm < 0.5 * c.specimen.diameter_mm)
         throw ConfigError("specimen.height_mm", "is less than half the diameter; a triaxial specimen is taller");
+    if (c.specimen.voidRatio.size() > 1 && c.specimen.voidRatio.size() != c.protocol.confining_kPa.size())
+        throw ConfigError("specimen.void_ratio", "has " + std::to_string(c.specimen.voidRatio.size()) + " values for " +
+                                                     std::to_string(c.protocol.confining_kPa.size()) +
+                                                     " confining stresses: give one, or one per test");
+    for (std::size_t i = 0; i < c.specimen.voidRatio.size(); ++i) {
+        const double n = targetPorosity(c, i);
+        if (n < 0.30 || n > 0.80)
+            throw ConfigError("specimen.void_ratio", "value " + std::to_string(c.specimen.voidRatio[i]) + " is porosity " +
+                                                         std::to_string(n) + ", outside 0.30-0.80");
+    }
     if (c.protocol.initialScale >= 1.0 && c.protocol.growthStages > 1)
         throw ConfigError("protocol.initial_scale", "must be < 1 so the spheres grow");
+}
+
+double targetPorosity(const SimulationConfig& c, std::size_t index) {
+    const auto& e = c.specimen.voidRatio;
+    if (e.empty()) return c.specimen.porosity;
+    const double ratio = e.size() == 1 ? e.front() : e.at(std::min(index, e.size() - 1));
+    return ratio / (1.0 + ratio);
 }
 
 }  // namespace triaxlab

@@ -39,6 +39,18 @@ bool preparedWithOtherModel(const SimulationConfig& c) {
 
 // Segments of the final lateral boundary; the specimen is prepared in one rigid cylinder.
 int finalSegments(const SimulationConfig& c) { return c.boundary.lateral == "segmented" ? c.boundary.segments : 1; }
+
+// The specimen is generated looser than the target, so that its consolidation starts loose
+// and the preparation search can reach the target from above: the grains of the target state
+// in a cylinder scaled up in every direction to this much more porosity (isotropic
+// consolidation brings it back close to the specimen's size).
+constexpr double kGenerationLoosening = 0.04;
+
+double meanTargetPorosity(const SimulationConfig& c) {
+    double sum = 0;
+    for (std::size_t i = 0; i < c.protocol.confining_kPa.size(); ++i) sum += targetPorosity(c, i);
+    return c.protocol.confining_kPa.empty() ? c.specimen.porosity : sum / double(c.protocol.confining_kPa.size());
+}
 }  // namespace
 
 TriaxialTest::TriaxialTest(const SimulationConfig& config)
@@ -47,16 +59,22 @@ TriaxialTest::TriaxialTest(const SimulationConfig& config)
     const double radius = 0.5e-3 * config.specimen.diameter_mm;
     const double height = 1e-3 * config.specimen.height_mm;
     const double volume = std::numbers::pi * radius * radius * height;
-    const double solid = (1.0 - config.specimen.porosity) * volume;
+    const double target = meanTargetPorosity(config);
+    const double solid = (1.0 - target) * volume;
     m_distribution = buildDistribution(config.grainSize, solid);
-    placeSpheres(m_world.particles(), m_distribution, solid, radius, height, config.protocol.initialScale,
+    // With a fixed preparation friction, the spheres grow to the target in the specimen's own
+    // cylinder (the state is what that friction then gives).
+    const double loose = config.protocol.preparation == "porosity" ? std::min(0.75, target + kGenerationLoosening) : target;
+    const double scale = std::cbrt((1.0 - target) / (1.0 - loose));
+    placeSpheres(m_world.particles(), m_distribution, solid, scale * radius, scale * height, config.protocol.initialScale,
                  static_cast<std::uint64_t>(config.specimen.seed));
-    m_world.walls().setup(radius, 0.0, height, 1);
+    m_world.walls().setup(scale * radius, 0.0, scale * height, 1);
     m_world.setThreads(config.output.threads > 0 ? config.output.threads : 1);
     double rMin = 1e300;
     for (double r : m_world.particles().fullRadius) rMin = std::min(rMin, r);
     m_world.setSkin(0.4 * rMin);
     m_confining = config.protocol.confining_kPa.empty() ? 100e3 : 1e3 * config.protocol.confining_kPa.front();
+    m_targetPorosity = triaxlab::targetPorosity(config, 0);
     m_initialWorld = m_world;
     reset();
 }
@@ -66,16 +84,26 @@ TriaxialTest::TriaxialTest(const TriaxialTest& o)
       m_stage(o.m_stage), m_failure(o.m_failure), m_confining(o.m_confining), m_growthStage(o.m_growthStage),
       m_stageSteps(o.m_stageSteps), m_consolidationSteps(o.m_consolidationSteps),
       m_consolidatedChecks(o.m_consolidatedChecks), m_height0(o.m_height0), m_volume0(o.m_volume0),
-      m_nextOutput(o.m_nextOutput), m_consolidatedPorosity(o.m_consolidatedPorosity), m_maxInertial(o.m_maxInertial),
-      m_platenSpeed(o.m_platenSpeed), m_ownModel(o.m_ownModel), m_nextBand(o.m_nextBand), m_band(o.m_band), m_bandStates(o.m_bandStates), m_referencePosition(o.m_referencePosition),
-      m_measurements(o.m_measurements) {}
+      m_nextOutput(o.m_nextOutput), m_grain0(o.m_grain0), m_porosityAtShearing(o.m_porosityAtShearing),
+      m_targetPorosity(o.m_targetPorosity), m_preparation(o.m_preparation), m_search(o.m_search),
+      m_lastLoose(o.m_lastLoose), m_preparationFriction(o.m_preparationFriction),
+      m_preparationRests(o.m_preparationRests), m_preparationNote(o.m_preparationNote), m_maxInertial(o.m_maxInertial),
+      m_platenSpeed(o.m_platenSpeed), m_ownModel(o.m_ownModel), m_nextBand(o.m_nextBand), m_band(o.m_band),
+      m_bandStates(o.m_bandStates), m_referencePosition(o.m_referencePosition), m_measurements(o.m_measurements) {}
 
-TriaxialTest TriaxialTest::withConfiningStress(double confining) const {
+TriaxialTest TriaxialTest::withConfiningStress(double confining, std::optional<double> porosity) const {
     TriaxialTest copy(*this);
     copy.m_confining = confining;
+    const auto& pressures = m_config.protocol.confining_kPa;
+    copy.m_targetPorosity = triaxlab::targetPorosity(m_config, 0);
+    for (std::size_t i = 0; i < pressures.size(); ++i)
+        if (std::abs(1e3 * pressures[i] - confining) <= 1e-9 * confining) copy.m_targetPorosity = triaxlab::targetPorosity(m_config, i);
+    if (porosity) copy.m_targetPorosity = *porosity;
     if (copy.m_stage == Stage::Consolidation) {   // generation already handed over to the servo
         copy.m_world.walls().platenTarget = confining;
         copy.m_world.walls().lateralTarget = confining;
+        copy.m_search = PreparationSearch(copy.m_targetPorosity, m_config.protocol.porosityTolerance,
+                                          m_config.protocol.preparationFriction);
     }
     return copy;
 }
@@ -90,24 +118,25 @@ void TriaxialTest::reset() {
     m_consolidationSteps = 0;
     m_consolidatedChecks = 0;
     m_maxInertial = 0;
-    m_height0 = m_volume0 = m_platenSpeed = m_nextOutput = m_consolidatedPorosity = m_nextBand = 0;
+    m_height0 = m_volume0 = m_platenSpeed = m_nextOutput = m_porosityAtShearing = m_nextBand = 0;
+    m_grain0 = GrainEnvelope{};
+    m_preparation = Preparation::Compaction;
+    m_lastLoose.reset();
+    m_preparationFriction = 0;
+    m_preparationRests = 0;
+    m_preparationNote.clear();
     m_band = ShearBand{};
     m_bandStates.clear();
     m_snapshot.reset();
     m_world.setRadiiChanging(true);
     auto& s = m_world.settings();
-    // Grains grow and consolidate frictionless, with free rolling and smooth platens; the
-    // final micro parameters come at the start of shearing (paper, section 3; PHYSICS.md 8).
+    // Grains grow frictionless, with free rolling and smooth platens, into a loose gas; the
+    // preparation friction comes with consolidation and the final micro parameters at the
+    // start of shearing (paper, section 3; docs/physics.md, "Protocol").
     s.friction = 0.0;
     s.rolling = RollingMode::Free;
     s.platenFriction = 0.0;
     beginGrowthStage(0);
-}
-
-double TriaxialTest::solidVolume() const {
-    double v = 0;
-    for (double r : m_world.particles().radius) v += r * r * r;
-    return 4.0 / 3.0 * std::numbers::pi * v;
 }
 
 void TriaxialTest::beginGrowthStage(int index) {
@@ -138,19 +167,31 @@ void TriaxialTest::stepGeneration() {
 
 void TriaxialTest::beginConsolidation() {
     m_stage = Stage::Consolidation;
+    m_preparation = Preparation::Compaction;
     m_world.setRadiiChanging(false);
     m_stageSteps = 0;
     m_consolidatedChecks = 0;
     m_world.particles().setRadiusScale(1.0);
     m_world.setTimeStep(m_world.stableTimeStep(m_config.protocol.timestepSafety));
     m_world.invalidateNeighbours(false);
+    const auto& pr = m_config.protocol;
+    m_search = PreparationSearch(m_targetPorosity, pr.porosityTolerance, pr.preparationFriction);
     auto& s = m_world.settings();
-    s.friction = m_config.protocol.consolidationFriction;
-    s.rolling = RollingMode::Free;
+    s.rolling = pr.preparationRolling == "free" ? RollingMode::Free : RollingMode::Blocked;
+    setPreparationFriction(pr.preparationFriction);
     auto& w = m_world.walls();
     w.platenMode = WallMode::Servo;
     w.lateralMode = WallMode::Servo;
     w.platenTarget = w.lateralTarget = m_confining;
+}
+
+void TriaxialTest::setPreparationFriction(double friction) {
+    m_world.settings().friction = friction;
+    // Blocked rotation: the force loop takes the spheres as not spinning.
+    if (m_world.settings().rolling == RollingMode::Blocked)
+        for (Vec3& w : m_world.particles().angularVelocity) w.setZero();
+    m_consolidatedChecks = 0;
+    m_stageSteps = 0;
 }
 
 void TriaxialTest::stepConsolidation() {
@@ -168,28 +209,8 @@ void TriaxialTest::stepConsolidation() {
     const double unbalanced = unbalancedRatio();
     const bool converged = worst < m_config.protocol.stressTolerance && unbalanced < m_config.protocol.unbalancedTolerance;
     m_consolidatedChecks = converged ? m_consolidatedChecks + 1 : 0;
-    const bool splitWall = w.segments() != finalSegments(m_config);
-    if (m_consolidatedChecks >= kConvergedChecks && (!m_ownModel || splitWall)) {
-        // Prepared elastic in one rigid cylinder, at the preparation's modulus: the config's
-        // contact laws (its modulus, its yield) and its lateral segments take over at the same
-        // radius and pressure, and the specimen settles under them (the same packing, its
-        // overlaps re-balanced) before shearing. So models that differ in these share a packing.
-        if (!m_ownModel) {
-            m_world.setContactModel(m_config);
-            m_world.setTimeStep(m_world.stableTimeStep(m_config.protocol.timestepSafety));
-            m_ownModel = true;
-        }
-        if (splitWall) m_world.walls().divide(finalSegments(m_config));
-        m_consolidatedChecks = 0;
-        m_stageSteps = 0;
-    } else if (m_consolidatedChecks >= kConvergedChecks && m_config.boundary.lateral == "membrane" && !w.membrane.active()) {
-        // Consolidated inside the rigid cylinder: the membrane takes over at its radius, under
-        // the same pressure, and the specimen settles again (the sleeve presses into the
-        // surface voids) before shearing starts from the new equilibrium.
-        attachMembrane();
-        m_consolidatedChecks = 0;
-    } else if (m_consolidatedChecks >= kConvergedChecks) {
-        beginShearing();
+    if (m_consolidatedChecks >= kConvergedChecks) {
+        consolidated();
     } else if (m_stageSteps >= m_config.protocol.consolidationMaxSteps) {
         std::ostringstream msg;
         msg << "isotropic consolidation to " << m_confining / 1e3 << " kPa did not converge in " << m_stageSteps
@@ -197,6 +218,61 @@ void TriaxialTest::stepConsolidation() {
             << "); raise protocol.consolidation_max_steps or the tolerances";
         fail(msg.str());
     }
+}
+
+void TriaxialTest::consolidated() {
+    // At rest under the confining stress.
+    if (m_preparation == Preparation::Compaction) {
+        ++m_preparationRests;
+        if (m_config.protocol.preparation == "friction") {
+            beginSettling();
+            return;
+        }
+        const double porosity = 1.0 - solidVolume(m_world.particles()) / grainEnvelope(m_world.particles(), m_world.walls()).volume;
+        switch (m_search.settled(porosity)) {
+            case PreparationSearch::Next::Accept: beginSettling(); break;
+            case PreparationSearch::Next::OutOfReach:
+                m_preparationNote = m_search.note();
+                beginSettling();
+                break;
+            case PreparationSearch::Next::Lower:
+                m_lastLoose = m_world;
+                setPreparationFriction(m_search.friction());
+                break;
+            case PreparationSearch::Next::Retry:
+                m_world.restoreState(*m_lastLoose);
+                setPreparationFriction(m_search.friction());
+                break;
+        }
+        return;
+    }
+    if (m_config.boundary.lateral == "membrane" && !m_world.walls().membrane.active()) {
+        // Consolidated inside the rigid cylinder: the membrane takes over at its radius, under
+        // the same pressure, and the specimen settles again (the sleeve presses into the
+        // surface voids) before shearing starts from the new equilibrium.
+        attachMembrane();
+        m_consolidatedChecks = 0;
+        return;
+    }
+    beginShearing();
+}
+
+void TriaxialTest::beginSettling() {
+    // The state is reached, in one rigid cylinder, elastic, at the preparation's modulus and
+    // friction. The config's contact laws (its modulus, its yield), its friction and its
+    // lateral segments take over at the same radius and pressure, and the specimen settles
+    // under them (the same packing, its overlaps re-balanced) before shearing. So models that
+    // differ in these share a packing.
+    m_preparation = Preparation::Settling;
+    m_preparationFriction = m_world.settings().friction;
+    m_lastLoose.reset();
+    if (!m_ownModel) {
+        m_world.setContactModel(m_config);
+        m_world.setTimeStep(m_world.stableTimeStep(m_config.protocol.timestepSafety));
+        m_ownModel = true;
+    }
+    if (m_world.walls().segments() != finalSegments(m_config)) m_world.walls().divide(finalSegments(m_config));
+    setPreparationFriction(m_config.material.friction);
 }
 
 void TriaxialTest::attachMembrane() {
@@ -225,13 +301,14 @@ void TriaxialTest::beginShearing() {
         // The bridges come with the friction, at the end of consolidation: the wet test shears
         // the same consolidated packing as the dry one, so their difference is the bridges'.
         // V_w = w M_solid / rho_water, shared equally over the contacts (World::wetContacts).
-        const double solidMass = m_world.particles().density * solidVolume();
+        const double solidMass = m_world.particles().density * solidVolume(m_world.particles());
         m_world.wetContacts(m_config.contact.waterContent * solidMass / kWaterDensity);
     }
     auto& w = m_world.walls();
     m_height0 = w.height();
     m_volume0 = w.volume();
-    m_consolidatedPorosity = 1.0 - solidVolume() / m_volume0;
+    m_grain0 = grainEnvelope(m_world.particles(), w);
+    m_porosityAtShearing = 1.0 - solidVolume(m_world.particles()) / m_grain0.volume;
     m_referencePosition = m_world.particles().position;
     m_platenSpeed = 0.5 * m_config.protocol.strainRate * m_height0;
     w.platenMode = WallMode::Velocity;
@@ -375,7 +452,13 @@ double TriaxialTest::stageProgress() const {
     switch (m_stage) {
         case Stage::Generation:
             return (m_growthStage + double(m_stageSteps) / m_config.protocol.relaxSteps) / m_config.protocol.growthStages;
-        case Stage::Consolidation: return double(m_consolidatedChecks) / kConvergedChecks;
+        case Stage::Consolidation: {
+            // The rests of the preparation search (typically 3-8) fill the first three quarters,
+            // the settling under the config's own model the last.
+            const double checks = double(m_consolidatedChecks) / kConvergedChecks;
+            if (m_preparation == Preparation::Settling) return 0.75 + 0.25 * checks;
+            return 0.75 * (1.0 - std::exp(-(m_preparationRests + checks) / 3.0));
+        }
         case Stage::Shearing: return std::min(1.0, axialStrain() / (m_config.protocol.finalAxialStrain_pct / 100.0));
         default: return 1.0;
     }
@@ -412,8 +495,13 @@ Measurement TriaxialTest::measure() const {
     const auto& w = m_world.walls();
     m.time = m_world.time();
     m.step = m_world.stepCount();
-    m.axialStrain = axialStrain();
-    m.volumetricStrain = volumetricStrain();
+    m.wallAxialStrain = axialStrain();
+    m.wallVolumetricStrain = volumetricStrain();
+    const GrainEnvelope grains = grainEnvelope(p, w);
+    if (m_grain0.volume > 0) {
+        m.axialStrain = (m_grain0.height - grains.height) / m_grain0.height;
+        m.volumetricStrain = (m_grain0.volume - grains.volume) / m_grain0.volume;
+    }
     m.sigma1 = w.platenStress();
     m.sigma3 = w.lateralStress();
     for (int i = 0; i < w.segments(); ++i) m.segmentSigma3.push_back(w.segmentStress(i));
@@ -425,7 +513,7 @@ Measurement TriaxialTest::measure() const {
     m.kineticEnergy = kineticEnergy();
     if (m_stage == Stage::Shearing && m.p > 0)
         m.inertialNumber = m_config.protocol.strainRate * m_distribution.d50 * std::sqrt(p.density / m.p);
-    m.porosity = 1.0 - solidVolume() / w.volume();
+    m.porosity = 1.0 - solidVolume(p) / grains.volume;
     m_world.particleStress(m.particleStress);
     m.band = m_band;
     return m;
@@ -466,6 +554,9 @@ std::shared_ptr<const Snapshot> TriaxialTest::snapshot() const {
 TestCurve curveOf(const std::vector<Measurement>& measurements) {
     TestCurve c;
     for (const Measurement& m : measurements) {
+        // The grains' axial strain can step back by a hair where the platens' contacts
+        // rearrange; a curve's strain does not (the row is left out).
+        if (!c.axialStrain.empty() && m.axialStrain < c.axialStrain.back()) continue;
         c.axialStrain.push_back(m.axialStrain);
         c.volumetricStrain.push_back(m.volumetricStrain);
         c.deviatoricStress.push_back(m.q);

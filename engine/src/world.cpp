@@ -105,6 +105,20 @@ void World::invalidateNeighbours(bool dropHistory) {
     m_membraneCoupling.invalidate();
 }
 
+void World::restoreState(const World& saved) {
+    const std::int64_t steps = m_stepCount;
+    const double time = m_time;
+    const StepProfile profile = m_profile;
+    const int threads = m_requestedThreads;
+    const std::size_t perThread = m_particlesPerThread;
+    *this = saved;
+    m_stepCount = steps;
+    m_time = time;
+    m_profile = profile;
+    setThreads(threads, perThread);
+    m_pairForceStep = -1;
+}
+
 void World::step() {
     auto t0 = Clock::now();
     updateNeighbours();

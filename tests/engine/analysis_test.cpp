@@ -110,6 +110,17 @@ TEST(DeriveFeatures, PoissonRatioUsesOnlyTheInitialBranch) {
     EXPECT_NEAR(deriveFeatures(c).poisson, 0.3, kTight);
 }
 
+TEST(DeriveFeatures, InitialPoissonRatioIsTheSlopeUpToAFifthOfThePeak) {
+    // q_peak / 5 = 88.9 kPa is passed between 0.1 % and 0.2 % (q = 83.3 and 142.9 kPa): the
+    // initial slope takes the first 3 points, where nu = 0.15; the secant range to q_peak / 2
+    // (0.4 %) also sees the steeper 0.35 after 0.2 %.
+    const auto epsR = [](double e) { return e <= 0.002 ? -0.15 * e : -0.0003 - 0.35 * (e - 0.002); };
+    const TestCurve c = sampleCurve(121, 1000.0, softeningCurve, [&](double e) { return e + 2.0 * epsR(e); });
+    const TestFeatures f = deriveFeatures(c);
+    EXPECT_NEAR(f.poisson_initial, 0.15, kTight);
+    EXPECT_GT(f.poisson, 0.2);
+}
+
 TEST(DeriveFeatures, PoissonRatioFallsBackToFirstThreePoints) {
     // Only point 0 has q <= q_peak/2, so nu comes from points 0..2 (nu = 0.2 there, 0.9 after).
     TestCurve c;
@@ -241,6 +252,25 @@ TEST(FailureEnvelope, CohesionlessSetGivesZeroIntercept) {
     ASSERT_TRUE(env.valid);
     EXPECT_NEAR(env.phi_deg, 30.0, kTight);
     EXPECT_NEAR(env.c_kPa, 0.0, kTight);
+}
+
+TEST(FailureEnvelope, CohesionlessFitIsTheLineThroughTheOrigin) {
+    // A cohesionless set gives its phi back; a cohesive one gives N' = sum s1 s3 / sum s3^2,
+    // with s1 = N s3 + 2 c sqrt(N): N' = N + 2 c sqrt(N) sum s3 / sum s3^2.
+    std::vector<FailurePoint> points;
+    for (double s3 : {100e3, 200e3, 400e3}) points.push_back(mohrCoulombPoint(30.0, 0.0, s3));
+    const FailureEnvelope dry = fitFailureEnvelope(points, true);
+    ASSERT_TRUE(dry.valid);
+    EXPECT_NEAR(dry.phi_deg, 30.0, kTight);
+    EXPECT_EQ(dry.c_kPa, 0.0);
+    points.clear();
+    for (double s3 : {100e3, 200e3, 400e3}) points.push_back(mohrCoulombPoint(30.0, 20e3, s3));
+    const double n = std::pow(std::tan((45.0 + 15.0) * kDeg), 2);
+    const double fitted = n + 2 * 20e3 * std::sqrt(n) * 700e3 / (100e3 * 100e3 + 200e3 * 200e3 + 400e3 * 400e3);
+    const FailureEnvelope wet = fitFailureEnvelope(points, true);
+    EXPECT_NEAR(wet.phi_deg, 2.0 * std::atan(std::sqrt(fitted)) / kDeg - 90.0, kTight);
+    EXPECT_GT(wet.phi_deg, 30.0);
+    EXPECT_EQ(wet.c_kPa, 0.0);
 }
 
 TEST(FailureEnvelope, ScatteredPointsGiveKnownRegression) {

@@ -62,6 +62,23 @@ TEST(CommonPacking, AnotherContactModulusChangesTheContactsNotThePacking) {
     EXPECT_LT(together, 0.1 * apart);   // the same packing, its overlaps re-balanced
 }
 
+TEST(CommonPacking, ShearingFrictionAndRollingLawDoNotChangeThePacking) {
+    // The preparation has its own friction and rotation (protocol.preparation_*): a model with
+    // another contact friction or rolling resistance starts shearing from the same packing.
+    const SimulationConfig base = specimen();
+    SimulationConfig rough = base, rolling = base, seed = base;
+    rough.material.friction = 0.5;
+    rolling.contact.rolling = "rrlinear";
+    seed.specimen.seed = base.specimen.seed + 1;
+    const ShearingStart a = shearingStart(base), b = shearingStart(rough), c = shearingStart(rolling), d = shearingStart(seed);
+    std::printf("friction 0.5 / rrlinear: shift %.5f / %.5f mean radii; porosity %.5f / %.5f / %.5f\n", meanShift(a, b),
+                meanShift(a, c), a.porosity, b.porosity, c.porosity);
+    EXPECT_LT(meanShift(a, b), 0.01);
+    EXPECT_LT(meanShift(a, c), 0.01);
+    EXPECT_NEAR(b.porosity, a.porosity, 1e-4);
+    EXPECT_GT(meanShift(a, d), 0.3);   // another packing is far away
+}
+
 TEST(CommonPacking, ContactYieldTakesOverTheConsolidatedElasticPacking) {
     SimulationConfig weak = specimen(), weaker = specimen();
     weak.contact.yieldPressure = 1e8;     // hardly any contact yields at 200 kPa

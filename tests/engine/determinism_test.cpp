@@ -27,7 +27,7 @@ std::uint64_t hashState(const World& w) {
 TEST(Determinism, OneAndTwoThreadsGiveIdenticalStates) {
     SimulationConfig c = test::smallSpecimen();
     c.contact.rolling = "rrlinear";   // exercise every per-pair history
-    c.protocol.consolidationFriction = 0.25;
+    c.protocol.preparationFriction = 0.25;
     c.boundary.lateral = "segmented";
     c.boundary.platenFriction = 0.2;
     std::uint64_t hashes[2];

@@ -21,6 +21,13 @@ SimulationConfig coarse() {
     // towards the default 1 % tolerances for 10^5 steps; these looser ones end it in 2-3 10^4.
     c.protocol.unbalancedTolerance = 0.05;
     c.protocol.stressTolerance = 0.02;
+    // Dense specimens, consolidated frictionless and rolling freely (porosity about 0.36): the
+    // trends are about the effects, at the state they were established at. At porosity 0.41
+    // the 400-sphere packings have fewer contacts (fewer bridges) and scatter more, and the
+    // bridges' cohesion (+0.4 kPa) no longer clears the scatter of the dry envelope.
+    c.protocol.preparation = "friction";
+    c.protocol.preparationFriction = 0;
+    c.protocol.preparationRolling = "free";
     return c;
 }
 

@@ -89,18 +89,22 @@ TEST(Generator, SameSeedSameSpecimenOtherSeedOtherSpecimen) {
     EXPECT_NE(a.world().particles().position, other.world().particles().position);
 }
 
-TEST(Generator, GrowthReachesFullSizeAndConsolidationDensifies) {
+TEST(Generator, GrowsLooserThanTheTargetAndConsolidationReachesIt) {
     SimulationConfig c = test::smallSpecimen();
     TriaxialTest t(c);
     t.advance(1 << 30, true);
     ASSERT_EQ(t.stage(), Stage::Consolidation) << t.failure();
     const auto& p = t.world().particles();
     for (std::size_t i = 0; i < p.size(); ++i) EXPECT_DOUBLE_EQ(p.radius[i], p.fullRadius[i]);
-    EXPECT_NEAR(t.measure().porosity, 0.41, 1e-9);   // walls unchanged during growth
+    // Grown in a cylinder 0.04 looser than the target (walls fixed during growth; the grains
+    // touch them by a hair at most).
+    EXPECT_NEAR(t.measure().porosity, 0.45, 1e-3);
+    EXPECT_NEAR(t.world().walls().height(), 0.05 * std::cbrt(0.59 / 0.55), 1e-12);
     t.advance(1 << 30, true);
     ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
-    EXPECT_LT(t.consolidatedPorosity(), 0.41);
-    EXPECT_GT(t.consolidatedPorosity(), 0.33);
+    EXPECT_NEAR(t.porosityAtShearing(), 0.41, 0.003);
+    // Isotropic consolidation brings it back near the specimen's size.
+    EXPECT_NEAR(t.world().walls().height(), 0.05, 0.002);
 }
 
 }  // namespace

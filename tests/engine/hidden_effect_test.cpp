@@ -3,8 +3,8 @@
 // rolling, smooth platens, a rigid wall, dry, elastic contacts), the hidden effect must rank
 // first, and adding it and calibrating must bring the error under a third of the baseline's.
 //
-// Each test is the whole workflow a user runs (synth, diagnose, calibrate --add) on a 432-sphere
-// specimen, 10-20 minutes on one core. Every model the diagnosis tries shears the packing the
+// Each test is the whole workflow a user runs (synth, diagnose, calibrate --add) on a dense
+// 432-sphere specimen, 10-20 minutes on one core. Every model the diagnosis tries shears the packing the
 // baseline prepares (calibration.common_packing), so a change of G or mu is not a new random
 // packing. Friction, rolling resistance, platen friction and bridges act from the start of
 // shearing; contact yield and the lateral segments take over a consolidated elastic specimen in
@@ -37,7 +37,14 @@ struct HiddenEffect {
 };
 
 void diagnoseHidden(const HiddenEffect& hidden) {
+    // A dense specimen: consolidated frictionless, rolling freely, to random close packing
+    // (porosity about 0.36). At the paper's 0.41 the packings scatter more (a seed scatter of
+    // 0.075 against 0.05-0.07) and the capillary truth's residual (0.048 after calibrating G
+    // and mu) sinks inside it: no diagnosis can find an effect the model's own scatter hides
+    // (docs/specimen-state.md). The state is part of each acceptance case.
     const std::vector<std::string> baseline{"grain_size.upscaling=14", "contact.rolling=free",
+                                            "protocol.preparation=friction", "protocol.preparation_friction=0",
+                                            "protocol.preparation_rolling=free",
                                             "protocol.confining_kPa=" + hidden.pressures,
                                             "protocol.final_axial_strain_pct=8", "output.write_vtk=false"};
     std::vector<std::string> truth = baseline;

@@ -135,8 +135,8 @@ TEST(Membrane, SpecimenShearsInsideItAtTheConfiningStress) {
     EXPECT_GT(rMax - rMin, 0.1 * t.distribution().d50);
     EXPECT_LT(m.maxStretch(), 1.5);
     // Volume from the membrane: consolidated porosity of a dense packing.
-    EXPECT_GT(t.consolidatedPorosity(), 0.3);
-    EXPECT_LT(t.consolidatedPorosity(), 0.45);
+    EXPECT_GT(t.porosityAtShearing(), 0.3);
+    EXPECT_LT(t.porosityAtShearing(), 0.45);
     // Each sphere's wall force is the step's own: platens (frictionless, normal forces) plus
     // the membrane's contacts, nothing carried over from earlier steps.
     const auto& w = t.world();

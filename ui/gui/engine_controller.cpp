@@ -184,6 +184,10 @@ void EngineController::publish() {
         p->step = t->world().stepCount();
         p->time = t->world().time();
         p->currentTest = m_tests.empty() ? -1 : m_current;
+        p->porosity = p->snapshot->latest.porosity;
+        p->targetPorosity = t->targetPorosity();
+        p->porosityAtShearing = t->porosityAtShearing();
+        p->preparationNote = t->preparationNote();
         if (p->stage == Stage::Shearing && m_rate > 0 && p->stageProgress > 0) {
             // Remaining strain over the strain rate gives the remaining steps.
             const double left = (1 - p->stageProgress) * t->config().protocol.finalAxialStrain_pct / 100.0 /

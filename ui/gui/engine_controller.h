@@ -29,6 +29,10 @@ struct Publication {
     double time = 0;                 ///< [s]
     double particleStepsPerSecond = 0;
     double secondsLeft = -1;         ///< estimate for the current stage, -1 = unknown
+    double porosity = 0;             ///< of the grains now [-]
+    double targetPorosity = 0;       ///< the preparation's target [-]
+    double porosityAtShearing = 0;   ///< 0 before shearing [-]
+    std::string preparationNote;     ///< why the target was not reached (empty when it was)
     bool running = false;
     std::string message;             ///< failure or information
     std::uint64_t serial = 0;        ///< grows with each publication

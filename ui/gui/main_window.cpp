@@ -492,7 +492,16 @@ void MainWindow::updateStatus(const Publication& p) {
     const double eps = p.snapshot ? 100 * p.snapshot->latest.axialStrain : 0;
     const double inertial = p.snapshot ? p.snapshot->latest.inertialNumber : 0;
     QString left = p.secondsLeft >= 0 ? QString(", %1 s left").arg(p.secondsLeft, 0, 'f', 0) : QString();
-    m_status->setText(QString("%1 | %2%3 | step %4 | t %5 ms | eps_a %6 % | %7 M particle-steps/s | I %8%9%10")
+    // The state: porosity now (in the grain envelope) against the target; from the start of
+    // shearing its value then, as e0, the way a laboratory reports a test.
+    QString state = p.porosityAtShearing > 0
+                        ? QString("e0 %1 (porosity %2 at shearing, target %3)")
+                              .arg(voidRatio(p.porosityAtShearing), 0, 'f', 3)
+                              .arg(p.porosityAtShearing, 0, 'f', 4)
+                              .arg(p.targetPorosity, 0, 'f', 3)
+                        : QString("porosity %1 (target %2)").arg(p.porosity, 0, 'f', 4).arg(p.targetPorosity, 0, 'f', 3);
+    if (!p.preparationNote.empty()) m_status->setToolTip(QString::fromStdString(p.preparationNote));
+    m_status->setText(QString("%1 | %2%3 | %11 | step %4 | t %5 ms | eps_a %6 % | %7 M particle-steps/s | I %8%9%10")
                           .arg(test, stageName(p.stage), p.running ? "" : " (paused)")
                           .arg(p.step)
                           .arg(1e3 * p.time, 0, 'f', 2)
@@ -500,7 +509,8 @@ void MainWindow::updateStatus(const Publication& p) {
                           .arg(p.particleStepsPerSecond / 1e6, 0, 'f', 2)
                           .arg(inertial, 0, 'e', 1)
                           .arg(left)
-                          .arg(p.message.empty() ? QString() : " | " + QString::fromStdString(p.message)));
+                          .arg(p.message.empty() ? QString() : " | " + QString::fromStdString(p.message))
+                          .arg(state + (p.preparationNote.empty() ? QString() : QString(" NOT REACHED"))));
     m_progress->setValue(static_cast<int>(1000 * p.stageProgress));
     m_progress->setFormat(QString("%1 %p%").arg(stageName(p.stage)));
 }

@@ -1,5 +1,6 @@
 #include "run_plots.h"
 
+#include <QAreaSeries>
 #include <QChart>
 #include <QLegendMarker>
 #include <QLineSeries>
@@ -88,21 +89,81 @@ void fit(QValueAxis* axis, const Range& r) {
 
 using Coordinate = std::function<double(const Measurement&)>;
 
-// One curve per test of y(m) against x(m), rows with a non-finite value left out.
+// y(m) of a test at axial strain eps, linear between its rows (NaN outside them).
+double atStrain(const std::vector<Measurement>& rows, double eps, const Coordinate& of) {
+    const auto after = std::lower_bound(rows.begin(), rows.end(), eps,
+                                        [](const Measurement& m, double e) { return m.axialStrain < e; });
+    if (after == rows.end()) return std::nan("");
+    if (after == rows.begin() || after->axialStrain == eps) return of(*after);
+    const Measurement& a = *(after - 1);
+    const double t = (eps - a.axialStrain) / (after->axialStrain - a.axialStrain);
+    return of(a) + t * (of(*after) - of(a));
+}
+
+// One curve per confining stress of y(m) against x(m), rows with a non-finite value left out.
+// Several packings at one confining stress: their mean at the first's axial strains, x and y
+// each averaged, and a translucent band of +- one standard deviation of y.
 std::unique_ptr<QChart> curveChart(const std::vector<RunTest>& tests, const QString& title, const QString& xTitle,
                                    const QString& yTitle, const Coordinate& xOf, const Coordinate& yOf) {
     Axes a = newChart(title, xTitle, yTitle);
     Range xr, yr;
-    for (std::size_t k = 0; k < tests.size(); ++k) {
-        QList<QPointF> points;
-        for (const Measurement& m : tests[k].rows) {
-            const double x = xOf(m), y = yOf(m);
-            if (!std::isfinite(x) || !std::isfinite(y)) continue;
-            points.append({x, y});
-            xr.add(x);
-            yr.add(y);
+    std::size_t colour = 0;
+    for (std::size_t k = 0; k < tests.size();) {
+        std::size_t end = k;
+        while (end < tests.size() && tests[end].sigma3_kPa == tests[k].sigma3_kPa) ++end;
+        const QColor c = testColour(colour++);
+        if (end - k == 1) {
+            QList<QPointF> points;
+            for (const Measurement& m : tests[k].rows) {
+                const double x = xOf(m), y = yOf(m);
+                if (!std::isfinite(x) || !std::isfinite(y)) continue;
+                points.append({x, y});
+                xr.add(x);
+                yr.add(y);
+            }
+            addLine(*a.chart, a.x, a.y, points, QPen(c, 2), sigma3Label(tests[k].sigma3_kPa));
+            k = end;
+            continue;
         }
-        addLine(*a.chart, a.x, a.y, points, QPen(testColour(k), 2), sigma3Label(tests[k].sigma3_kPa));
+        QList<QPointF> mean, upper, lower;
+        for (const Measurement& row : tests[k].rows) {
+            std::vector<double> xs, ys;
+            for (std::size_t j = k; j < end; ++j) {
+                const double x = atStrain(tests[j].rows, row.axialStrain, xOf), y = atStrain(tests[j].rows, row.axialStrain, yOf);
+                if (std::isfinite(x) && std::isfinite(y)) xs.push_back(x), ys.push_back(y);
+            }
+            if (xs.size() < end - k) continue;   // beyond the shortest packing's curve
+            double mx = 0, my = 0, var = 0;
+            for (std::size_t j = 0; j < xs.size(); ++j) mx += xs[j], my += ys[j];
+            mx /= double(xs.size()), my /= double(ys.size());
+            for (double y : ys) var += (y - my) * (y - my);
+            const double sd = std::sqrt(var / double(ys.size() - 1));
+            mean.append({mx, my});
+            upper.append({mx, my + sd});
+            lower.append({mx, my - sd});
+            xr.add(mx);
+            yr.add(my + sd);
+            yr.add(my - sd);
+        }
+        auto* band = new QAreaSeries;
+        auto* up = new QLineSeries(band);   // the band owns its edges
+        auto* down = new QLineSeries(band);
+        up->append(upper);
+        down->append(lower);
+        band->setUpperSeries(up);
+        band->setLowerSeries(down);
+        QColor fill = c;
+        fill.setAlphaF(0.25);
+        band->setBrush(fill);
+        band->setPen(Qt::NoPen);
+        band->setName(QString("+- 1 sd"));
+        a.chart->addSeries(band);
+        band->attachAxis(a.x);
+        band->attachAxis(a.y);
+        for (QLegendMarker* marker : a.chart->legend()->markers(band)) marker->setVisible(false);
+        addLine(*a.chart, a.x, a.y, mean, QPen(c, 2),
+                sigma3Label(tests[k].sigma3_kPa) + QString(", mean of %1 (band: 1 sd)").arg(end - k));
+        k = end;
     }
     fit(a.x, xr);
     fit(a.y, yr);
@@ -168,7 +229,7 @@ std::vector<RunTest> readRunTests(const std::string& runDir) {
     std::error_code ec;
     if (!fs::is_directory(runDir, ec)) throw ConfigError("", runDir + ": not a folder");
     // test_<sigma3>kPa.csv as io::testCsvName writes it; not the _particles/_walls files.
-    static const std::regex name(R"(test_(-?[0-9]+(\.[0-9]+)?)kPa\.csv)");
+    static const std::regex name(R"(test_(-?[0-9]+(\.[0-9]+)?)kPa(_seed([0-9]+))?\.csv)");
     std::vector<RunTest> tests;
     for (const fs::directory_entry& entry : fs::directory_iterator(runDir, ec)) {
         std::smatch match;
@@ -176,6 +237,7 @@ std::vector<RunTest> readRunTests(const std::string& runDir) {
         if (!entry.is_regular_file() || !std::regex_match(file, match, name)) continue;
         RunTest t;
         t.sigma3_kPa = std::stod(match[1].str());
+        if (match[4].matched) t.seed = std::stoll(match[4].str());
         t.file = entry.path().string();
         try {
             t.rows = io::readMeasurementsCsv(t.file);
@@ -187,7 +249,9 @@ std::vector<RunTest> readRunTests(const std::string& runDir) {
     }
     if (ec) throw ConfigError("", runDir + ": cannot list the folder: " + ec.message());
     if (tests.empty()) throw ConfigError("", runDir + ": no test CSV (test_<sigma3>kPa.csv) in the folder; is it the --out folder of `triaxlab-cli run`?");
-    std::sort(tests.begin(), tests.end(), [](const RunTest& a, const RunTest& b) { return a.sigma3_kPa < b.sigma3_kPa; });
+    std::sort(tests.begin(), tests.end(), [](const RunTest& a, const RunTest& b) {
+        return a.sigma3_kPa != b.sigma3_kPa ? a.sigma3_kPa < b.sigma3_kPa : a.seed < b.seed;
+    });
     return tests;
 }
 
@@ -210,7 +274,14 @@ std::vector<NamedChart> runCharts(const std::vector<RunTest>& tests) {
     charts.push_back({"stress_path", curveChart(tests, "Stress path", "mean stress p [kPa]", "deviatoric stress q [kPa]",
                                                 [](const Measurement& m) { return m.p / 1e3; },
                                                 [](const Measurement& m) { return m.q / 1e3; })});
-    if (hasBandData(tests)) charts.push_back({"localisation", localisationChart(tests)});
+    if (hasBandData(tests)) {
+        // One packing per confining stress: a band index has no meaningful mean over packings
+        // (each band forms at its own strain).
+        std::vector<RunTest> first;
+        for (const RunTest& t : tests)
+            if (first.empty() || first.back().sigma3_kPa != t.sigma3_kPa) first.push_back(t);
+        charts.push_back({"localisation", localisationChart(first)});
+    }
     return charts;
 }
 

@@ -32,6 +32,9 @@ struct TestFeatures {
     /// slope over the leading points with q <= q_peak/2, or over the first 3 points of the curve
     /// when fewer than 3 points lead. 0 when those points all share one eps_a.
     double poisson = 0;
+    /// The initial Poisson's ratio (the paper's Figure 4 takes the initial slope): the same
+    /// slope over the leading points with q <= q_peak/5 (at least the first 3) [-].
+    double poisson_initial = 0;
     /// Maximum dilatancy angle [deg], sin psi = -d eps_v / (2 d eps_a - d eps_v); derivatives are
     /// least-squares slopes over a window spanning FeatureOptions::dilatancyWindow of axial
     /// strain (at least 3 points), slid over the curve. Negative when the specimen only contracts.
@@ -80,7 +83,8 @@ struct FailureEnvelope {
 /// Mohr-Coulomb envelope: least-squares line sigma1 = N sigma3 + 2 c sqrt(N),
 /// N = tan^2(45 + phi/2). With one point (or all sigma3 equal): cohesionless fit c = 0, N is the
 /// mean ratio sigma1/sigma3; valid = false only for zero points (or unusable values, see above).
-FailureEnvelope fitFailureEnvelope(const std::vector<FailurePoint>& points);
+/// `cohesionless`: the line through the origin, c = 0 (the paper's fit of a dry sand).
+FailureEnvelope fitFailureEnvelope(const std::vector<FailurePoint>& points, bool cohesionless = false);
 
 /// Mohr circle in the (sigma, tau) plane for drawing.
 struct MohrCircle {

@@ -30,7 +30,12 @@ struct GrainSizeConfig {
 struct SpecimenConfig {
     double diameter_mm = 38.0;      ///< [mm]
     double height_mm = 80.0;        ///< [mm]
-    double porosity = 0.41;         ///< target porosity at generation [-]
+    /// Porosity at the start of shearing, after consolidation: the state a laboratory reports
+    /// as e0 (protocol.preparation says how it is reached) [-].
+    double porosity = 0.41;
+    /// Void ratio at the start of shearing of each test, in the order of protocol.confining_kPa
+    /// (one value: every test); empty = from `porosity` [-].
+    std::vector<double> voidRatio;
     std::int64_t seed = 1;          ///< random seed of the placement
 };
 
@@ -69,7 +74,15 @@ struct ProtocolConfig {
     double initialScale = 0.6;           ///< radius scale of the placed spheres [-]
     int growthStages = 20;               ///< radius growth stages [-]
     int relaxSteps = 400;                ///< relaxation steps per growth stage [-]
-    double consolidationFriction = 0.0;  ///< friction during consolidation [-]
+    /// How the specimen reaches its state: "porosity" searches the preparation friction that
+    /// consolidates to specimen.porosity (preparation.h); "friction" consolidates at
+    /// preparationFriction and takes the porosity that results.
+    std::string preparation = "porosity";
+    /// Friction between grains in consolidation ("friction"), or the first, loosest one of the
+    /// search ("porosity") [-].
+    double preparationFriction = 0.5;
+    std::string preparationRolling = "blocked";   ///< rotation in consolidation: "blocked" (the paper) or "free"
+    double porosityTolerance = 0.002;    ///< accepted |porosity - target| at the start of shearing [-]
     /// Contact shear modulus of the preparation (growth and consolidation); 0 = the material's.
     /// The material's applies once the prepared specimen has settled under it again [Pa].
     double preparationShearModulus = 0.0;
@@ -156,7 +169,14 @@ void visitFields(Config& c, Visitor&& v) {
     v(FieldSpec{"grain_size.note", "", 0, 0, "where the curve comes from"}, c.grainSize.note);
     v(FieldSpec{"specimen.diameter_mm", "mm", 1, 2000, "specimen diameter"}, c.specimen.diameter_mm);
     v(FieldSpec{"specimen.height_mm", "mm", 1, 4000, "specimen height"}, c.specimen.height_mm);
-    v(FieldSpec{"specimen.porosity", "-", 0.30, 0.80, "target porosity of the generated specimen"}, c.specimen.porosity);
+    v(FieldSpec{"specimen.porosity", "-", 0.30, 0.80,
+                "porosity at the start of shearing, after consolidation (the state a laboratory reports as e0); "
+                "measured on the grains, not on the walls that overlap them"},
+      c.specimen.porosity);
+    v(FieldSpec{"specimen.void_ratio", "-", 0.3, 4.0,
+                "void ratio at the start of shearing of each test, in the order of protocol.confining_kPa (one value: all "
+                "tests); replaces specimen.porosity when given"},
+      c.specimen.voidRatio);
     v(FieldSpec{"specimen.seed", "-", 0, 4e18, "random seed of the placement"}, c.specimen.seed);
     v(FieldSpec{"boundary.lateral", "", 0, 0, "lateral boundary", {"rigid", "segmented", "membrane"}}, c.boundary.lateral);
     v(FieldSpec{"boundary.segments", "-", 1, 200, "stacked servo segments (segmented); they take over the rigid cylinder at the end of consolidation, which re-settles under them"}, c.boundary.segments);
@@ -198,7 +218,21 @@ void visitFields(Config& c, Visitor&& v) {
     v(FieldSpec{"protocol.initial_scale", "-", 0.1, 1, "radius scale of the randomly placed spheres"}, c.protocol.initialScale);
     v(FieldSpec{"protocol.growth_stages", "-", 1, 1000, "radius growth stages of the generation"}, c.protocol.growthStages);
     v(FieldSpec{"protocol.relax_steps", "-", 1, 1e6, "relaxation steps per growth stage"}, c.protocol.relaxSteps);
-    v(FieldSpec{"protocol.consolidation_friction", "-", 0, 10, "friction during isotropic consolidation (PHYSICS 8: 0)"}, c.protocol.consolidationFriction);
+    v(FieldSpec{"protocol.preparation", "", 0, 0,
+                "how the state is reached: 'porosity' lowers the friction of a loose consolidated specimen step by step "
+                "until it reaches specimen.porosity (YADE's practice); 'friction' consolidates at protocol.preparation_friction "
+                "and keeps the porosity that gives",
+                {"porosity", "friction"}},
+      c.protocol.preparation);
+    v(FieldSpec{"protocol.preparation_friction", "-", 0, 10,
+                "friction between grains in consolidation ('friction'), or of the first, loosest consolidation of the search "
+                "('porosity'); the material's friction applies once the state is reached"},
+      c.protocol.preparationFriction);
+    v(FieldSpec{"protocol.preparation_rolling", "", 0, 0, "rotation of the grains in consolidation (the paper: blocked)",
+                {"blocked", "free"}},
+      c.protocol.preparationRolling);
+    v(FieldSpec{"protocol.porosity_tolerance", "-", 1e-4, 0.05, "accepted distance of the porosity at shearing from the target"},
+      c.protocol.porosityTolerance);
     v(FieldSpec{"protocol.preparation_shear_modulus_Pa", "Pa", 0, 1e12,
                 "contact shear modulus of generation and consolidation (0 = material.shear_modulus_Pa); the material's "
                 "modulus applies after it, re-consolidated, so specimens of different G can share one packing"},
@@ -233,5 +267,9 @@ void checkGrainSizeCurve(const GrainSizeConfig& curve);
 /// Checks relations between fields (PSD monotone and summing to 100 %, specimen holds the
 /// largest grain...). Throws ConfigError naming the field.
 void validate(const SimulationConfig& config);
+
+/// Target porosity at the start of shearing of test `index` (protocol.confining_kPa order):
+/// specimen.void_ratio e as e / (1 + e) when given, else specimen.porosity.
+double targetPorosity(const SimulationConfig& config, std::size_t index);
 
 }  // namespace triaxlab

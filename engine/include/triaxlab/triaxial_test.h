@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "triaxlab/config.h"
 #include "triaxlab/grain_size.h"
 #include "triaxlab/shear_band.h"
+#include "triaxlab/specimen_state.h"
 #include "triaxlab/world.h"
 
 namespace triaxlab {
@@ -25,8 +27,12 @@ const char* stageName(Stage stage);
 struct Measurement {
     double time = 0;             ///< simulated time [s]
     std::int64_t step = 0;
-    double axialStrain = 0;      ///< eps_a [-]
-    double volumetricStrain = 0; ///< eps_v [-], < 0 dilation
+    /// eps_a of the grains [-]: from the grain envelope (specimen_state.h), which the walls'
+    /// overlap of the grains does not enter.
+    double axialStrain = 0;
+    double volumetricStrain = 0; ///< eps_v of the grains [-], < 0 dilation
+    double wallAxialStrain = 0;       ///< eps_a from the platens' positions (the machine's) [-]
+    double wallVolumetricStrain = 0;  ///< eps_v from the walls' positions [-]
     double sigma1 = 0;           ///< mean platen stress [Pa]
     double sigma3 = 0;           ///< mean lateral stress [Pa]
     std::vector<double> segmentSigma3;  ///< lateral stress of each segment [Pa]
@@ -36,7 +42,7 @@ struct Measurement {
     double unbalanced = 0;       ///< mean |net force| / mean |contact force| [-]
     double kineticEnergy = 0;    ///< translational + rotational [J]
     double inertialNumber = 0;   ///< eps_rate d50 sqrt(rho / p) [-]
-    double porosity = 0;         ///< 1 - V_solid / V [-]
+    double porosity = 0;         ///< 1 - V_solid / V, V the grain envelope's volume [-]
     double particleStress[6] = {0, 0, 0, 0, 0, 0};  ///< (1/V) sum f (x) l: xx yy zz xy xz yz [Pa]
     /// The shear band from the local shear strain of the last output.band_window_pct of axial
     /// strain (the band that is active; since the start of shearing until then; PHYSICS.md
@@ -61,7 +67,8 @@ struct Snapshot {
     Measurement latest;
 };
 
-/// The analysis curve (SI units, as deriveFeatures takes it) of a series of measurements.
+/// The analysis curve (SI units, as deriveFeatures takes it) of a series of measurements; rows
+/// whose axial strain falls below an earlier row's are left out.
 TestCurve curveOf(const std::vector<Measurement>& measurements);
 
 class TriaxialTest {
@@ -69,8 +76,10 @@ public:
     /// Builds the distribution and places the spheres; throws ConfigError/runtime_error.
     explicit TriaxialTest(const SimulationConfig& config);
 
-    /// Copy of a test (normally just generated) that will consolidate to `confining` [Pa].
-    TriaxialTest withConfiningStress(double confining) const;
+    /// Copy of a test (normally just generated) that will consolidate to `confining` [Pa], to
+    /// the target porosity of that confining stress in the config (targetPorosity()), or to
+    /// `porosity` when given.
+    TriaxialTest withConfiningStress(double confining, std::optional<double> porosity = std::nullopt) const;
 
     /// Runs until `maxSteps` more steps are done, the current stage ends (when
     /// `stopAtStageEnd`), the test finishes or fails, or requestStop() is called.
@@ -93,7 +102,16 @@ public:
     const GrainSizeDistribution& distribution() const { return m_distribution; }
     const SimulationConfig& config() const { return m_config; }
     double confiningStress() const { return m_confining; }
-    double consolidatedPorosity() const { return m_consolidatedPorosity; }
+    /// Porosity at the start of shearing, in the grain envelope [-].
+    double porosityAtShearing() const { return m_porosityAtShearing; }
+    /// The porosity the preparation aims at [-].
+    double targetPorosity() const { return m_targetPorosity; }
+    /// Friction between grains at which consolidation came to rest at the state [-].
+    double preparationFriction() const { return m_preparationFriction; }
+    /// Rests of the preparation friction search (1 with protocol.preparation = "friction").
+    int preparationRests() const { return m_preparationRests; }
+    /// Why the target porosity was not reached, with what can be (empty when it was).
+    const std::string& preparationNote() const { return m_preparationNote; }
     std::int64_t consolidationSteps() const { return m_consolidationSteps; }
     double maxInertialNumber() const { return m_maxInertial; }
     bool quasiStatic() const { return m_maxInertial <= m_config.protocol.maxInertialNumber; }
@@ -108,6 +126,9 @@ public:
 private:
     void beginGrowthStage(int index);
     void beginConsolidation();
+    void consolidated();
+    void beginSettling();
+    void setPreparationFriction(double friction);
     void attachMembrane();
     void evaluateBand(double eps);
     void beginShearing();
@@ -116,9 +137,8 @@ private:
     void stepShearing();
     bool checkHealth();
     void fail(const std::string& message);
-    double axialStrain() const;
+    double axialStrain() const;        ///< from the platens: the machine's strain, which drives the test
     double volumetricStrain() const;
-    double solidVolume() const;
     double kineticEnergy() const;     ///< translational + rotational [J]
     double unbalancedRatio() const;   ///< mean |net force| / mean |contact force| [-]
 
@@ -135,7 +155,17 @@ private:
     int m_consolidatedChecks = 0;
     double m_height0 = 0, m_volume0 = 0;
     double m_nextOutput = 0;
-    double m_consolidatedPorosity = 0;
+    GrainEnvelope m_grain0;   ///< at the start of shearing
+    double m_porosityAtShearing = 0;
+    double m_targetPorosity = 0;
+    /// Consolidation first compacts at the preparation friction (searched for the target
+    /// porosity), then settles under the config's own model and lateral boundary.
+    enum class Preparation { Compaction, Settling } m_preparation = Preparation::Compaction;
+    PreparationSearch m_search;
+    std::optional<World> m_lastLoose;   ///< the last rest that was too loose (the search returns to it)
+    double m_preparationFriction = 0;
+    int m_preparationRests = 0;
+    std::string m_preparationNote;
     double m_maxInertial = 0;
     double m_platenSpeed = 0;
     bool m_ownModel = true;   ///< the config's contact model acts (false while prepared with another modulus)

@@ -64,6 +64,11 @@ public:
     /// (friction, rolling mode): the model changes under a prepared packing.
     void setContactModel(const SimulationConfig& config);
 
+    /// Back to the state of `saved` (spheres, walls, contacts and their history, settings),
+    /// keeping this world's clock, step count, profile and threads: a stage that tries a step
+    /// and takes it back (PreparationSearch) does not turn time back.
+    void restoreState(const World& saved);
+
     /// Advances by one time step.
     void step();
     double timeStep() const { return m_dt; }

@@ -7,12 +7,14 @@
 
 namespace triaxlab::io {
 
-void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement>& rows) {
+void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement>& rows,
+                          const std::vector<std::pair<std::string, std::string>>& metadata) {
     std::ofstream out(path);
     if (!out) throw std::runtime_error(path + ": cannot write");
+    for (const auto& [key, value] : metadata) out << "# " << key << ": " << value << "\n";
     out << "eps_a_pct,q_kPa,eps_v_pct,p_kPa,sigma1_kPa,sigma3_kPa,time_s,step,coordination,unbalanced,"
            "kinetic_J,inertial,porosity,sxx_particle_kPa,syy_particle_kPa,szz_particle_kPa,localisation_index,"
-           "band_contrast,band_inclination_deg,band_thickness_mm";
+           "band_contrast,band_inclination_deg,band_thickness_mm,eps_a_walls_pct,eps_v_walls_pct";
     const std::size_t segments = rows.empty() ? 0 : rows.front().segmentSigma3.size();
     if (segments > 1)
         for (std::size_t s = 0; s < segments; ++s) out << ",sigma3_seg" << s << "_kPa";
@@ -22,7 +24,8 @@ void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement
             << m.sigma1 / 1e3 << ',' << m.sigma3 / 1e3 << ',' << m.time << ',' << m.step << ',' << m.coordination << ','
             << m.unbalanced << ',' << m.kineticEnergy << ',' << m.inertialNumber << ',' << m.porosity << ','
             << m.particleStress[0] / 1e3 << ',' << m.particleStress[1] / 1e3 << ',' << m.particleStress[2] / 1e3 << ','
-            << m.band.localisationIndex << ',' << m.band.contrast << ',' << m.band.inclination_deg << ',' << 1e3 * m.band.thickness;
+            << m.band.localisationIndex << ',' << m.band.contrast << ',' << m.band.inclination_deg << ',' << 1e3 * m.band.thickness
+            << ',' << 100 * m.wallAxialStrain << ',' << 100 * m.wallVolumetricStrain;
         if (segments > 1)
             for (double s : m.segmentSigma3) out << ',' << s / 1e3;
         out << "\n";
@@ -34,7 +37,11 @@ std::vector<Measurement> readMeasurementsCsv(const std::string& path) {
     std::ifstream in(path);
     if (!in) throw std::runtime_error(path + ": cannot open");
     std::string line;
-    if (!std::getline(in, line)) throw std::runtime_error(path + ":1: empty file");
+    int headerLine = 0;
+    do {
+        ++headerLine;
+        if (!std::getline(in, line)) throw std::runtime_error(path + ":" + std::to_string(headerLine) + ": no header line");
+    } while (line.empty() || line[0] == '#');
     std::vector<std::string> header;
     {
         std::stringstream ss(line);
@@ -47,15 +54,16 @@ std::vector<Measurement> readMeasurementsCsv(const std::string& path) {
     };
     auto column = [&](const std::string& name) {
         const int k = find(name);
-        if (k < 0) throw std::runtime_error(path + ":1: no column '" + name + "'");
+        if (k < 0) throw std::runtime_error(path + ":" + std::to_string(headerLine) + ": no column '" + name + "'");
         return k;
     };
     const int ea = column("eps_a_pct"), q = column("q_kPa"), ev = column("eps_v_pct"), pp = column("p_kPa"),
               s1 = column("sigma1_kPa"), s3 = column("sigma3_kPa"), t = column("time_s"), st = column("step");
     // Band columns are optional: runs written before they existed still open.
     const int li = find("localisation_index"), bi = find("band_inclination_deg"), bc = find("band_contrast");
+    const int wa = find("eps_a_walls_pct"), wv = find("eps_v_walls_pct"), po = find("porosity");
     std::vector<Measurement> rows;
-    for (int number = 2; std::getline(in, line); ++number) {
+    for (int number = headerLine + 1; std::getline(in, line); ++number) {
         if (line.empty()) continue;
         std::vector<double> v;
         std::stringstream ss(line);
@@ -82,6 +90,9 @@ std::vector<Measurement> readMeasurementsCsv(const std::string& path) {
         if (li >= 0) m.band.localisationIndex = v[li];
         if (bi >= 0) m.band.inclination_deg = v[bi];
         if (bc >= 0) m.band.contrast = v[bc];
+        if (wa >= 0) m.wallAxialStrain = v[wa] / 100;
+        if (wv >= 0) m.wallVolumetricStrain = v[wv] / 100;
+        if (po >= 0) m.porosity = v[po];
         rows.push_back(m);
     }
     return rows;

@@ -134,8 +134,7 @@ FreeParameter freeParameter(const std::string& path) {
 ModelEvaluator::ModelEvaluator(SimulationConfig base, std::vector<MeasuredTest> measured, std::string cacheDir, int cores)
     : m_base(std::move(base)), m_measured(std::move(measured)), m_cacheDir(std::move(cacheDir)), m_cores(cores) {
     std::stable_sort(m_measured.begin(), m_measured.end(), [](const MeasuredTest& a, const MeasuredTest& b) { return a.sigma3_kPa < b.sigma3_kPa; });
-    m_base.protocol.confining_kPa.clear();
-    for (const MeasuredTest& m : m_measured) m_base.protocol.confining_kPa.push_back(m.sigma3_kPa);
+    takeMeasuredState(m_base, m_measured);
     m_base.output.writeVtk = false;
     validate(m_base);
 }

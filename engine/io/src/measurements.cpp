@@ -218,4 +218,17 @@ void writeMeasuredCsv(const std::string& path, const MeasuredTest& t) {
         out << 100 * t.axialStrain[k] << ',' << t.deviatoricStress[k] / 1e3 << ',' << 100 * t.volumetricStrain[k] << "\n";
 }
 
+bool takeMeasuredState(SimulationConfig& config, const std::vector<MeasuredTest>& set) {
+    config.protocol.confining_kPa.clear();
+    for (const MeasuredTest& m : set) config.protocol.confining_kPa.push_back(m.sigma3_kPa);
+    const bool all = !set.empty() && std::all_of(set.begin(), set.end(), [](const MeasuredTest& m) { return m.e0 > 0; });
+    if (all) {
+        config.specimen.voidRatio.clear();
+        for (const MeasuredTest& m : set) config.specimen.voidRatio.push_back(m.e0);
+    } else if (config.specimen.voidRatio.size() > 1) {
+        config.specimen.voidRatio.clear();
+    }
+    return all;
+}
+
 }  // namespace triaxlab::io

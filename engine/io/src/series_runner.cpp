@@ -5,8 +5,14 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <cmath>
+#include <map>
 #include <mutex>
+#include <set>
+#include <optional>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "triaxlab/io/config_json.h"
@@ -23,36 +29,82 @@ std::string testStem(double sigma3) {
 }
 }  // namespace
 
+std::string testStem(const TestResult& test, int seeds) {
+    return testStem(test.sigma3) + (seeds > 1 ? "_seed" + std::to_string(test.seed) : "");
+}
+
+static std::vector<std::pair<std::string, std::string>> testMetadata(const SimulationConfig& config, const TestResult& r) {
+    auto text = [](double v) {
+        std::ostringstream s;
+        s.precision(6);
+        s << v;
+        return s.str();
+    };
+    std::vector<std::pair<std::string, std::string>> m{
+        {"name", config.name + " " + testStem(r.sigma3)},
+        {"seed", std::to_string(r.seed)},
+        {"sigma3_kPa", text(r.sigma3 / 1e3)},
+        {"e0", text(voidRatio(r.porosityAtShearing))},
+        {"porosity_at_shearing", text(r.porosityAtShearing)},
+        {"porosity_target", text(r.targetPorosity)},
+        {"preparation_friction", text(r.preparationFriction)},
+        {"strains", "eps_a_pct and eps_v_pct of the grains (walls' overlap removed); *_walls_pct from the walls"}};
+    if (!r.preparationNote.empty()) m.emplace_back("preparation_note", r.preparationNote);
+    return m;
+}
+
 bool SeriesResult::ok() const {
     return std::all_of(tests.begin(), tests.end(), [](const TestResult& t) { return t.stage == Stage::Finished; });
 }
 
 SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& options) {
     const int cores = options.cores > 0 ? options.cores : std::max(1u, std::thread::hardware_concurrency());
+    const int seeds = std::max(1, options.seeds);
     SeriesResult result;
+    result.seeds = seeds;
     std::mutex reportMutex;
     auto report = [&](int test, Stage stage, double fraction, const Measurement* latest) {
         if (!options.progress) return;
         std::lock_guard lock(reportMutex);
         options.progress(test, stage, fraction, latest);
     };
+    // Runs job(0 .. jobs-1) on `workers` threads.
+    auto pool = [](int jobs, int workers, const std::function<void(int)>& job) {
+        std::atomic<int> next{0};
+        std::vector<std::thread> threads;
+        for (int w = 0; w < workers; ++w)
+            threads.emplace_back([&] {
+                for (int i = next++; i < jobs; i = next++) job(i);
+            });
+        for (auto& t : threads) t.join();
+    };
 
-    // One generation serves every confining stress: the specimens start identical, as the
-    // paper's three tests started from one preparation procedure.
+    // One generation per packing serves every confining stress: the specimens start
+    // identical, as the paper's three tests started from one preparation procedure.
     const auto t0 = Clock::now();
-    TriaxialTest prototype(config);
-    prototype.world().setThreads(config.output.threads > 0 ? config.output.threads : cores);
-    while (prototype.stage() == Stage::Generation) {
-        prototype.advance(kChunk, true);
-        report(-1, prototype.stage(), prototype.stageProgress(), nullptr);
+    std::vector<std::optional<TriaxialTest>> prototypes(seeds);
+    {
+        const int workers = std::min(seeds, cores);
+        pool(seeds, workers, [&](int k) {
+            SimulationConfig c = config;
+            c.specimen.seed = config.specimen.seed + k;
+            TriaxialTest& p = prototypes[k].emplace(c);
+            p.world().setThreads(config.output.threads > 0 ? config.output.threads : std::max(1, cores / workers));
+            while (p.stage() == Stage::Generation) {
+                p.advance(kChunk, true);
+                if (k == 0) report(-1, p.stage(), p.stageProgress(), nullptr);
+            }
+        });
     }
+    const TriaxialTest& first = *prototypes.front();
     result.generationSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    result.generationSteps = prototype.world().stepCount();
-    result.particles = static_cast<std::int64_t>(prototype.world().particles().size());
-    result.d50 = prototype.distribution().d50;
+    result.generationSteps = first.world().stepCount();
+    result.particles = static_cast<std::int64_t>(first.world().particles().size());
+    result.d50 = first.distribution().d50;
 
     const auto& pressures = config.protocol.confining_kPa;
-    const int tests = static_cast<int>(pressures.size());
+    const int perSeed = static_cast<int>(pressures.size());
+    const int tests = perSeed * seeds;
     // Every test of a short series runs at once, so all cores stay busy until the end (with
     // three tests on two cores, running two and then the third leaves one core idle for a
     // third of the time); longer series run a core's worth at a time.
@@ -61,39 +113,45 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
     // Results do not depend on the thread count, so this only moves cores around.
     std::atomic<int> running{0};
     result.tests.resize(tests);
-    std::atomic<int> next{0};
     if (!options.outDir.empty()) std::filesystem::create_directories(options.outDir);
 
-    auto runOne = [&](int index) {
+    auto runOne = [&](int job) {
         const auto start = Clock::now();
+        const int seed = job / perSeed, index = job % perSeed;
+        const TriaxialTest& prototype = *prototypes[seed];
+        TestResult& r = result.tests[job];
+        r.sigma3 = 1e3 * pressures[index];
+        r.seed = prototype.config().specimen.seed;
+        if (prototype.stage() == Stage::Failed) {
+            r.stage = Stage::Failed;
+            r.failure = prototype.failure();
+            return;
+        }
         TriaxialTest test = prototype.withConfiningStress(1e3 * pressures[index]);
         test.world().setThreads(threadsPerTest);
         std::int64_t frame = 0, nextFrame = test.world().stepCount();
-        result.tests[index].sigma3 = 1e3 * pressures[index];
-        if (prototype.stage() == Stage::Failed) {
-            result.tests[index].stage = Stage::Failed;
-            result.tests[index].failure = prototype.failure();
-            return;
-        }
+        const bool frames = options.frameEvery > 0 && options.frame && seed == 0;
         while (test.stage() != Stage::Finished && test.stage() != Stage::Failed) {
             // Cores freed by finished tests go to the ones still running (results do not
             // depend on the thread count).
             if (config.output.threads == 0) test.world().setThreads(std::max(1, cores / std::max(1, running.load())));
             const std::int64_t chunk = options.frameEvery > 0 ? std::min(kChunk, options.frameEvery) : kChunk;
             test.advance(chunk);
-            if (options.frameEvery > 0 && options.frame && test.world().stepCount() >= nextFrame) {
+            if (frames && test.world().stepCount() >= nextFrame) {
                 options.frame(index, *test.snapshot(), frame++);
                 nextFrame += options.frameEvery;
             }
             const Measurement* latest = test.measurements().empty() ? nullptr : &test.measurements().back();
-            report(index, test.stage(), test.stageProgress(), latest);
+            report(job, test.stage(), test.stageProgress(), latest);
         }
-        TestResult& r = result.tests[index];
-        r.sigma3 = 1e3 * pressures[index];
         r.stage = test.stage();
         r.failure = test.failure();
         r.measurements = test.measurements();
-        r.consolidatedPorosity = test.consolidatedPorosity();
+        r.porosityAtShearing = test.porosityAtShearing();
+        r.targetPorosity = test.targetPorosity();
+        r.preparationFriction = test.preparationFriction();
+        r.preparationRests = test.preparationRests();
+        r.preparationNote = test.preparationNote();
         r.maxInertialNumber = test.maxInertialNumber();
         r.quasiStatic = test.quasiStatic();
         r.particles = static_cast<std::int64_t>(test.world().particles().size());
@@ -106,8 +164,8 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
             r.featuresValid = true;
         }
         if (!options.outDir.empty()) {
-            const std::string stem = options.outDir + "/" + testStem(r.sigma3);
-            writeMeasurementsCsv(stem + ".csv", r.measurements);
+            const std::string stem = options.outDir + "/" + testStem(r, seeds);
+            writeMeasurementsCsv(stem + ".csv", r.measurements, testMetadata(config, r));
             if (config.output.writeVtk) {
                 writeParticlesVtp(stem + "_particles.vtp", *test.snapshot());
                 writeWallsVtp(stem + "_walls.vtp", test.world().walls(), test.world().walls().radius.front());
@@ -115,16 +173,11 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
         }
         r.wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
     };
-    std::vector<std::thread> pool;
-    for (int w = 0; w < workers; ++w)
-        pool.emplace_back([&] {
-            for (int i = next++; i < tests; i = next++) {
-                ++running;
-                runOne(i);
-                --running;
-            }
-        });
-    for (auto& t : pool) t.join();
+    pool(tests, workers, [&](int job) {
+        ++running;
+        runOne(job);
+        --running;
+    });
 
     std::vector<FailurePoint> failure;
     for (const TestResult& r : result.tests)
@@ -140,6 +193,65 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
     return result;
 }
 
+namespace {
+nlohmann::json stats(const std::vector<double>& values) {
+    double mean = 0, var = 0;
+    for (double v : values) mean += v;
+    mean /= double(values.size());
+    for (double v : values) var += (v - mean) * (v - mean);
+    const double sd = values.size() > 1 ? std::sqrt(var / double(values.size() - 1)) : 0.0;
+    return {{"mean", mean}, {"sd", sd}, {"n", values.size()}};
+}
+
+// The scatter over the packings: per confining stress, mean, sample sd and n of every number
+// the finished tests report (bookkeeping left out); the envelope of each packing, free and
+// with c = 0, and their mean and sd.
+void addSeedStatistics(nlohmann::json& s, const SeriesResult& result, const nlohmann::json& tests) {
+    using nlohmann::json;
+    static const std::set<std::string> bookkeeping{"sigma3_kPa", "seed", "steps", "consolidation_steps", "time_step_s", "wall_s",
+                                                   "preparation_rests"};
+    std::vector<double> pressures;
+    for (const TestResult& r : result.tests)
+        if (std::find(pressures.begin(), pressures.end(), r.sigma3) == pressures.end()) pressures.push_back(r.sigma3);
+    json seedStats = json::array();
+    for (double sigma3 : pressures) {
+        std::map<std::string, std::vector<double>> values;
+        for (std::size_t k = 0; k < result.tests.size(); ++k) {
+            const TestResult& r = result.tests[k];
+            if (r.sigma3 != sigma3 || !r.featuresValid) continue;
+            for (const auto& [key, value] : tests[k].items())
+                if (value.is_number() && !bookkeeping.count(key) && std::isfinite(value.get<double>()))
+                    values[key].push_back(value.get<double>());
+        }
+        json entry{{"sigma3_kPa", sigma3 / 1e3}};
+        for (const auto& [key, v] : values) entry[key] = stats(v);
+        seedStats.push_back(entry);
+    }
+    s["seed_stats"] = seedStats;
+    json envelopes = json::array();
+    std::vector<double> phi, c, phi0;
+    std::vector<std::int64_t> seeds;
+    for (const TestResult& r : result.tests)
+        if (std::find(seeds.begin(), seeds.end(), r.seed) == seeds.end()) seeds.push_back(r.seed);
+    for (std::int64_t seed : seeds) {
+        std::vector<FailurePoint> points;
+        for (const TestResult& r : result.tests)
+            if (r.seed == seed && r.featuresValid)
+                points.push_back({1e3 * r.features.sigma3_kPa, 1e3 * (r.features.q_peak_kPa + r.features.sigma3_kPa)});
+        const FailureEnvelope free = fitFailureEnvelope(points), c0 = fitFailureEnvelope(points, true);
+        envelopes.push_back({{"seed", seed}, {"phi_deg", free.phi_deg}, {"c_kPa", free.c_kPa}, {"valid", free.valid},
+                             {"phi_c0_deg", c0.phi_deg}, {"valid_c0", c0.valid}});
+        if (free.valid) phi.push_back(free.phi_deg), c.push_back(free.c_kPa);
+        if (c0.valid) phi0.push_back(c0.phi_deg);
+    }
+    s["seed_envelopes"] = envelopes;
+    json es;
+    if (!phi.empty()) es["phi_deg"] = stats(phi), es["c_kPa"] = stats(c);
+    if (!phi0.empty()) es["phi_c0_deg"] = stats(phi0);
+    s["envelope_stats"] = es;
+}
+}  // namespace
+
 nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& result) {
     using nlohmann::json;
     json tests = json::array();
@@ -148,6 +260,7 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
         steps += r.steps;
         json t;
         t["sigma3_kPa"] = r.sigma3 / 1e3;
+        t["seed"] = r.seed;
         t["status"] = stageName(r.stage);
         if (!r.failure.empty()) t["failure"] = r.failure;
         const TestFeatures& f = r.features;
@@ -155,6 +268,7 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
         t["eps_a_peak_pct"] = f.eps_a_peak_pct;
         t["E50_MPa"] = f.E50_MPa;
         t["poisson"] = f.poisson;
+        t["poisson_initial"] = f.poisson_initial;
         t["psi_max_deg"] = f.psi_max_deg;
         t["phi_peak_deg"] = f.phi_peak_deg;
         t["q_res_kPa"] = f.q_res_kPa;
@@ -162,7 +276,12 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
         t["has_peak"] = f.hasPeak;
         t["inertial_number_max"] = r.maxInertialNumber;
         t["quasi_static"] = r.quasiStatic;
-        t["porosity_consolidated"] = r.consolidatedPorosity;
+        t["porosity_at_shearing"] = r.porosityAtShearing;
+        t["void_ratio_at_shearing"] = voidRatio(r.porosityAtShearing);
+        t["porosity_target"] = r.targetPorosity;
+        t["preparation_friction"] = r.preparationFriction;
+        t["preparation_rests"] = r.preparationRests;
+        if (!r.preparationNote.empty()) t["preparation_note"] = r.preparationNote;
         t["sigma3_measured_kPa"] = f.sigma3_kPa;
         // The shear band (PHYSICS.md section 10): the onset is where the band that is there at
         // the end formed. With hysteresis: it forms when an evaluation is localised and is gone
@@ -215,8 +334,16 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
     s["name"] = config.name;
     s["config_hash"] = configHash(config);
     s["tests"] = tests;
-    s["envelope"] = {{"phi_deg", result.envelope.phi_deg}, {"c_kPa", result.envelope.c_kPa},
-                     {"r2", result.envelope.r2}, {"valid", result.envelope.valid}};
+    auto envelopeJson = [](const FailureEnvelope& e) {
+        return json{{"phi_deg", e.phi_deg}, {"c_kPa", e.c_kPa}, {"r2", e.r2}, {"valid", e.valid}};
+    };
+    std::vector<FailurePoint> all;
+    for (const TestResult& r : result.tests)
+        if (r.featuresValid) all.push_back({1e3 * r.features.sigma3_kPa, 1e3 * (r.features.q_peak_kPa + r.features.sigma3_kPa)});
+    s["envelope"] = envelopeJson(result.envelope);
+    s["envelope_c0"] = envelopeJson(fitFailureEnvelope(all, true));
+    s["seeds"] = result.seeds;
+    if (result.seeds > 1) addSeedStatistics(s, result, tests);
     json circles = json::array();
     for (const TestResult& r : result.tests) {
         if (!r.featuresValid) continue;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "triaxlab/analysis.h"
+#include "triaxlab/config.h"
 
 namespace triaxlab::io {
 
@@ -30,6 +31,12 @@ MeasuredTest readMeasuredCsv(const std::string& path);
 /// A Karlsruhe TMD*.dat file; metadata (sigma3 = initial radial stress, e0) from `testsCsv`
 /// (default: tests.csv beside the file).
 MeasuredTest readKarlsruheDat(const std::string& path, const std::string& testsCsv = "");
+
+/// The model of a measured set (sorted by confining stress): its confining stresses and, when
+/// every test reports e0, those void ratios as specimen.void_ratio (the state each test was
+/// measured at); otherwise a specimen.void_ratio list of the config's own tests is dropped
+/// for specimen.porosity, since it does not match these tests. Returns true when e0 was taken.
+bool takeMeasuredState(SimulationConfig& config, const std::vector<MeasuredTest>& set);
 
 /// Reads each file by its kind (.dat: Karlsruhe, otherwise the lab's CSV).
 std::vector<MeasuredTest> readMeasurementSet(const std::vector<std::string>& paths);

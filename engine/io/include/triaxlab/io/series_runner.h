@@ -1,6 +1,7 @@
 #pragma once
-// Runs a configured series: one specimen generation shared by all confining stresses, then
-// the tests in parallel over the machine's cores, then the derived quantities and the files.
+// Runs a configured series: one specimen generation shared by all confining stresses (one
+// per packing with several seeds), then the tests in parallel over the machine's cores, then
+// the derived quantities, their scatter over the packings and the files.
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -15,12 +16,17 @@ struct MeasuredTest;
 
 struct TestResult {
     double sigma3 = 0;                   ///< target confining stress [Pa]
+    std::int64_t seed = 0;               ///< specimen.seed of its packing
     Stage stage = Stage::Generation;     ///< Finished, or Failed with `failure`
     std::string failure;
     std::vector<Measurement> measurements;
     TestFeatures features;
     bool featuresValid = false;
-    double consolidatedPorosity = 0;     ///< [-]
+    double porosityAtShearing = 0;       ///< in the grain envelope [-]
+    double targetPorosity = 0;           ///< [-]
+    double preparationFriction = 0;      ///< friction of the consolidation that reached the state [-]
+    int preparationRests = 0;            ///< rests of the preparation search
+    std::string preparationNote;         ///< why the target was not reached (empty when it was)
     double maxInertialNumber = 0;        ///< [-]
     bool quasiStatic = false;
     std::int64_t particles = 0, steps = 0, consolidationSteps = 0;
@@ -30,8 +36,10 @@ struct TestResult {
 };
 
 struct SeriesResult {
+    /// Packing by packing (specimen.seed, seed + 1, ...), each in protocol.confining_kPa order.
     std::vector<TestResult> tests;
-    FailureEnvelope envelope;
+    int seeds = 1;                       ///< packings per confining stress
+    FailureEnvelope envelope;            ///< over all finished tests, free intercept
     std::int64_t particles = 0;
     double generationSeconds = 0;
     std::int64_t generationSteps = 0;
@@ -40,15 +48,20 @@ struct SeriesResult {
     bool ok() const;
 };
 
-/// Progress of one test: index (-1 = the shared generation), stage, fraction of the stage.
+/// Progress of one test: index into SeriesResult::tests (-1 = the generation), stage, fraction
+/// of the stage.
 using ProgressCallback = std::function<void(int test, Stage stage, double fraction, const Measurement* latest)>;
 
-/// Called from the test's worker thread with a fresh snapshot every `frameEvery` steps.
+/// Called from the test's worker thread with a fresh snapshot every `frameEvery` steps (the
+/// first packing's tests only; test = index into protocol.confining_kPa).
 using FrameCallback = std::function<void(int test, const Snapshot& snapshot, std::int64_t frame)>;
 
 struct SeriesOptions {
     std::string outDir;                  ///< empty: write nothing
     int cores = 0;                       ///< 0 = hardware concurrency
+    /// Packings per confining stress (specimen.seed, seed + 1, ...), run in parallel; > 1
+    /// names the files test_<s3>kPa_seed<seed>.* and adds seed_stats to summary.json.
+    int seeds = 1;
     ProgressCallback progress;
     std::int64_t frameEvery = 0;         ///< steps between frames (0 = none)
     FrameCallback frame;
@@ -56,7 +69,13 @@ struct SeriesOptions {
 
 SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& options);
 
-/// summary.json: `tests`, `envelope`, `cost` and more (stable names, see README).
+/// File stem of a test in the run folder: test_<s3>kPa, with _seed<seed> when the run has
+/// several packings.
+std::string testStem(const TestResult& test, int seeds);
+
+/// summary.json: `tests`, `envelope`, `cost` and more (stable names, see README); with several
+/// packings `seed_stats` (mean, sd, n of every derived quantity per confining stress),
+/// `seed_envelopes` and `envelope_stats`.
 nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& result);
 
 /// A measurement set from a simulated series (finished tests only): Gaussian noise of

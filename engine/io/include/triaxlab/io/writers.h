@@ -2,19 +2,24 @@
 // Files a run writes: the per-test CSV time series and the VTK XML PolyData (.vtp) of the
 // particles and of the walls, which ParaView opens directly.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "triaxlab/triaxial_test.h"
 
 namespace triaxlab::io {
 
-/// Columns: eps_a_pct, q_kPa, eps_v_pct, p_kPa, sigma1_kPa, sigma3_kPa, time_s, step,
-/// coordination, unbalanced, kinetic_J, inertial, porosity, particle stress (kPa), and the
-/// lateral stress of each segment. Throws std::runtime_error if the file cannot be written.
-void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement>& rows);
+/// `# key: value` lines first (the test's state: sigma3_kPa, e0, porosity_at_shearing...;
+/// the lab's measurement format, so `measured` reads the file as a measurement; pandas with
+/// comment="#"), then the columns: eps_a_pct, q_kPa, eps_v_pct (of the grains), p_kPa,
+/// sigma1_kPa, sigma3_kPa, time_s, step, coordination, unbalanced, kinetic_J, inertial,
+/// porosity, particle stress (kPa), band, eps_a_walls_pct, eps_v_walls_pct and the lateral
+/// stress of each segment. Throws std::runtime_error if the file cannot be written.
+void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement>& rows,
+                          const std::vector<std::pair<std::string, std::string>>& metadata = {});
 
-/// Reads a CSV written by writeMeasurementsCsv back (the columns it needs by name). Throws
-/// std::runtime_error naming the file, the line and the column.
+/// Reads a CSV written by writeMeasurementsCsv back (the columns it needs by name, `#` lines
+/// skipped). Throws std::runtime_error naming the file, the line and the column.
 std::vector<Measurement> readMeasurementsCsv(const std::string& path);
 
 /// Spheres as points with radius, velocity, displacement, rotation (vector and angle) and the
