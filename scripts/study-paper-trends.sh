@@ -1,16 +1,14 @@
 #!/usr/bin/env bash
-# The documented study behind the README's "what it shows": the Hai Duong preset over three
-# seeds (pressure trends), then G and mu families at 200 kPa (the paper's section 3.5).
-# Usage: scripts/study-paper-trends.sh [OUT_DIR]   (about 10 minutes on 2 cores)
+# The documented study behind the README's "what it shows": G and mu families at 200 kPa (the
+# paper's section 3.5), seed 1, at the preset's porosity 0.41 at shearing. The pressure trends
+# over several packings are scripts/study-specimen-state.sh.
+# Usage: scripts/study-paper-trends.sh [OUT_DIR]   (about 3 minutes on 2 cores)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/study}
 cli=./build/app/triaxlab-cli
 preset=resources/presets/hai-duong-paper.json
 mkdir -p "$out"
-for seed in 1 2 3; do
-  $cli run $preset --out "$out/seed$seed" --set specimen.seed=$seed --quiet > "$out/seed$seed.log"
-done
 for g in 2.5e8 5e8 1e9; do
   $cli run $preset --out "$out/G$g" --set specimen.seed=1 --set material.shear_modulus_Pa=$g --set 'protocol.confining_kPa=[200]' --quiet > "$out/G$g.log"
 done
@@ -21,18 +19,7 @@ python3 - "$out" <<'PY'
 import json, sys, statistics as st
 out = sys.argv[1]
 def load(d): return json.load(open(f"{out}/{d}/summary.json"))
-print("## Pressure trends, Hai Duong preset, seeds 1-3 (mean +- sd)\n")
-print("| sigma3 kPa | q_peak kPa | phi_peak deg | psi_max deg | E50 MPa | eps_v end % | porosity after consolidation |")
-print("|---|---|---|---|---|---|---|")
-runs = [load(f"seed{s}") for s in (1, 2, 3)]
-for i, t in enumerate(runs[0]["tests"]):
-    def col(k): 
-        v = [r["tests"][i][k] for r in runs]
-        return f"{st.mean(v):.2f} +- {st.stdev(v):.2f}"
-    print(f"| {t['sigma3_kPa']:.0f} | {col('q_peak_kPa')} | {col('phi_peak_deg')} | {col('psi_max_deg')} | {col('E50_MPa')} | {col('eps_v_end_pct')} | {col('porosity_consolidated')} |")
-env = [r["envelope"] for r in runs]
-print(f"\nFailure envelope per seed: " + "; ".join(f"phi {e['phi_deg']:.2f} deg, c {e['c_kPa']:.2f} kPa" for e in env))
-print("\n## Contact shear modulus G at 200 kPa (seed 1)\n\n| G Pa | E50 MPa | q_peak kPa | psi_max deg | eps_v end % |\n|---|---|---|---|---|")
+print("## Contact shear modulus G at 200 kPa (seed 1)\n\n| G Pa | E50 MPa | q_peak kPa | psi_max deg | eps_v end % |\n|---|---|---|---|---|")
 for g in ("2.5e8", "5e8", "1e9"):
     t = load(f"G{g}")["tests"][0]
     print(f"| {g} | {t['E50_MPa']:.1f} | {t['q_peak_kPa']:.1f} | {t['psi_max_deg']:.2f} | {t['eps_v_end_pct']:.2f} |")

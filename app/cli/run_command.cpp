@@ -185,9 +185,15 @@ int checkCommand(const std::string& path, const std::vector<std::string>& overri
     const SimulationConfig config = io::loadConfig(path, overrides);
     const TriaxialTest test(config);
     const auto& d = test.distribution();
-    std::printf("%s: valid\n  %zu particles, diameters %.3f-%.3f mm, d50 %.3f mm, porosity %.3f\n", path.c_str(),
-                test.world().particles().size(), d.diameter.front() * 1e3, d.diameter.back() * 1e3, d.d50 * 1e3,
-                config.specimen.porosity);
+    std::printf("%s: valid\n  %zu particles, diameters %.3f-%.3f mm, d50 %.3f mm\n", path.c_str(),
+                test.world().particles().size(), d.diameter.front() * 1e3, d.diameter.back() * 1e3, d.d50 * 1e3);
+    for (std::size_t i = 0; i < config.protocol.confining_kPa.size(); ++i) {
+        const double n = targetPorosity(config, i);
+        std::printf("  sigma3 %6.0f kPa: porosity at shearing %.4f (void ratio %.4f), %s\n", config.protocol.confining_kPa[i], n,
+                    n / (1 - n),
+                    config.protocol.preparation == "porosity" ? "by lowering the preparation friction"
+                                                              : "the target of the generation only (protocol.preparation = friction)");
+    }
     World probe = test.world();
     probe.particles().setRadiusScale(1.0);
     const double dt = probe.stableTimeStep(config.protocol.timestepSafety);

@@ -28,8 +28,10 @@ GrainEnvelope grainEnvelope(const ParticleStore& p, const WallSystem& w) {
         if (const double d = r - (x.z() - w.bottom); d > 0) bottom += d * d, bottomWeight += d;
         if (const double d = r - (w.top - x.z()); d > 0) top += d * d, topWeight += d;
         if (membrane) continue;
-        const int s = w.segmentAt(x.z());
-        if (const double d = std::hypot(x.x(), x.y()) + r - w.radius[s]; d > 0) lateral[s] += d * d, lateralWeight[s] += d;
+        // Every band the sphere reaches (as the contact forces do), at its own radius.
+        const double rho = std::hypot(x.x(), x.y());
+        for (int s = w.segmentAt(x.z() - r), last = w.segmentAt(x.z() + r); s <= last; ++s)
+            if (const double d = rho + r - w.radius[s]; d > 0) lateral[s] += d * d, lateralWeight[s] += d;
     }
     e.bottomOverlap = bottomWeight > 0 ? bottom / bottomWeight : 0.0;
     e.topOverlap = topWeight > 0 ? top / topWeight : 0.0;
@@ -68,6 +70,7 @@ PreparationSearch::Next PreparationSearch::settled(double porosity) {
         m_denseFriction = m_friction;
     } else {
         m_looseFriction = m_friction;
+        m_loosePorosity = porosity;
         if (m_friction == 0) {
             note << "porosity " << m_target << " is denser than this grading reaches at rest: frictionless it has "
                  << porosity << " (at friction " << m_start << ": " << m_loosest
@@ -79,8 +82,8 @@ PreparationSearch::Next PreparationSearch::settled(double porosity) {
     if (m_rests >= kMaxRests || (m_denseFriction >= 0 && m_looseFriction - m_denseFriction < 1e-4)) {
         note << "porosity " << m_target << " was not reached within " << m_tolerance << " in " << m_rests
              << " rests: the specimen jumps from above to below it between preparation frictions "
-             << m_denseFriction << " and " << m_looseFriction << "; it shears at " << porosity
-             << " (a wider protocol.porosity_tolerance or another seed helps)";
+             << m_denseFriction << " and " << m_looseFriction << " (porosity " << porosity << " and " << m_loosePorosity
+             << "); it shears from the nearer (a wider protocol.porosity_tolerance or another seed helps)";
         m_note = note.str();
         return Next::OutOfReach;
     }

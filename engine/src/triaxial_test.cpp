@@ -64,7 +64,9 @@ TriaxialTest::TriaxialTest(const SimulationConfig& config)
     m_distribution = buildDistribution(config.grainSize, solid);
     // With a fixed preparation friction, the spheres grow to the target in the specimen's own
     // cylinder (the state is what that friction then gives).
-    const double loose = config.protocol.preparation == "porosity" ? std::min(0.75, target + kGenerationLoosening) : target;
+    double loosest = target;
+    for (std::size_t i = 0; i < config.protocol.confining_kPa.size(); ++i) loosest = std::max(loosest, triaxlab::targetPorosity(config, i));
+    const double loose = config.protocol.preparation == "porosity" ? std::min(0.75, loosest + kGenerationLoosening) : target;
     const double scale = std::cbrt((1.0 - target) / (1.0 - loose));
     placeSpheres(m_world.particles(), m_distribution, solid, scale * radius, scale * height, config.protocol.initialScale,
                  static_cast<std::uint64_t>(config.specimen.seed));
@@ -178,14 +180,14 @@ void TriaxialTest::beginConsolidation() {
     m_search = PreparationSearch(m_targetPorosity, pr.porosityTolerance, pr.preparationFriction);
     auto& s = m_world.settings();
     s.rolling = pr.preparationRolling == "free" ? RollingMode::Free : RollingMode::Blocked;
-    setPreparationFriction(pr.preparationFriction);
+    setFriction(pr.preparationFriction);
     auto& w = m_world.walls();
     w.platenMode = WallMode::Servo;
     w.lateralMode = WallMode::Servo;
     w.platenTarget = w.lateralTarget = m_confining;
 }
 
-void TriaxialTest::setPreparationFriction(double friction) {
+void TriaxialTest::setFriction(double friction) {
     m_world.settings().friction = friction;
     // Blocked rotation: the force loop takes the spheres as not spinning.
     if (m_world.settings().rolling == RollingMode::Blocked)
@@ -222,47 +224,57 @@ void TriaxialTest::stepConsolidation() {
 
 void TriaxialTest::consolidated() {
     // At rest under the confining stress.
+    const bool membraneDue = m_config.boundary.lateral == "membrane" && !m_world.walls().membrane.active();
+    if (membraneDue) {
+        // Consolidated inside the rigid cylinder: the membrane takes over at its radius, under
+        // the same pressure, and the specimen settles again (the sleeve presses into the
+        // surface voids) before the state is searched (the porosity is the membrane's).
+        attachMembrane();
+        m_consolidatedChecks = 0;
+        return;
+    }
     if (m_preparation == Preparation::Compaction) {
         ++m_preparationRests;
         if (m_config.protocol.preparation == "friction") {
             beginSettling();
             return;
         }
-        const double porosity = 1.0 - solidVolume(m_world.particles()) / grainEnvelope(m_world.particles(), m_world.walls()).volume;
+        const double porosity = grainPorosity();
         switch (m_search.settled(porosity)) {
             case PreparationSearch::Next::Accept: beginSettling(); break;
             case PreparationSearch::Next::OutOfReach:
                 m_preparationNote = m_search.note();
+                // Too dense after a bisection that ran out of rests: the last too-loose rest
+                // may be nearer the target.
+                if (porosity < m_search.target() && m_lastLoose &&
+                    std::abs(m_search.loosePorosity() - m_search.target()) < std::abs(porosity - m_search.target()))
+                    m_world.restoreState(*m_lastLoose);
                 beginSettling();
                 break;
             case PreparationSearch::Next::Lower:
                 m_lastLoose = m_world;
-                setPreparationFriction(m_search.friction());
+                setFriction(m_search.friction());
                 break;
             case PreparationSearch::Next::Retry:
                 m_world.restoreState(*m_lastLoose);
-                setPreparationFriction(m_search.friction());
+                setFriction(m_search.friction());
                 break;
         }
-        return;
-    }
-    if (m_config.boundary.lateral == "membrane" && !m_world.walls().membrane.active()) {
-        // Consolidated inside the rigid cylinder: the membrane takes over at its radius, under
-        // the same pressure, and the specimen settles again (the sleeve presses into the
-        // surface voids) before shearing starts from the new equilibrium.
-        attachMembrane();
-        m_consolidatedChecks = 0;
         return;
     }
     beginShearing();
 }
 
+double TriaxialTest::grainPorosity() const {
+    return 1.0 - solidVolume(m_world.particles()) / grainEnvelope(m_world.particles(), m_world.walls()).volume;
+}
+
 void TriaxialTest::beginSettling() {
-    // The state is reached, in one rigid cylinder, elastic, at the preparation's modulus and
-    // friction. The config's contact laws (its modulus, its yield), its friction and its
-    // lateral segments take over at the same radius and pressure, and the specimen settles
-    // under them (the same packing, its overlaps re-balanced) before shearing. So models that
-    // differ in these share a packing.
+    // The state is reached, in one rigid cylinder (or the membrane), elastic, at the
+    // preparation's modulus, friction and rotation. The config's contact laws (its modulus, its
+    // yield), its friction, its rolling law and its lateral segments take over at the same
+    // radius and pressure, and the specimen settles under them (the same packing, its overlaps
+    // re-balanced) before shearing. So models that differ in these share a packing.
     m_preparation = Preparation::Settling;
     m_preparationFriction = m_world.settings().friction;
     m_lastLoose.reset();
@@ -272,7 +284,8 @@ void TriaxialTest::beginSettling() {
         m_ownModel = true;
     }
     if (m_world.walls().segments() != finalSegments(m_config)) m_world.walls().divide(finalSegments(m_config));
-    setPreparationFriction(m_config.material.friction);
+    m_world.settings().rolling = rollingModeFromName(m_config.contact.rolling);
+    setFriction(m_config.material.friction);
 }
 
 void TriaxialTest::attachMembrane() {
@@ -289,13 +302,9 @@ void TriaxialTest::attachMembrane() {
 void TriaxialTest::beginShearing() {
     m_stage = Stage::Shearing;
     m_stageSteps = 0;
+    // Friction and rolling law are the config's since the specimen settled under them
+    // (beginSettling); platen friction and bridges come now.
     auto& s = m_world.settings();
-    s.friction = m_config.material.friction;   // final micro parameters (PHYSICS.md section 8)
-    s.rolling = rollingModeFromName(m_config.contact.rolling);
-    // Blocked rotation: the spheres stop spinning now (the force loop takes them as not
-    // spinning from this step on, and so do the platen contacts).
-    if (s.rolling == RollingMode::Blocked)
-        for (Vec3& w : m_world.particles().angularVelocity) w.setZero();
     s.platenFriction = m_config.boundary.platenFriction;
     if (m_config.contact.waterContent > 0) {
         // The bridges come with the friction, at the end of consolidation: the wet test shears
@@ -308,7 +317,21 @@ void TriaxialTest::beginShearing() {
     m_height0 = w.height();
     m_volume0 = w.volume();
     m_grain0 = grainEnvelope(m_world.particles(), w);
-    m_porosityAtShearing = 1.0 - solidVolume(m_world.particles()) / m_grain0.volume;
+    m_porosityAtShearing = grainPorosity();
+    const double tolerance = m_config.protocol.porosityTolerance;
+    if (m_config.protocol.preparation == "porosity" && m_preparationNote.empty() &&
+        std::abs(m_porosityAtShearing - m_targetPorosity) > tolerance) {
+        // Reached at rest, then lost while the config's own model settled (a friction below the
+        // preparation's, or free rotation, lets grains slide; another modulus or contact yield
+        // changes overlaps).
+        std::ostringstream note;
+        note.precision(4);
+        note << "porosity " << m_targetPorosity << " was reached in preparation, but the specimen settled to "
+             << m_porosityAtShearing << " under the config's own model (material friction " << m_config.material.friction
+             << " against the preparation's " << m_preparationFriction << ", rolling " << m_config.contact.rolling
+             << " against " << m_config.protocol.preparationRolling << ")";
+        m_preparationNote = note.str();
+    }
     m_referencePosition = m_world.particles().position;
     m_platenSpeed = 0.5 * m_config.protocol.strainRate * m_height0;
     w.platenMode = WallMode::Velocity;

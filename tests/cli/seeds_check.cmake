@@ -1,7 +1,8 @@
 # `run --seeds 3` on a coarse, short series: one CSV per packing and confining stress, each
 # with its state in the header; summary.json's seed_stats (mean, sd, n = 3 for every derived
-# quantity), seed_envelopes and envelope_stats; the porosity at shearing within the tolerance
-# of the target for every test; the plots draw the mean with a band.
+# quantity), seed_envelopes and envelope_stats; the porosity at shearing within 0.003 of the
+# target for every test, or a preparation_note saying why not; the plots draw the mean with a
+# band.
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${CLI} run ${PRESET} --out ${OUT}/run --quiet --seeds 3
                 --set grain_size.upscaling=12 --set protocol.confining_kPa=[100,300]
@@ -43,8 +44,10 @@ foreach(k RANGE ${last})
   string(REGEX REPLACE "^0\\.([0-9][0-9][0-9][0-9]?).*" "\\1" t4 "${target}0000")
   string(SUBSTRING "${t4}" 0 4 t4)
   math(EXPR off "${n4} - ${t4}")
-  if(off GREATER 30 OR off LESS -30)
-    message(FATAL_ERROR "test ${k}: porosity at shearing ${n}, target ${target}")
+  # Off the target only with a note that says why (a packing that jumps across it).
+  string(JSON note ERROR_VARIABLE none GET "${summary}" tests ${k} preparation_note)
+  if((off GREATER 30 OR off LESS -30) AND NOT none STREQUAL "NOTFOUND")
+    message(FATAL_ERROR "test ${k}: porosity at shearing ${n}, target ${target}, and no preparation_note")
   endif()
 endforeach()
 string(JSON stats LENGTH "${summary}" seed_stats)

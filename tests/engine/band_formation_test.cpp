@@ -21,7 +21,12 @@ struct Sheared {
 Sheared shear(const std::string& lateral) {
     const SimulationConfig c = io::loadConfig(std::string(TRIAXLAB_SOURCE_DIR) + "/resources/presets/hai-duong-paper.json",
                                               {"protocol.confining_kPa=[100]", "protocol.final_axial_strain_pct=12",
-                                               "output.write_vtk=false", "boundary.lateral=" + lateral});
+                                               "output.write_vtk=false", "boundary.lateral=" + lateral,
+                                               // Dense: consolidated frictionless, rolling freely (porosity about
+                                               // 0.37). At 0.41 the specimen hardens to 10 % without a clear peak and
+                                               // diffuse bands come and go in both boundaries.
+                                               "protocol.preparation=friction", "protocol.preparation_friction=0",
+                                               "protocol.preparation_rolling=free"});
     io::SeriesOptions options;
     options.cores = 1;
     Sheared s;

@@ -7,6 +7,7 @@
 
 #include "test_support.h"
 #include "triaxlab/grain_size.h"
+#include "triaxlab/specimen_state.h"
 #include "triaxlab/triaxial_test.h"
 
 namespace triaxlab {
@@ -72,9 +73,12 @@ TEST(Generator, SpecimenHasTheTargetPorosityAndSizeDistribution) {
         for (double r : p.fullRadius) total += r * r * r;
         EXPECT_NEAR(below / total, d.passing[k], 0.04) << "at " << d.diameter[k] * 1e3 << " mm";
     }
-    // Every sphere is inside the cylinder and no two overlap after placement.
+    // Every sphere is inside the generation's cylinder (0.04 looser than the target: scaled by
+    // cbrt(0.59 / 0.55)) and no two overlap after placement.
+    const double wall = t.world().walls().radius.front();
+    EXPECT_NEAR(wall, radius * std::cbrt(0.59 / 0.55), 1e-12);
     for (std::size_t i = 0; i < p.size(); ++i) {
-        EXPECT_LE(std::hypot(p.position[i].x(), p.position[i].y()) + p.radius[i], radius + 1e-12);
+        EXPECT_LE(std::hypot(p.position[i].x(), p.position[i].y()) + p.radius[i], wall + 1e-12);
         for (std::size_t j = i + 1; j < p.size(); ++j)
             ASSERT_GE((p.position[i] - p.position[j]).norm(), p.radius[i] + p.radius[j]);
     }
@@ -96,9 +100,8 @@ TEST(Generator, GrowsLooserThanTheTargetAndConsolidationReachesIt) {
     ASSERT_EQ(t.stage(), Stage::Consolidation) << t.failure();
     const auto& p = t.world().particles();
     for (std::size_t i = 0; i < p.size(); ++i) EXPECT_DOUBLE_EQ(p.radius[i], p.fullRadius[i]);
-    // Grown in a cylinder 0.04 looser than the target (walls fixed during growth; the grains
-    // touch them by a hair at most).
-    EXPECT_NEAR(t.measure().porosity, 0.45, 1e-3);
+    // Grown in a cylinder 0.04 looser than the target (walls fixed during growth).
+    EXPECT_NEAR(1.0 - solidVolume(p) / t.world().walls().volume(), 0.45, 1e-9);
     EXPECT_NEAR(t.world().walls().height(), 0.05 * std::cbrt(0.59 / 0.55), 1e-12);
     t.advance(1 << 30, true);
     ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();

@@ -1,6 +1,7 @@
-// End to end on a coarse specimen: the paper's trends for dense sand (section 3 and its
-// conclusions). Dense specimens contract then dilate, q peaks, the peak friction angle is
-// sane, and dilation falls as the confining stress rises.
+// End to end on a coarse specimen: the paper's trends (section 3 and its conclusions), each at
+// one state for every confining stress (the porosity at shearing). Dense specimens contract
+// then dilate, q peaks, the peak friction angle is sane, and dilation falls as the confining
+// stress rises; at the paper's porosity 0.41 friction and dilatancy angles fall with pressure.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -30,22 +31,28 @@ io::SeriesResult runOnTwoCores(const SimulationConfig& c) {
 }
 
 TEST(TriaxialSeries, DenseSandContractsDilatesPeaksAndDilatesLessUnderPressure) {
-    SimulationConfig c = coarseSpecimen(76, 9);   // about 1,500 spheres
+    SimulationConfig c = coarseSpecimen(76, 9);   // about 1,600 spheres
+    // Dense for spheres: porosity 0.38 at shearing, about the densest a consolidation with
+    // rotation blocked reaches at 100 kPa (frictionless, 0.378). At the paper's 0.41 these
+    // spheres harden to 10 % without a peak at 100 kPa and contract at 400 kPa (the next
+    // test; docs/specimen-state.md).
+    c.specimen.porosity = 0.38;
     c.protocol.confining_kPa = {100, 400};
     c.protocol.finalAxialStrain_pct = 10;
     const io::SeriesResult r = runOnTwoCores(c);
     ASSERT_TRUE(r.ok()) << r.tests[0].failure << r.tests[1].failure;
     for (const io::TestResult& t : r.tests) {
         const TestFeatures& f = t.features;
-        std::printf("%zd spheres, sigma3 %.0f kPa: q_peak %.1f kPa at %.2f %%, phi %.2f deg, psi %.2f deg, E50 %.1f MPa, eps_v_end %.2f %%\n",
-                    static_cast<std::ptrdiff_t>(t.particles), t.sigma3 / 1e3, f.q_peak_kPa, f.eps_a_peak_pct, f.phi_peak_deg,
-                    f.psi_max_deg, f.E50_MPa, f.eps_v_end_pct);
+        std::printf("%zd spheres, sigma3 %.0f kPa, porosity %.4f: q_peak %.1f kPa at %.2f %%, phi %.2f deg, psi %.2f deg, E50 %.1f MPa, eps_v_end %.2f %%\n",
+                    static_cast<std::ptrdiff_t>(t.particles), t.sigma3 / 1e3, t.porosityAtShearing, f.q_peak_kPa, f.eps_a_peak_pct,
+                    f.phi_peak_deg, f.psi_max_deg, f.E50_MPa, f.eps_v_end_pct);
+        EXPECT_NEAR(t.porosityAtShearing, 0.38, 0.003);
         double maxEv = -1;
         for (const Measurement& m : t.measurements) maxEv = std::max(maxEv, m.volumetricStrain);
         EXPECT_GT(maxEv, 0.0) << "contracts first at " << t.sigma3;
         EXPECT_LT(t.measurements.back().volumetricStrain, -0.005) << "dilates at " << t.sigma3;
         // q peaks inside the strain range; at 100 kPa it also softens past the peak (at 400 kPa
-        // the softening of 1,500 spheres by 10 % strain is 0-3 %, packing by packing).
+        // the softening of 1,600 spheres by 10 % strain is 0-3 %, packing by packing).
         EXPECT_LT(t.features.eps_a_peak_pct, 0.9 * c.protocol.finalAxialStrain_pct) << t.sigma3;
         if (t.sigma3 < 200e3) {
             EXPECT_TRUE(t.features.hasPeak) << t.sigma3;
@@ -58,14 +65,37 @@ TEST(TriaxialSeries, DenseSandContractsDilatesPeaksAndDilatesLessUnderPressure) 
         EXPECT_NEAR(m.particleStress[2] / m.sigma1, 1.0, 0.1);
         EXPECT_NEAR(0.5 * (m.particleStress[0] + m.particleStress[1]) / m.sigma3, 1.0, 0.1);
     }
-    // Dilation falls with pressure (robust over seeds, see README). The peak friction angle
-    // is flat within about 0.5 deg over seeds at the paper's resolution, so it is bounded,
-    // not ordered, here.
+    // Less dilation under more pressure, at one state (16.8 and 14.8 deg on this packing).
+    // Compared at different states it need not hold: each as dense as it gets (0.378 at
+    // 100 kPa, 0.369 at 400 kPa), the denser 400 kPa specimen dilated more (16.3, 17.4 deg).
     EXPECT_GT(r.tests[0].features.psi_max_deg, r.tests[1].features.psi_max_deg);
     EXPECT_LT(r.tests[0].features.eps_v_end_pct, r.tests[1].features.eps_v_end_pct - 1.0);
     EXPECT_LT(std::abs(r.tests[0].features.phi_peak_deg - r.tests[1].features.phi_peak_deg), 3.0);
     EXPECT_GT(r.tests[1].features.q_peak_kPa, 2.5 * r.tests[0].features.q_peak_kPa);
     EXPECT_TRUE(r.envelope.valid);
+}
+
+TEST(TriaxialSeries, AtThePapersPorosityFrictionAndDilatancyAnglesFallWithPressure) {
+    // The paper: "the higher the confining pressure, the smaller are both the global friction
+    // and the dilatancy angle". At its porosity 0.41 at shearing, over 4 packings of the
+    // paper preset, phi falls by 1.3 deg (2.9 standard errors) and psi by 1.7 deg (3.7) from
+    // 100 to 400 kPa, in every packing (docs/specimen-state.md); on this coarse one by 2.6
+    // and 3.2 deg.
+    SimulationConfig c = coarseSpecimen(76, 9);
+    c.specimen.porosity = 0.41;
+    c.protocol.confining_kPa = {100, 400};
+    c.protocol.finalAxialStrain_pct = 10;
+    const io::SeriesResult r = runOnTwoCores(c);
+    ASSERT_TRUE(r.ok()) << r.tests[0].failure << r.tests[1].failure;
+    for (const io::TestResult& t : r.tests) {
+        std::printf("sigma3 %.0f kPa, porosity %.4f: phi %.2f deg, psi %.2f deg, eps_v_end %.2f %%\n", t.sigma3 / 1e3,
+                    t.porosityAtShearing, t.features.phi_peak_deg, t.features.psi_max_deg, t.features.eps_v_end_pct);
+        EXPECT_NEAR(t.porosityAtShearing, 0.41, 0.003);
+    }
+    const TestFeatures &low = r.tests[0].features, &high = r.tests[1].features;
+    EXPECT_GT(low.phi_peak_deg, high.phi_peak_deg + 1.0);
+    EXPECT_GT(low.psi_max_deg, high.psi_max_deg + 1.0);
+    EXPECT_LT(low.eps_v_end_pct, high.eps_v_end_pct - 0.5);
 }
 
 io::TestResult shearAt200(const std::function<void(SimulationConfig&)>& change) {

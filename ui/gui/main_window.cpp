@@ -500,7 +500,7 @@ void MainWindow::updateStatus(const Publication& p) {
                               .arg(p.porosityAtShearing, 0, 'f', 4)
                               .arg(p.targetPorosity, 0, 'f', 3)
                         : QString("porosity %1 (target %2)").arg(p.porosity, 0, 'f', 4).arg(p.targetPorosity, 0, 'f', 3);
-    if (!p.preparationNote.empty()) m_status->setToolTip(QString::fromStdString(p.preparationNote));
+    m_status->setToolTip(QString::fromStdString(p.preparationNote));
     m_status->setText(QString("%1 | %2%3 | %11 | step %4 | t %5 ms | eps_a %6 % | %7 M particle-steps/s | I %8%9%10")
                           .arg(test, stageName(p.stage), p.running ? "" : " (paused)")
                           .arg(p.step)

@@ -89,11 +89,21 @@ void fit(QValueAxis* axis, const Range& r) {
 
 using Coordinate = std::function<double(const Measurement&)>;
 
-// y(m) of a test at axial strain eps, linear between its rows (NaN outside them).
+// The rows of a test whose axial strain does not fall below an earlier row's (the grains'
+// strain can step back by a hair; as curveOf()).
+std::vector<Measurement> monotone(const std::vector<Measurement>& rows) {
+    std::vector<Measurement> kept;
+    for (const Measurement& m : rows)
+        if (kept.empty() || m.axialStrain >= kept.back().axialStrain) kept.push_back(m);
+    return kept;
+}
+
+// y(m) of a test at axial strain eps, linear between its rows (NaN outside them); rows
+// monotone in eps.
 double atStrain(const std::vector<Measurement>& rows, double eps, const Coordinate& of) {
     const auto after = std::lower_bound(rows.begin(), rows.end(), eps,
                                         [](const Measurement& m, double e) { return m.axialStrain < e; });
-    if (after == rows.end()) return std::nan("");
+    if (after == rows.end() || (after == rows.begin() && after->axialStrain != eps)) return std::nan("");
     if (after == rows.begin() || after->axialStrain == eps) return of(*after);
     const Measurement& a = *(after - 1);
     const double t = (eps - a.axialStrain) / (after->axialStrain - a.axialStrain);
@@ -125,14 +135,19 @@ std::unique_ptr<QChart> curveChart(const std::vector<RunTest>& tests, const QStr
             k = end;
             continue;
         }
+        // Packings without rows (failed before shearing) are left out of the mean.
+        std::vector<std::vector<Measurement>> packings;
+        for (std::size_t j = k; j < end; ++j)
+            if (tests[j].rows.size() >= 2) packings.push_back(monotone(tests[j].rows));
         QList<QPointF> mean, upper, lower;
-        for (const Measurement& row : tests[k].rows) {
+        for (std::size_t row = 0; packings.size() >= 2 && row < packings.front().size(); ++row) {
+            const double eps = packings.front()[row].axialStrain;
             std::vector<double> xs, ys;
-            for (std::size_t j = k; j < end; ++j) {
-                const double x = atStrain(tests[j].rows, row.axialStrain, xOf), y = atStrain(tests[j].rows, row.axialStrain, yOf);
+            for (const auto& rows : packings) {
+                const double x = atStrain(rows, eps, xOf), y = atStrain(rows, eps, yOf);
                 if (std::isfinite(x) && std::isfinite(y)) xs.push_back(x), ys.push_back(y);
             }
-            if (xs.size() < end - k) continue;   // beyond the shortest packing's curve
+            if (xs.size() < packings.size()) continue;   // beyond the shortest packing's curve
             double mx = 0, my = 0, var = 0;
             for (std::size_t j = 0; j < xs.size(); ++j) mx += xs[j], my += ys[j];
             mx /= double(xs.size()), my /= double(ys.size());
@@ -162,7 +177,7 @@ std::unique_ptr<QChart> curveChart(const std::vector<RunTest>& tests, const QStr
         band->attachAxis(a.y);
         for (QLegendMarker* marker : a.chart->legend()->markers(band)) marker->setVisible(false);
         addLine(*a.chart, a.x, a.y, mean, QPen(c, 2),
-                sigma3Label(tests[k].sigma3_kPa) + QString(", mean of %1 (band: 1 sd)").arg(end - k));
+                sigma3Label(tests[k].sigma3_kPa) + QString(", mean of %1 (band: 1 sd)").arg(packings.size()));
         k = end;
     }
     fit(a.x, xr);

@@ -58,6 +58,8 @@ public:
     double target() const { return m_target; }
     int rests() const { return m_rests; }
     const std::string& note() const { return m_note; }
+    /// Porosity of the last rest that was too loose (-1 before one).
+    double loosePorosity() const { return m_loosePorosity; }
     Next settled(double porosity);
 
     /// Fewer than this many rests reach any target a halving of the friction can reach.
@@ -69,6 +71,7 @@ private:
     double m_looseFriction = -1;   ///< lowest friction known to leave the specimen too loose
     double m_denseFriction = -1;   ///< highest friction known to make it too dense
     double m_loosest = 0;          ///< porosity at rest at the start friction
+    double m_loosePorosity = -1;
     int m_rests = 0;
     std::string m_note;
 };

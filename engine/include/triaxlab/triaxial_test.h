@@ -128,7 +128,9 @@ private:
     void beginConsolidation();
     void consolidated();
     void beginSettling();
-    void setPreparationFriction(double friction);
+    /// Friction between grains from now on; with rotation blocked the spheres stop spinning.
+    void setFriction(double friction);
+    double grainPorosity() const;   ///< 1 - V_solid / V of the grain envelope now
     void attachMembrane();
     void evaluateBand(double eps);
     void beginShearing();

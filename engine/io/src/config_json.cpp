@@ -149,9 +149,17 @@ SimulationConfig parseConfig(const std::string& text, const std::string& source,
     };
     std::vector<std::string> leaves;
     collectLeaves(doc, "", leaves);
+    // Fields that were renamed: the error says what they are called now.
+    static const std::map<std::string, std::string> renamed{
+        {"protocol.consolidation_friction",
+         "protocol.preparation_friction (with protocol.preparation = \"friction\" for a fixed friction; the default "
+         "searches the friction that gives specimen.porosity at the start of shearing)"}};
     for (const std::string& leaf : leaves)
-        if (!known.count(leaf) && leaf.rfind("_comment", 0) != 0 && leaf.find("._comment") == std::string::npos)
+        if (!known.count(leaf) && leaf.rfind("_comment", 0) != 0 && leaf.find("._comment") == std::string::npos) {
+            if (const auto it = renamed.find(leaf); it != renamed.end())
+                throw ConfigError::located(leaf, where(leaf) + leaf + ": renamed: " + it->second);
             throw ConfigError::located(leaf, where(leaf) + leaf + ": unknown field (misspelt? see `triaxlab-cli params`)");
+        }
     try {
         visitFields(config, Binder{doc, known});
         validate(config);

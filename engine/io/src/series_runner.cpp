@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <mutex>
 #include <set>
@@ -33,25 +34,30 @@ std::string testStem(const TestResult& test, int seeds) {
     return testStem(test.sigma3) + (seeds > 1 ? "_seed" + std::to_string(test.seed) : "");
 }
 
-static std::vector<std::pair<std::string, std::string>> testMetadata(const SimulationConfig& config, const TestResult& r) {
+namespace {
+// The `# key: value` lines of a test CSV: its state (the lab's measurement format).
+std::vector<std::pair<std::string, std::string>> testMetadata(const SimulationConfig& config, const TestResult& r, int seeds) {
     auto text = [](double v) {
         std::ostringstream s;
         s.precision(6);
         s << v;
         return s.str();
     };
-    std::vector<std::pair<std::string, std::string>> m{
-        {"name", config.name + " " + testStem(r.sigma3)},
-        {"seed", std::to_string(r.seed)},
-        {"sigma3_kPa", text(r.sigma3 / 1e3)},
-        {"e0", text(voidRatio(r.porosityAtShearing))},
-        {"porosity_at_shearing", text(r.porosityAtShearing)},
-        {"porosity_target", text(r.targetPorosity)},
-        {"preparation_friction", text(r.preparationFriction)},
-        {"strains", "eps_a_pct and eps_v_pct of the grains (walls' overlap removed); *_walls_pct from the walls"}};
+    std::vector<std::pair<std::string, std::string>> m{{"name", config.name + " " + testStem(r, seeds)},
+                                                       {"sigma3_kPa", text(r.sigma3 / 1e3)},
+                                                       {"seed", std::to_string(r.seed)}};
+    if (r.porosityAtShearing > 0) {   // the test reached shearing
+        m.emplace_back("e0", text(voidRatio(r.porosityAtShearing)));
+        m.emplace_back("porosity_at_shearing", text(r.porosityAtShearing));
+    }
+    m.emplace_back("porosity_target", text(r.targetPorosity));
+    m.emplace_back("preparation_friction", text(r.preparationFriction));
+    m.emplace_back("strains", "eps_a_pct and eps_v_pct of the grains (walls' overlap removed); *_walls_pct from the walls");
     if (!r.preparationNote.empty()) m.emplace_back("preparation_note", r.preparationNote);
+    if (!r.failure.empty()) m.emplace_back("failure", r.failure);
     return m;
 }
+}  // namespace
 
 bool SeriesResult::ok() const {
     return std::all_of(tests.begin(), tests.end(), [](const TestResult& t) { return t.stage == Stage::Finished; });
@@ -68,15 +74,26 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
         std::lock_guard lock(reportMutex);
         options.progress(test, stage, fraction, latest);
     };
-    // Runs job(0 .. jobs-1) on `workers` threads.
+    // Runs job(0 .. jobs-1) on `workers` threads; the first exception a job throws is thrown
+    // here once all have stopped (a worker thread must not end the program).
     auto pool = [](int jobs, int workers, const std::function<void(int)>& job) {
         std::atomic<int> next{0};
+        std::exception_ptr error;
+        std::mutex errorMutex;
         std::vector<std::thread> threads;
         for (int w = 0; w < workers; ++w)
             threads.emplace_back([&] {
-                for (int i = next++; i < jobs; i = next++) job(i);
+                for (int i = next++; i < jobs; i = next++) {
+                    try {
+                        job(i);
+                    } catch (...) {
+                        std::lock_guard lock(errorMutex);
+                        if (!error) error = std::current_exception();
+                    }
+                }
             });
         for (auto& t : threads) t.join();
+        if (error) std::rethrow_exception(error);
     };
 
     // One generation per packing serves every confining stress: the specimens start
@@ -127,7 +144,7 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
             r.failure = prototype.failure();
             return;
         }
-        TriaxialTest test = prototype.withConfiningStress(1e3 * pressures[index]);
+        TriaxialTest test = prototype.withConfiningStress(1e3 * pressures[index], targetPorosity(config, index));
         test.world().setThreads(threadsPerTest);
         std::int64_t frame = 0, nextFrame = test.world().stepCount();
         const bool frames = options.frameEvery > 0 && options.frame && seed == 0;
@@ -159,13 +176,14 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
         r.consolidationSteps = test.consolidationSteps();
         r.timeStep = test.world().timeStep();
         r.profile = test.world().profile();
-        if (r.stage == Stage::Finished && r.measurements.size() >= 3) {
-            r.features = deriveFeatures(test.curve());
+        const TestCurve curve = test.curve();
+        if (r.stage == Stage::Finished && curve.axialStrain.size() >= 3) {
+            r.features = deriveFeatures(curve);
             r.featuresValid = true;
         }
         if (!options.outDir.empty()) {
             const std::string stem = options.outDir + "/" + testStem(r, seeds);
-            writeMeasurementsCsv(stem + ".csv", r.measurements, testMetadata(config, r));
+            writeMeasurementsCsv(stem + ".csv", r.measurements, testMetadata(config, r, seeds));
             if (config.output.writeVtk) {
                 writeParticlesVtp(stem + "_particles.vtp", *test.snapshot());
                 writeWallsVtp(stem + "_walls.vtp", test.world().walls(), test.world().walls().radius.front());
@@ -208,7 +226,7 @@ nlohmann::json stats(const std::vector<double>& values) {
 // with c = 0, and their mean and sd.
 void addSeedStatistics(nlohmann::json& s, const SeriesResult& result, const nlohmann::json& tests) {
     using nlohmann::json;
-    static const std::set<std::string> bookkeeping{"sigma3_kPa", "seed", "steps", "consolidation_steps", "time_step_s", "wall_s",
+    static const std::set<std::string> bookkeeping{"sigma3_kPa", "seed", "porosity_consolidated", "steps", "consolidation_steps", "time_step_s", "wall_s",
                                                    "preparation_rests"};
     std::vector<double> pressures;
     for (const TestResult& r : result.tests)
@@ -277,6 +295,7 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
         t["inertial_number_max"] = r.maxInertialNumber;
         t["quasi_static"] = r.quasiStatic;
         t["porosity_at_shearing"] = r.porosityAtShearing;
+        t["porosity_consolidated"] = r.porosityAtShearing;   // its name before the state was searched
         t["void_ratio_at_shearing"] = voidRatio(r.porosityAtShearing);
         t["porosity_target"] = r.targetPorosity;
         t["preparation_friction"] = r.preparationFriction;
