@@ -188,8 +188,9 @@ namespace {
 // The engine's simulation revision, part of every hash: raise it when a change to the engine
 // makes the same config simulate something else, so caches and sweep resumes do not return
 // results of the old engine. 2: contact yield and lateral segments take over a consolidated
-// elastic, rigid-walled specimen.
-constexpr int kSimulationRevision = 2;
+// elastic, rigid-walled specimen. 3: specimen.porosity is the state at shearing, reached by
+// the preparation friction search; strains and porosity of the grain envelope.
+constexpr int kSimulationRevision = 3;
 }  // namespace
 
 std::string configHash(const SimulationConfig& config) {
