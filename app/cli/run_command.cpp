@@ -61,8 +61,8 @@ int runCommand(const RunOptions& options) {
                     t.porosityAtShearing, f.q_peak_kPa, f.eps_a_peak_pct, f.E50_MPa, f.poisson, f.psi_max_deg, f.phi_peak_deg,
                     f.q_res_kPa, f.eps_v_end_pct, t.maxInertialNumber, t.quasiStatic ? "" : "  NOT quasi-static");
         if (!t.preparationNote.empty())
-            std::fprintf(stderr, "warning: sigma3 %.0f kPa: the target porosity was not reached: %s\n", t.sigma3 / 1e3,
-                         t.preparationNote.c_str());
+            std::fprintf(stderr, "warning: sigma3 %.0f kPa%s: the target porosity %.4f was not reached: %s\n", t.sigma3 / 1e3,
+                         seeded ? (", seed " + std::to_string(t.seed)).c_str() : "", t.targetPorosity, t.preparationNote.c_str());
         if (!t.quasiStatic)
             std::fprintf(stderr, "warning: sigma3 %.0f kPa: inertial number %.2e exceeds protocol.max_inertial_number %.1e; "
                                  "the result is not quasi-static (lower protocol.strain_rate_per_s)\n",
@@ -189,8 +189,8 @@ int checkCommand(const std::string& path, const std::vector<std::string>& overri
                 test.world().particles().size(), d.diameter.front() * 1e3, d.diameter.back() * 1e3, d.d50 * 1e3);
     for (std::size_t i = 0; i < config.protocol.confining_kPa.size(); ++i) {
         const double n = targetPorosity(config, i);
-        std::printf("  sigma3 %6.0f kPa: porosity at shearing %.4f (void ratio %.4f), %s\n", config.protocol.confining_kPa[i], n,
-                    n / (1 - n),
+        std::printf("  sigma3 %6.0f kPa: porosity at shearing %.4f (void ratio %.4f%s), %s\n", config.protocol.confining_kPa[i], n,
+                    n / (1 - n), config.specimen.voidRatio.empty() ? ", specimen.porosity" : ", from specimen.void_ratio",
                     config.protocol.preparation == "porosity" ? "by lowering the preparation friction"
                                                               : "the target of the generation only (protocol.preparation = friction)");
     }

@@ -330,7 +330,15 @@ void TriaxialTest::beginShearing() {
              << m_porosityAtShearing << " under the config's own model (material friction " << m_config.material.friction
              << " against the preparation's " << m_preparationFriction << ", rolling " << m_config.contact.rolling
              << " against " << m_config.protocol.preparationRolling << ")";
+        if (m_preparationFriction > m_config.material.friction && m_porosityAtShearing < m_targetPorosity)
+            note << ": the material's friction does not hold a state this loose; ask for at most about "
+                 << m_porosityAtShearing << ", or a higher material.friction";
         m_preparationNote = note.str();
+    } else if (!m_preparationNote.empty() && std::abs(m_porosityAtShearing - m_targetPorosity) > tolerance) {
+        std::ostringstream note;
+        note.precision(4);
+        note << "; under the config's own model it shears at " << m_porosityAtShearing;
+        m_preparationNote += note.str();
     }
     m_referencePosition = m_world.particles().position;
     m_platenSpeed = 0.5 * m_config.protocol.strainRate * m_height0;

@@ -213,7 +213,10 @@ void visitFields(Config& c, Visitor&& v) {
       c.contact.scaleSurfaceTension);
     v(FieldSpec{"protocol.confining_kPa", "kPa", 0.1, 1e5, "confining stress of each test"}, c.protocol.confining_kPa);
     v(FieldSpec{"protocol.strain_rate_per_s", "1/s", 1e-6, 100, "axial strain rate of shearing"}, c.protocol.strainRate);
-    v(FieldSpec{"protocol.final_axial_strain_pct", "%", 0.01, 60, "axial strain at the end of shearing"}, c.protocol.finalAxialStrain_pct);
+    v(FieldSpec{"protocol.final_axial_strain_pct", "%", 0.01, 60,
+                "end of shearing, as the platens' travel over the height (the machine's strain); the grains' axial strain "
+                "then is smaller by the walls' growing overlap of the grains (0.3-0.7 % at 10 % in the paper preset)"},
+      c.protocol.finalAxialStrain_pct);
     v(FieldSpec{"protocol.timestep_safety", "-", 0.01, 1, "time step as a fraction of the Rayleigh step"}, c.protocol.timestepSafety);
     v(FieldSpec{"protocol.initial_scale", "-", 0.1, 1, "radius scale of the randomly placed spheres"}, c.protocol.initialScale);
     v(FieldSpec{"protocol.growth_stages", "-", 1, 1000, "radius growth stages of the generation"}, c.protocol.growthStages);

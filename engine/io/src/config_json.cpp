@@ -21,6 +21,17 @@ json::json_pointer fieldPointer(const std::string& dotted) {
 }
 
 namespace {
+// Fields that were renamed: the error says what they are called now.
+const std::map<std::string, std::string>& renamedFields() {
+    static const std::map<std::string, std::string> renamed{
+        {"protocol.consolidation_friction",
+         "protocol.preparation_friction (with protocol.preparation = \"friction\" for a fixed friction; the default "
+         "searches the friction that gives specimen.porosity at the start of shearing)"}};
+    return renamed;
+}
+}  // namespace
+
+namespace {
 
 // nlohmann keeps no line numbers: find the key's line by walking the path's names in order.
 int lineOfField(const std::string& text, const std::string& dotted) {
@@ -133,7 +144,11 @@ SimulationConfig parseConfig(const std::string& text, const std::string& source,
         const auto eq = o.find('=');
         if (eq == std::string::npos || eq == 0) throw ConfigError("", "--set " + o + ": expected path.to.field=value");
         const std::string path = o.substr(0, eq);
-        if (!known.count(path)) throw ConfigError(path, "--set " + o + ": no such field (see `triaxlab-cli params`)");
+        if (!known.count(path)) {
+            if (const auto it = renamedFields().find(path); it != renamedFields().end())
+                throw ConfigError(path, "--set " + o + ": renamed: " + it->second);
+            throw ConfigError(path, "--set " + o + ": no such field (see `triaxlab-cli params`)");
+        }
         try {
             doc[fieldPointer(path)] = parseOverrideValue(o.substr(eq + 1));
         } catch (const json::exception&) {
@@ -149,14 +164,9 @@ SimulationConfig parseConfig(const std::string& text, const std::string& source,
     };
     std::vector<std::string> leaves;
     collectLeaves(doc, "", leaves);
-    // Fields that were renamed: the error says what they are called now.
-    static const std::map<std::string, std::string> renamed{
-        {"protocol.consolidation_friction",
-         "protocol.preparation_friction (with protocol.preparation = \"friction\" for a fixed friction; the default "
-         "searches the friction that gives specimen.porosity at the start of shearing)"}};
     for (const std::string& leaf : leaves)
         if (!known.count(leaf) && leaf.rfind("_comment", 0) != 0 && leaf.find("._comment") == std::string::npos) {
-            if (const auto it = renamed.find(leaf); it != renamed.end())
+            if (const auto it = renamedFields().find(leaf); it != renamedFields().end())
                 throw ConfigError::located(leaf, where(leaf) + leaf + ": renamed: " + it->second);
             throw ConfigError::located(leaf, where(leaf) + leaf + ": unknown field (misspelt? see `triaxlab-cli params`)");
         }
