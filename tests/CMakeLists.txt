@@ -139,7 +139,7 @@ if(TRIAXLAB_BUILD_GUI)
   set_tests_properties(gui_compare_synth_hidden_platen_friction PROPERTIES TIMEOUT 300 FIXTURES_SETUP compare_gui_set)
   foreach(check measuredOverlayOnLivePlots addAndCalibrateRecordsTheErrorHistory fingerprintPlotHasASeriesPerProbe)
     add_test(NAME gui_compare_${check} COMMAND triaxlab_compare_gui_tests ${check})
-    set_tests_properties(gui_compare_${check} PROPERTIES TIMEOUT 400 FIXTURES_REQUIRED compare_gui_set
+    set_tests_properties(gui_compare_${check} PROPERTIES TIMEOUT 1200 FIXTURES_REQUIRED compare_gui_set
       ENVIRONMENT "TRIAXLAB_COMPARE_SET=${compare_gui}/set;TRIAXLAB_COMPARE_OUT=${compare_gui}")
   endforeach()
 endif()

@@ -32,6 +32,10 @@ using triaxlab::gui::MainWindow;
 
 namespace {
 
+// A simulation of the small specimen takes 5-15 s alone; under `ctest -j2` beside the acceptance
+// tests, on a slower machine, the diagnosis of this file has taken more than 170 s.
+constexpr int kSimulationWaitMs = 540000;
+
 QString setDir() { return qEnvironmentVariable("TRIAXLAB_COMPARE_SET"); }
 QString outDir() { return qEnvironmentVariable("TRIAXLAB_COMPARE_OUT"); }
 
@@ -94,7 +98,7 @@ private slots:
         connect(&window, &CompareWindow::applyFittedConfig, &window, [&applied](const triaxlab::SimulationConfig& c) { applied.push_back(c); });
         window.addAndCalibrate();
         QVERIFY(window.busy());
-        QVERIFY(finished.wait(170000));
+        QVERIFY(finished.wait(kSimulationWaitMs));
         const auto& s = window.calibration()->summary();
         QVERIFY2(s.failure.empty(), s.failure.c_str());
         qInfo("error %.4f as given, %.4f at the start, %.4f after %d simulations; history of %zu", s.errorGiven, s.errorStart,
@@ -126,7 +130,7 @@ private slots:
         connect(window.calibration(), &triaxlab::gui::CalibrationPanel::step, &window, [&window] { window.cancelCalibration(); });
         finished.clear();
         window.addAndCalibrate();
-        QVERIFY(finished.wait(170000));
+        QVERIFY(finished.wait(kSimulationWaitMs));
         const auto& c = window.calibration()->summary();
         QVERIFY2(c.failure.empty(), c.failure.c_str());
         qInfo("cancelled after %zu errors, %d simulations", c.history.size(), c.simulations);
@@ -143,7 +147,7 @@ private slots:
         window.setDiagnosedEffects({"platen_friction"});
         QSignalSpy finished(&window, &CompareWindow::finished);
         window.diagnose();
-        QVERIFY(finished.wait(170000));
+        QVERIFY(finished.wait(kSimulationWaitMs));
         const triaxlab::io::Diagnosis* d = window.lastDiagnosis();
         QVERIFY(d);
         QCOMPARE(d->ranking.size(), std::size_t(1));
