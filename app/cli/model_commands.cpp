@@ -72,7 +72,13 @@ int diagnoseCommand(const ModelOptions& o) {
     for (const io::EffectScore& s : d.ranking) {
         char probe[64] = "no probe ran";
         if (s.strength != 0) std::snprintf(probe, sizeof probe, "best probe %.4g%s%s", s.strength, s.unit == "-" ? "" : " ", s.unit == "-" ? "" : s.unit.c_str());
+        if (!s.probed) {
+            std::printf("-. %-20s not ranked     (no probe ran)\n   %s\n", s.effect.c_str(), s.why.c_str());
+            continue;
+        }
         std::printf("%d. %-20s explains %5.1f %%  (%s)\n   %s\n", rank++, s.effect.c_str(), 100 * s.explained, probe, s.why.c_str());
+        for (const auto& p : s.fingerprint)
+            if (p.contains("retried")) std::printf("   probe %s\n", p["retried"].get<std::string>().c_str());
     }
     std::printf("%s\n%d simulations, %d from the cache; diagnosis in %s\n", d.conclusion.c_str(), model.simulations(), model.cacheHits(),
                 o.json.c_str());

@@ -71,24 +71,18 @@ int runCommand(const RunOptions& options) {
     if (seeded) {
         std::printf("\nmean +- sd over %d packings:\n%10s %16s %16s %14s %14s %14s\n", result.seeds, "sigma3kPa", "porosity",
                     "q_peakkPa", "E50MPa", "psi_deg", "phi_deg");
-        for (double s : config.protocol.confining_kPa) {
-            std::vector<double> n, q, e, psi, phi;
-            for (const auto& t : result.tests) {
-                if (t.stage != Stage::Finished || std::abs(t.sigma3 - 1e3 * s) > 1e-6 * t.sigma3) continue;
-                n.push_back(t.porosityAtShearing), q.push_back(t.features.q_peak_kPa), e.push_back(t.features.E50_MPa);
-                psi.push_back(t.features.psi_max_deg), phi.push_back(t.features.phi_peak_deg);
-            }
-            auto ms = [](const std::vector<double>& v, int digits) {
-                double m = 0, var = 0;
-                for (double x : v) m += x;
-                m /= std::max<std::size_t>(1, v.size());
-                for (double x : v) var += (x - m) * (x - m);
+        // The numbers of summary.json's seed_stats (one computation of the scatter).
+        const nlohmann::json stats = io::summaryJson(config, result).value("seed_stats", nlohmann::json::array());
+        for (const nlohmann::json& entry : stats) {
+            auto ms = [&entry](const char* key, int digits) {
+                if (!entry.contains(key)) return std::string("-");
                 char text[64];
-                std::snprintf(text, sizeof text, "%.*f +- %.*f", digits, m, digits, v.size() > 1 ? std::sqrt(var / (v.size() - 1)) : 0.0);
+                std::snprintf(text, sizeof text, "%.*f +- %.*f", digits, entry[key]["mean"].get<double>(), digits,
+                              entry[key]["sd"].get<double>());
                 return std::string(text);
             };
-            std::printf("%10.0f %16s %16s %14s %14s %14s\n", s, ms(n, 4).c_str(), ms(q, 1).c_str(), ms(e, 1).c_str(),
-                        ms(psi, 2).c_str(), ms(phi, 2).c_str());
+            std::printf("%10.0f %16s %16s %14s %14s %14s\n", entry["sigma3_kPa"].get<double>(), ms("porosity_at_shearing", 4).c_str(),
+                        ms("q_peak_kPa", 1).c_str(), ms("E50_MPa", 1).c_str(), ms("psi_max_deg", 2).c_str(), ms("phi_peak_deg", 2).c_str());
         }
     }
     if (result.envelope.valid)

@@ -85,7 +85,7 @@ TriaxialTest::TriaxialTest(const TriaxialTest& o)
     : m_config(o.m_config), m_distribution(o.m_distribution), m_world(o.m_world), m_initialWorld(o.m_initialWorld),
       m_stage(o.m_stage), m_failure(o.m_failure), m_confining(o.m_confining), m_growthStage(o.m_growthStage),
       m_stageSteps(o.m_stageSteps), m_consolidationSteps(o.m_consolidationSteps),
-      m_consolidatedChecks(o.m_consolidatedChecks), m_height0(o.m_height0), m_volume0(o.m_volume0),
+      m_consolidatedChecks(o.m_consolidatedChecks), m_servo(o.m_servo), m_height0(o.m_height0), m_volume0(o.m_volume0),
       m_nextOutput(o.m_nextOutput), m_grain0(o.m_grain0), m_porosityAtShearing(o.m_porosityAtShearing),
       m_targetPorosity(o.m_targetPorosity), m_preparation(o.m_preparation), m_search(o.m_search),
       m_lastLoose(o.m_lastLoose), m_preparationFriction(o.m_preparationFriction),
@@ -119,6 +119,7 @@ void TriaxialTest::reset() {
     m_referencePosition.clear();
     m_consolidationSteps = 0;
     m_consolidatedChecks = 0;
+    m_servo.restart();
     m_maxInertial = 0;
     m_height0 = m_volume0 = m_platenSpeed = m_nextOutput = m_porosityAtShearing = m_nextBand = 0;
     m_grain0 = GrainEnvelope{};
@@ -194,6 +195,7 @@ void TriaxialTest::setFriction(double friction) {
         for (Vec3& w : m_world.particles().angularVelocity) w.setZero();
     m_consolidatedChecks = 0;
     m_stageSteps = 0;
+    m_servo.restart();
 }
 
 void TriaxialTest::stepConsolidation() {
@@ -204,22 +206,60 @@ void TriaxialTest::stepConsolidation() {
     ++m_consolidationSteps;
     if (m_stageSteps % kCheckInterval != 0) return;
     const auto& w = m_world.walls();
-    const double area = w.crossSection();
-    double worst = std::max(std::abs(w.bottomForce / area - m_confining), std::abs(w.topForce / area - m_confining));
-    for (int i = 0; i < w.segments(); ++i) worst = std::max(worst, std::abs(w.segmentStress(i) - m_confining));
+    // The platens servo as a pair on their mean (WallSystem::control), which is sigma_1.
+    int worstWall = -1;   // -1: the platens, else a lateral segment
+    double worst = std::abs(w.platenStress() - m_confining);
+    for (int i = 0; i < w.segments(); ++i)
+        if (const double e = std::abs(w.segmentStress(i) - m_confining); e > worst) {
+            worst = e;
+            worstWall = i;
+        }
     worst /= m_confining;
     const double unbalanced = unbalancedRatio();
-    const bool converged = worst < m_config.protocol.stressTolerance && unbalanced < m_config.protocol.unbalancedTolerance;
+    const auto& pr = m_config.protocol;
+    const bool converged = worst < pr.stressTolerance && unbalanced < pr.unbalancedTolerance;
     m_consolidatedChecks = converged ? m_consolidatedChecks + 1 : 0;
+    bool bearing = w.bottomContacts > 0 && w.topContacts > 0;
+    for (int i = 0; i < w.segments(); ++i) bearing = bearing && w.segmentContacts[i] > 0;
+    if (w.membrane.active()) bearing = w.bottomContacts > 0 && w.topContacts > 0;
+    const std::int64_t window = std::max<std::int64_t>(20000, pr.consolidationMaxSteps / 10);
     if (m_consolidatedChecks >= kConvergedChecks) {
         consolidated();
-    } else if (m_stageSteps >= m_config.protocol.consolidationMaxSteps) {
-        std::ostringstream msg;
-        msg << "isotropic consolidation to " << m_confining / 1e3 << " kPa did not converge in " << m_stageSteps
-            << " steps (stress error " << worst * 100 << " %, unbalanced force ratio " << unbalanced
-            << "); raise protocol.consolidation_max_steps or the tolerances";
-        fail(msg.str());
+    } else if (m_servo.stalled(worst, m_stageSteps, bearing, pr.stressTolerance, window)) {
+        fail(consolidationFailure("stalled", worstWall, worst, unbalanced, m_stageSteps - m_servo.bestAt));
+    } else if (m_stageSteps >= pr.consolidationMaxSteps) {
+        fail(consolidationFailure("did not converge", worstWall, worst, unbalanced, m_stageSteps));
     }
+}
+
+std::string TriaxialTest::consolidationFailure(const char* what, int wall, double error, double unbalanced, std::int64_t steps) const {
+    const auto& w = m_world.walls();
+    double dMax = 0;
+    for (double r : m_world.particles().fullRadius) dMax = std::max(dMax, 2.0 * r);
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << "isotropic consolidation to " << m_confining / 1e3 << " kPa " << what << ": ";
+    if (wall < 0) {
+        msg << "the platens (sigma_1 " << w.platenStress() / 1e3 << " kPa) stayed " << error * 100 << " % off";
+    } else {
+        const double h = w.segmentHeight();
+        msg << (w.segments() > 1 ? "lateral segment " + std::to_string(wall + 1) + " of " + std::to_string(w.segments()) : std::string("the lateral wall"));
+        if (w.segments() > 1) msg << " (z " << 1e3 * (w.bottom + wall * h) << " to " << 1e3 * (w.bottom + (wall + 1) * h) << " mm)";
+        msg << " stayed " << error * 100 << " % off, at " << w.segmentStress(wall) / 1e3 << " kPa on "
+            << w.segmentContacts[wall] << " grain contacts";
+    }
+    msg << ", for " << steps << " steps (unbalanced force ratio " << unbalanced << ", protocol.stress_tolerance "
+        << m_config.protocol.stressTolerance * 100 << " %). ";
+    if (wall >= 0 && w.segments() > 1 && w.segmentHeight() < 2.0 * dMax) {
+        msg << "A segment " << 1e3 * w.segmentHeight() << " mm tall carries grains up to " << 1e3 * dMax
+            << " mm on a few contacts, so its stress moves in jumps: use fewer segments (boundary.segments) or finer grains "
+               "(a lower grain_size.upscaling, or calibration.upscaling for a diagnosis), or raise protocol.stress_tolerance";
+    } else if (std::string(what) == "stalled") {
+        msg << "The servos have stopped approaching the target: raise protocol.stress_tolerance, or lower boundary.servo_gain";
+    } else {
+        msg << "Raise protocol.consolidation_max_steps or the tolerances";
+    }
+    return msg.str();
 }
 
 void TriaxialTest::consolidated() {
@@ -231,6 +271,7 @@ void TriaxialTest::consolidated() {
         // surface voids) before the state is searched (the porosity is the membrane's).
         attachMembrane();
         m_consolidatedChecks = 0;
+        m_servo.restart();
         return;
     }
     if (m_preparation == Preparation::Compaction) {
@@ -317,7 +358,7 @@ void TriaxialTest::beginShearing() {
     m_height0 = w.height();
     m_volume0 = w.volume();
     m_grain0 = grainEnvelope(m_world.particles(), w);
-    m_porosityAtShearing = grainPorosity();
+    m_porosityAtShearing = 1.0 - solidVolume(m_world.particles()) / m_grain0.volume;
     const double tolerance = m_config.protocol.porosityTolerance;
     if (m_config.protocol.preparation == "porosity" && m_preparationNote.empty() &&
         std::abs(m_porosityAtShearing - m_targetPorosity) > tolerance) {

@@ -46,7 +46,7 @@ void WallSystem::divide(int segmentCount) {
 
 namespace {
 // PFC servo: v = alpha (F - F_target) / (K dt), with K the summed contact stiffness; a wall
-// with no contact moves towards the specimen at the clamp speed (PHYSICS.md section 7).
+// with no contact moves towards the specimen at the clamp speed (docs/physics.md, "Servo").
 double servoSpeed(double force, double target, double stiffness, int contacts, double alpha, double vmax, double dt) {
     if (contacts == 0 || stiffness <= 0) return -vmax;
     return std::clamp(alpha * (force - target) / (stiffness * dt), -vmax, vmax);
@@ -55,9 +55,24 @@ double servoSpeed(double force, double target, double stiffness, int contacts, d
 
 void WallSystem::control(double dt) {
     if (platenMode == WallMode::Servo) {
-        const double area = crossSection();
-        bottomVelocity = -servoSpeed(bottomForce, platenTarget * area, bottomStiffness, bottomContacts, servoGain, maxSpeed, dt);
-        topVelocity = servoSpeed(topForce, platenTarget * area, topStiffness, topContacts, servoGain, maxSpeed, dt);
+        const double target = platenTarget * crossSection();
+        if (bottomContacts > 0 && topContacts > 0 && bottomStiffness + topStiffness > 0) {
+            // Both platens bear: they close or open as a pair, at equal and opposite speeds, on
+            // the error of their mean force (what sigma_1 is). Servoed one by one, they would
+            // also carry the specimen as a whole whenever the lateral wall holds part of the
+            // axial load (the rims of unequal segments, a bridge of grains on a wall), since
+            // then neither end can reach the target: the pair climbs at the clamp speed with
+            // the walls and grains, forever (a coarse specimen with 11 segments did).
+            const double meanForce = 0.5 * (bottomForce + topForce);
+            const double stiffness = 0.5 * (bottomStiffness + topStiffness);
+            const double opening = std::clamp(servoGain * (meanForce - target) / (stiffness * dt), -maxSpeed, maxSpeed);
+            topVelocity = opening;
+            bottomVelocity = -opening;
+        } else {
+            // Approach: a platen without contact moves towards the specimen at the clamp speed.
+            bottomVelocity = -servoSpeed(bottomForce, target, bottomStiffness, bottomContacts, servoGain, maxSpeed, dt);
+            topVelocity = servoSpeed(topForce, target, topStiffness, topContacts, servoGain, maxSpeed, dt);
+        }
     } else if (platenMode == WallMode::Fixed) {
         bottomVelocity = topVelocity = 0;
     }

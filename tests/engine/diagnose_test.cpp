@@ -176,3 +176,81 @@ TEST(Calibration, WalksAnIntegerParameterToItsTruth) {
 
 }  // namespace
 }  // namespace triaxlab
+
+namespace triaxlab {
+namespace {
+
+// A probe that cannot run on the calibration specimen is retried, first on a finer specimen
+// against the calibrated model on that specimen, then at a neighbouring strength, and says so.
+// The model here is a stand-in that fails where told: what is tested is the retry, not DEM.
+TEST(Probe, FailedProbeIsRetriedOnAFinerSpecimenThenAtANeighbouringStrength) {
+    const io::EffectInfo& wall = *io::findEffect("segmented_wall");
+    auto has = [](const std::vector<std::string>& o, const std::string& what) {
+        return std::any_of(o.begin(), o.end(), [&](const std::string& s) { return s.find(what) != std::string::npos; });
+    };
+    // The residual tells which specimen ran: 1 on the calibration specimen, 2 on a finer one.
+    auto evaluation = [](bool ok, double value, const std::string& failure = "") {
+        io::Evaluation e;
+        e.ok = ok;
+        e.failure = failure;
+        if (ok) e.residual.assign(4, value);
+        return e;
+    };
+    const io::Evaluation reference = evaluation(true, 1.0);
+    const std::vector<std::string> at{"material.friction=0.3"};
+    int runs = 0;
+
+    // 11 segments stall on the coarse specimen only.
+    auto coarseFails = [&](const std::vector<std::string>& o) {
+        ++runs;
+        const bool fine = has(o, "grain_size.upscaling=");
+        EXPECT_TRUE(has(o, "material.friction=0.3"));   // always at the calibrated point
+        if (has(o, "boundary.segments=11") && !fine) return evaluation(false, 0, "consolidation stalled: lateral segment 4 of 11");
+        return evaluation(true, fine ? 2.0 : 1.0);
+    };
+    io::Probe p = io::probeEffect(coarseFails, wall, 11, wall.probes, at, reference, 12.0);
+    EXPECT_TRUE(p.ok);
+    EXPECT_EQ(p.strength, 11);
+    EXPECT_EQ(p.withEffect.residual.front(), 2.0);
+    EXPECT_EQ(p.reference.residual.front(), 2.0);   // the difference is taken on the finer specimen
+    EXPECT_NE(p.retried.find("finer specimen (grain_size.upscaling 8.57143 instead of 12)"), std::string::npos) << p.retried;
+    EXPECT_NE(p.retried.find("segment 4 of 11"), std::string::npos) << p.retried;
+    EXPECT_EQ(runs, 3);
+
+    // 11 segments fail everywhere: halfway to the other probe (5), 8 segments.
+    auto elevenFails = [&](const std::vector<std::string>& o) {
+        return has(o, "boundary.segments=11") ? evaluation(false, 0, "unstable") : evaluation(true, has(o, "grain_size") ? 2.0 : 1.0);
+    };
+    p = io::probeEffect(elevenFails, wall, 11, wall.probes, at, reference, 12.0);
+    EXPECT_TRUE(p.ok);
+    EXPECT_EQ(p.strength, 8);
+    EXPECT_EQ(p.reference.residual.front(), 1.0);
+    EXPECT_NE(p.retried.find("run at 8 segments instead of 11 segments"), std::string::npos) << p.retried;
+    EXPECT_NE(p.retried.find("also tried a finer specimen"), std::string::npos) << p.retried;
+
+    // Nothing with the effect runs: not ok, the first failure kept, every retry listed.
+    auto allFail = [&](const std::vector<std::string>& o) {
+        return has(o, "boundary.segments=") ? evaluation(false, 0, "did not converge") : evaluation(true, 1.0);
+    };
+    p = io::probeEffect(allFail, wall, 5, wall.probes, at, reference, 12.0);
+    EXPECT_FALSE(p.ok);
+    EXPECT_EQ(p.failure, "did not converge");
+    EXPECT_NE(p.retried.find("grain_size.upscaling 8.57143"), std::string::npos) << p.retried;
+    EXPECT_NE(p.retried.find("8 segments"), std::string::npos) << p.retried;
+
+    // At upscaling 1 there is no finer specimen; a result of the wrong length is a failure.
+    runs = 0;
+    auto shortCurves = [&](const std::vector<std::string>& o) {
+        ++runs;
+        io::Evaluation e = evaluation(true, 1.0);
+        if (has(o, "boundary.segments=")) e.residual.resize(2);
+        return e;
+    };
+    p = io::probeEffect(shortCurves, wall, 5, wall.probes, at, reference, 1.0);
+    EXPECT_FALSE(p.ok);
+    EXPECT_EQ(runs, 2);   // the probe and its neighbour at 8 segments
+    EXPECT_EQ(p.retried.find("finer"), std::string::npos) << p.retried;
+}
+
+}  // namespace
+}  // namespace triaxlab

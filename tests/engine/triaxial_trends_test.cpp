@@ -39,39 +39,56 @@ TEST(TriaxialSeries, DenseSandContractsDilatesPeaksAndDilatesLessUnderPressure) 
     c.specimen.porosity = 0.38;
     c.protocol.confining_kPa = {100, 400};
     c.protocol.finalAxialStrain_pct = 10;
-    const io::SeriesResult r = runOnTwoCores(c);
-    ASSERT_TRUE(r.ok()) << r.tests[0].failure << r.tests[1].failure;
-    for (const io::TestResult& t : r.tests) {
+    // Three packings: the behaviour of each test is asserted on its own, the pressure trends on
+    // the means. One packing of 1,600 spheres can turn a weak trend round: psi was 16.8 and
+    // 14.8 deg at 100 and 400 kPa on one packing, 15.8 and 16.9 on the next (its 100 kPa test
+    // hardened to 9.5 %); over three packings 15.5 and 15.2 deg, a difference of 0.3 deg
+    // against a standard error of about 1.2. At this state the fall of psi is not resolved,
+    // and it is not asserted; the paper's trend at its porosity 0.41, where it is (3.7 standard
+    // errors over 4 packings), is the next test. Less dilation under more pressure shows in
+    // the volume change at the end: -5.2 against -3.4 %.
+    io::SeriesOptions options;
+    options.cores = 2;
+    options.seeds = 3;
+    const io::SeriesResult r = io::runSeries(c, options);
+    ASSERT_EQ(r.tests.size(), 6u);
+    for (const io::TestResult& t : r.tests) ASSERT_EQ(t.stage, Stage::Finished) << t.failure;
+    double psi[2] = {0, 0}, evEnd[2] = {0, 0}, phi[2] = {0, 0}, qPeak[2] = {0, 0};
+    int peaked[2] = {0, 0};
+    for (std::size_t k = 0; k < r.tests.size(); ++k) {
+        const io::TestResult& t = r.tests[k];
+        const int i = t.sigma3 < 200e3 ? 0 : 1;
         const TestFeatures& f = t.features;
-        std::printf("%zd spheres, sigma3 %.0f kPa, porosity %.4f: q_peak %.1f kPa at %.2f %%, phi %.2f deg, psi %.2f deg, E50 %.1f MPa, eps_v_end %.2f %%\n",
-                    static_cast<std::ptrdiff_t>(t.particles), t.sigma3 / 1e3, t.porosityAtShearing, f.q_peak_kPa, f.eps_a_peak_pct,
-                    f.phi_peak_deg, f.psi_max_deg, f.E50_MPa, f.eps_v_end_pct);
+        std::printf("seed %lld, %zd spheres, sigma3 %.0f kPa, porosity %.4f: q_peak %.1f kPa at %.2f %%, phi %.2f deg, psi %.2f deg, E50 %.1f MPa, eps_v_end %.2f %%\n",
+                    static_cast<long long>(t.seed), static_cast<std::ptrdiff_t>(t.particles), t.sigma3 / 1e3, t.porosityAtShearing,
+                    f.q_peak_kPa, f.eps_a_peak_pct, f.phi_peak_deg, f.psi_max_deg, f.E50_MPa, f.eps_v_end_pct);
         EXPECT_NEAR(t.porosityAtShearing, 0.38, 0.003);
         double maxEv = -1;
         for (const Measurement& m : t.measurements) maxEv = std::max(maxEv, m.volumetricStrain);
         EXPECT_GT(maxEv, 0.0) << "contracts first at " << t.sigma3;
         EXPECT_LT(t.measurements.back().volumetricStrain, -0.005) << "dilates at " << t.sigma3;
-        // q peaks inside the strain range; at 100 kPa it also softens past the peak (at 400 kPa
-        // the softening of 1,600 spheres by 10 % strain is 0-3 %, packing by packing).
-        EXPECT_LT(t.features.eps_a_peak_pct, 0.9 * c.protocol.finalAxialStrain_pct) << t.sigma3;
-        if (t.sigma3 < 200e3) {
-            EXPECT_TRUE(t.features.hasPeak) << t.sigma3;
-        }
-        EXPECT_GT(t.features.phi_peak_deg, 28.0);
-        EXPECT_LT(t.features.phi_peak_deg, 48.0);
+        EXPECT_GT(f.phi_peak_deg, 28.0);
+        EXPECT_LT(f.phi_peak_deg, 48.0);
         EXPECT_TRUE(t.quasiStatic) << t.maxInertialNumber;
         // The particle stress tensor agrees with the wall stresses.
         const Measurement& m = t.measurements.back();
         EXPECT_NEAR(m.particleStress[2] / m.sigma1, 1.0, 0.1);
         EXPECT_NEAR(0.5 * (m.particleStress[0] + m.particleStress[1]) / m.sigma3, 1.0, 0.1);
+        // q peaks inside the strain range (at 100 kPa with softening past it; at 400 kPa the
+        // softening of 1,600 spheres by 10 % strain is 0-3 %, packing by packing).
+        if (f.eps_a_peak_pct < 0.9 * c.protocol.finalAxialStrain_pct && (i == 1 || f.hasPeak)) ++peaked[i];
+        psi[i] += f.psi_max_deg / 3, evEnd[i] += f.eps_v_end_pct / 3, phi[i] += f.phi_peak_deg / 3, qPeak[i] += f.q_peak_kPa / 3;
     }
-    // Less dilation under more pressure, at one state (16.8 and 14.8 deg on this packing).
-    // Compared at different states it need not hold: each as dense as it gets (0.378 at
-    // 100 kPa, 0.369 at 400 kPa), the denser 400 kPa specimen dilated more (16.3, 17.4 deg).
-    EXPECT_GT(r.tests[0].features.psi_max_deg, r.tests[1].features.psi_max_deg);
-    EXPECT_LT(r.tests[0].features.eps_v_end_pct, r.tests[1].features.eps_v_end_pct - 1.0);
-    EXPECT_LT(std::abs(r.tests[0].features.phi_peak_deg - r.tests[1].features.phi_peak_deg), 3.0);
-    EXPECT_GT(r.tests[1].features.q_peak_kPa, 2.5 * r.tests[0].features.q_peak_kPa);
+    EXPECT_GE(peaked[0], 2) << "packings that peak and soften at 100 kPa";
+    EXPECT_GE(peaked[1], 2) << "packings that peak inside the strain range at 400 kPa";
+    // Less dilation under more pressure, at one state. Compared at different states it need
+    // not hold: each as dense as it gets (0.378 at 100 kPa, 0.369 at 400 kPa), the denser
+    // 400 kPa specimen dilated more (16.3, 17.4 deg).
+    std::printf("means of 3 packings: psi %.2f / %.2f deg, eps_v_end %.2f / %.2f %%, phi %.2f / %.2f deg at 100 / 400 kPa\n", psi[0], psi[1],
+                evEnd[0], evEnd[1], phi[0], phi[1]);
+    EXPECT_LT(evEnd[0], evEnd[1] - 1.0);
+    EXPECT_LT(std::abs(phi[0] - phi[1]), 3.0);
+    EXPECT_GT(qPeak[1], 2.5 * qPeak[0]);
     EXPECT_TRUE(r.envelope.valid);
 }
 

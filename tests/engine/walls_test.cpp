@@ -1,10 +1,11 @@
-// Servo-controlled walls and the volume of a segmented boundary (PHYSICS.md sections 1, 7).
+// Servo-controlled walls and the volume of a segmented boundary (docs/physics.md, "Conventions", "Servo").
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "test_support.h"
+#include "triaxlab/io/config_json.h"
 #include "triaxlab/triaxial_test.h"
 
 namespace triaxlab {
@@ -117,6 +118,93 @@ TEST(Servo, ConsolidationReachesAndHoldsTheConfiningStress) {
     }
 }
 
+
+// When the lateral wall holds part of the axial load (here 40 kPa of it: the rims of unequal
+// segments), the top platen bears more than the bottom and neither can reach the target on its
+// own. The pair moves on the mean: at the target it stands still instead of both platens
+// climbing at the clamp speed with the specimen.
+TEST(Servo, PlatensMoveAsAPairOnTheirMeanForce) {
+    WallSystem w;
+    w.setup(0.019, 0.0, 0.08, 11);
+    w.platenMode = WallMode::Servo;
+    w.platenTarget = 400e3;
+    const double area = w.crossSection();
+    w.bottomContacts = 33;
+    w.topContacts = 29;
+    w.bottomStiffness = 3.3e6;
+    w.topStiffness = 2.9e6;
+    w.bottomForce = 380e3 * area;
+    w.topForce = 420e3 * area;
+    const double dt = 1e-6;
+    w.control(dt);
+    EXPECT_NEAR(w.topVelocity, 0.0, 1e-12);
+    EXPECT_NEAR(w.bottomVelocity, 0.0, 1e-12);
+    // Above the target on average: they open, at equal and opposite speeds, at the servo's
+    // speed for the pair's mean stiffness: alpha (F - F_t) / (K dt).
+    w.bottomForce = 400e3 * area;
+    w.topForce = 401e3 * area;
+    w.control(dt);
+    const double expected = 0.5 * (0.5e3 * area) / (3.1e6 * dt);
+    ASSERT_LT(expected, w.maxSpeed);
+    EXPECT_NEAR(w.topVelocity, expected, 1e-9 * expected);
+    EXPECT_DOUBLE_EQ(w.bottomVelocity, -w.topVelocity);
+    // A platen without contact still comes in at the clamp speed.
+    w.topContacts = 0;
+    w.topStiffness = 0;
+    w.control(dt);
+    EXPECT_DOUBLE_EQ(w.topVelocity, -w.maxSpeed);
+}
+
+TEST(ServoProgress, StallsOnlyWhenTheErrorStopsFalling) {
+    const double tolerance = 0.01;
+    const std::int64_t window = 1000;
+    ServoProgress p;
+    // Walls not yet bearing: never stalled, however long.
+    for (std::int64_t s = 100; s <= 5000; s += 100) EXPECT_FALSE(p.stalled(1.0, s, false, tolerance, window));
+    // Falling by 2 % a check: progress.
+    double e = 0.5;
+    std::int64_t s = 5000;
+    for (; e > 0.03; e *= 0.98, s += 100) EXPECT_FALSE(p.stalled(e, s, true, tolerance, window)) << s;
+    // Stuck at 3 %, wobbling by 0.5 %: stalled once a window has passed since the best.
+    const std::int64_t since = s;
+    bool stalled = false;
+    for (int k = 0; !stalled && k < 100; ++k, s += 100) stalled = p.stalled(e * (1 + 0.005 * (k % 2)), s, true, tolerance, window);
+    EXPECT_TRUE(stalled);
+    EXPECT_NEAR(double(s - since), double(window), 200.0);
+    // Stuck below the tolerance is not a stall (the unbalanced force decides there).
+    ServoProgress q;
+    for (std::int64_t t = 100; t < 10000; t += 100) EXPECT_FALSE(q.stalled(0.005, t, true, tolerance, window));
+}
+
+// The coarse specimens of a diagnosis (issue: the segmented wall's probes failed): the paper's
+// grains upscaled 12x (grains up to 10.7 mm, the specimen 3.6 of them across), free rotation,
+// a fixed preparation friction, 5 and 11 segments (7-16 mm tall), at 400 and 800 kPa. Each
+// consolidates, with every segment and the platens' mean within the tolerance, and the
+// specimen stays where it was built (servoed one by one, the platens carried the specimen
+// upwards at the clamp speed, 10 cm in 200,000 steps, and never converged).
+TEST(Servo, CoarseSegmentedSpecimensConsolidate) {
+    for (int segments : {5, 11}) {
+        const SimulationConfig c = io::loadConfig(std::string(TRIAXLAB_SOURCE_DIR) + "/resources/presets/hai-duong-paper.json",
+                                                  {"grain_size.upscaling=12", "contact.rolling=\"free\"", "boundary.lateral=\"segmented\"",
+                                                   "boundary.segments=" + std::to_string(segments), "protocol.preparation=\"friction\"",
+                                                   "protocol.confining_kPa=[400,800]"});
+        TriaxialTest generated(c);
+        generated.advance(1 << 30, true);
+        ASSERT_EQ(generated.stage(), Stage::Consolidation) << generated.failure();
+        const double middle = 0.5 * (generated.world().walls().bottom + generated.world().walls().top);
+        for (double confining : {400e3, 800e3}) {
+            TriaxialTest t = generated.withConfiningStress(confining);
+            t.advance(1 << 30, true);
+            ASSERT_EQ(t.stage(), Stage::Shearing) << segments << " segments, " << confining / 1e3 << " kPa: " << t.failure();
+            const auto& w = t.world().walls();
+            ASSERT_EQ(w.segments(), segments);
+            EXPECT_NEAR(w.platenStress() / confining, 1.0, c.protocol.stressTolerance);
+            for (int i = 0; i < segments; ++i) EXPECT_NEAR(w.segmentStress(i) / confining, 1.0, c.protocol.stressTolerance) << "segment " << i;
+            EXPECT_NEAR(0.5 * (w.bottom + w.top), middle, 2e-3) << segments << " segments, " << confining / 1e3 << " kPa";
+            EXPECT_LT(t.consolidationSteps(), 100000);
+        }
+    }
+}
 }  // namespace
 }  // namespace triaxlab
 

@@ -394,8 +394,9 @@ void CompareWindow::showDiagnosis(const io::Diagnosis& d, std::vector<plots::Fin
         const io::EffectScore& s = d.ranking[i];
         const int r = static_cast<int>(i);
         m_ranking->setItem(r, 0, cell(QString::fromStdString(s.effect)));
-        m_ranking->setItem(r, 1, cell(QString("%1 %").arg(100 * s.explained, 0, 'f', 0)));
-        m_ranking->setItem(r, 2, cell(QString("%1 %2").arg(s.strength, 0, 'g', 3).arg(s.unit == "-" ? QString() : QString::fromStdString(s.unit))));
+        m_ranking->setItem(r, 1, cell(s.probed ? QString("%1 %").arg(100 * s.explained, 0, 'f', 0) : QString("not probed")));
+        m_ranking->setItem(r, 2, cell(s.probed ? QString("%1 %2").arg(s.strength, 0, 'g', 3).arg(s.unit == "-" ? QString() : QString::fromStdString(s.unit))
+                                               : QString("none ran")));
         m_ranking->setItem(r, 3, cell(QString::fromStdString(s.why)));
     }
     m_ranking->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);

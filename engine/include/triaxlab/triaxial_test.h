@@ -1,5 +1,5 @@
 #pragma once
-// One drained triaxial test as a sequence of stages (PHYSICS.md section 8): generation,
+// One drained triaxial test as a sequence of stages (docs/physics.md, "Protocol"): generation,
 // isotropic consolidation, drained shearing. The owner drives it a chunk of steps at a time,
 // so it can be paused, stepped, reset and queried between steps (the GUI's engine thread and
 // the CLI both do this), and it publishes read-only snapshots.
@@ -45,8 +45,8 @@ struct Measurement {
     double porosity = 0;         ///< 1 - V_solid / V, V the grain envelope's volume [-]
     double particleStress[6] = {0, 0, 0, 0, 0, 0};  ///< (1/V) sum f (x) l: xx yy zz xy xz yz [Pa]
     /// The shear band from the local shear strain of the last output.band_window_pct of axial
-    /// strain (the band that is active; since the start of shearing until then; PHYSICS.md
-    /// section 10), evaluated every output.band_interval_pct; rows between evaluations repeat
+    /// strain (the band that is active; since the start of shearing until then; docs/physics.md,
+    /// "Local strain and shear bands"), evaluated every output.band_interval_pct; rows between evaluations repeat
     /// the last one. localisationIndex 0 before the first.
     ShearBand band;
 };
@@ -70,6 +70,26 @@ struct Snapshot {
 /// The analysis curve (SI units, as deriveFeatures takes it) of a series of measurements; rows
 /// whose axial strain falls below an earlier row's are left out.
 TestCurve curveOf(const std::vector<Measurement>& measurements);
+
+/// Progress of a consolidation's servos: the worst wall stress error at each check. Stalled
+/// when the error has stayed above the tolerance without improving on its best by 1 % for a
+/// window of steps while every wall bears: the servos have stopped approaching the target
+/// (lumpy stress on a wall that holds a few large grains, a limit cycle), and more steps will
+/// not help.
+struct ServoProgress {
+    double best = 1e300;
+    std::int64_t bestAt = 0;
+    void restart() { best = 1e300; bestAt = 0; }
+    /// True when stalled: `error` at `step` (counted from the last restart), every wall bearing.
+    bool stalled(double error, std::int64_t step, bool wallsBear, double tolerance, std::int64_t window) {
+        if (!wallsBear || error < 0.99 * best) {
+            if (wallsBear) best = error;
+            bestAt = step;
+            return false;
+        }
+        return error > tolerance && step - bestAt >= window;
+    }
+};
 
 class TriaxialTest {
 public:
@@ -136,6 +156,8 @@ private:
     void beginShearing();
     void stepGeneration();
     void stepConsolidation();
+    /// Why consolidation failed, naming the wall that is off (-1: the platens) and what to change.
+    std::string consolidationFailure(const char* what, int wall, double error, double unbalanced, std::int64_t steps) const;
     void stepShearing();
     bool checkHealth();
     void fail(const std::string& message);
@@ -155,6 +177,7 @@ private:
     std::int64_t m_stageSteps = 0;
     std::int64_t m_consolidationSteps = 0;
     int m_consolidatedChecks = 0;
+    ServoProgress m_servo;
     double m_height0 = 0, m_volume0 = 0;
     double m_nextOutput = 0;
     GrainEnvelope m_grain0;   ///< at the start of shearing

@@ -199,8 +199,9 @@ namespace {
 // makes the same config simulate something else, so caches and sweep resumes do not return
 // results of the old engine. 2: contact yield and lateral segments take over a consolidated
 // elastic, rigid-walled specimen. 3: specimen.porosity is the state at shearing, reached by
-// the preparation friction search; strains and porosity of the grain envelope.
-constexpr int kSimulationRevision = 3;
+// the preparation friction search; strains and porosity of the grain envelope. 4: the platens
+// servo as a pair on their mean force; a consolidation that stalls fails early.
+constexpr int kSimulationRevision = 4;
 }  // namespace
 
 std::string configHash(const SimulationConfig& config) {

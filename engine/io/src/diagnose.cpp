@@ -58,7 +58,7 @@ const std::vector<EffectInfo>& effectCatalogue() {
     static const std::vector<EffectInfo> catalogue{
         {"rolling_resistance",
          "Resistance of grains to rolling over each other, standing for grain shape and interlocking: an "
-         "elastic-plastic rolling spring whose moment is capped at mu_r R* Fn (PHYSICS.md section 4)",
+         "elastic-plastic rolling spring whose moment is capped at mu_r R* Fn (docs/physics.md, Rolling resistance)",
          "contact.rolling_friction", "-", 0.005, 1.0, true, false, {"contact.rolling=\"rrlinear\""}, {0.05, 0.25},
          [](const json& c) { return configValue(c, "contact.rolling") != "free"; }},
         {"platen_friction",
@@ -491,6 +491,76 @@ std::string joinTop(const std::vector<Change>& c, std::size_t count) {
 
 }  // namespace
 
+Probe probeEffect(const EvaluateFn& evaluate, const EffectInfo& effect, double strength, const std::vector<double>& others,
+                  const std::vector<std::string>& at, const Evaluation& reference, double upscaling) {
+    auto overridesFor = [&](double s, const std::string& specimen) {
+        std::vector<std::string> o = at;
+        for (const std::string& e : effectOverrides(effect, s)) o.push_back(e);
+        if (!specimen.empty()) o.push_back(specimen);
+        return o;
+    };
+    auto usable = [&](const Evaluation& e) { return e.ok && e.residual.size() == reference.residual.size(); };
+    auto unit = [&] { return effect.unit == "-" ? std::string() : " " + effect.unit; };
+    Probe p;
+    p.strength = strength;
+    p.reference = reference;
+    p.withEffect = evaluate(overridesFor(strength, ""));
+    if (usable(p.withEffect)) {
+        p.ok = true;
+        return p;
+    }
+    p.failure = p.withEffect.failure.empty() ? "its curves do not cover the measurement" : p.withEffect.failure;
+    std::vector<std::string> tried;
+    // 1. The same strength on a finer specimen, against the calibrated model on that specimen.
+    const double finer = upscaling / kFinerSpecimen;
+    if (upscaling > 1.0 && finer >= 1.0) {
+        const std::string specimen = "grain_size.upscaling=" + number(finer);
+        std::vector<std::string> ref = at;
+        ref.push_back(specimen);
+        const Evaluation fineReference = evaluate(ref);
+        if (usable(fineReference)) {
+            const Evaluation fine = evaluate(overridesFor(strength, specimen));
+            if (usable(fine)) {
+                p.ok = true;
+                p.withEffect = fine;
+                p.reference = fineReference;
+                p.retried = "run on a finer specimen (grain_size.upscaling " + number(finer) + " instead of " + number(upscaling) +
+                            ") because on the calibration specimen: " + p.failure;
+                return p;
+            }
+            tried.push_back("a finer specimen (grain_size.upscaling " + number(finer) + "): " + fine.failure);
+        } else {
+            tried.push_back("a finer specimen (grain_size.upscaling " + number(finer) + "), where the calibrated model itself fails: " +
+                            fineReference.failure);
+        }
+    }
+    // 2. A neighbouring strength, halfway (on the effect's scale) to the nearest other probe.
+    const double* nearest = nullptr;
+    for (const double& o : others)
+        if (o != strength && (!nearest || std::abs(o - strength) < std::abs(*nearest - strength))) nearest = &o;
+    if (nearest) {
+        double s = effect.logScale && strength > 0 && *nearest > 0 ? std::sqrt(strength * *nearest) : 0.5 * (strength + *nearest);
+        if (effect.integer) s = std::round(s);
+        if (s != strength && s != *nearest) {
+            const Evaluation neighbour = evaluate(overridesFor(s, ""));
+            if (usable(neighbour)) {
+                p.ok = true;
+                p.strength = s;
+                p.withEffect = neighbour;
+                p.retried = "run at " + number(s) + unit() + " instead of " + number(strength) + unit() + " because: " + p.failure;
+                if (!tried.empty()) p.retried += "; also tried " + tried.front();
+                return p;
+            }
+            tried.push_back(number(s) + unit() + ": " + neighbour.failure);
+        }
+    }
+    if (!tried.empty()) {
+        p.retried = "also tried";
+        for (std::size_t k = 0; k < tried.size(); ++k) p.retried += (k ? "; " : " ") + tried[k];
+    }
+    return p;
+}
+
 Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free, const DiagnoseOptions& options,
                    const std::function<void(const std::string&)>& log) {
     auto say = [&](const std::string& s) { if (log) log(s); };
@@ -563,18 +633,24 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         score.fingerprint = json::array();
         double bestExplained = -1e300, bestAlpha = 0;
         std::vector<Change> bestChanges;
+        std::string firstFailure;
         for (double s : effect->probes) {
-            std::vector<std::string> o = d.calibration.bestOverrides;
-            for (const std::string& e : effectOverrides(*effect, s)) o.push_back(e);
             say("fingerprint of " + effect->name + " at " + number(s) + (effect->unit == "-" ? "" : " " + effect->unit));
-            const Evaluation e = model.evaluate(o);
-            json probe = {{"strength", s}, {"error", e.error}, {"ok", e.ok}};
-            if (!e.ok || e.residual.size() != star.residual.size()) {
-                probe["failure"] = e.failure;
+            const Probe run = probeEffect([&](const std::vector<std::string>& o) { return model.evaluate(o); }, *effect, s,
+                                          effect->probes, d.calibration.bestOverrides, star, model.base().grainSize.upscaling);
+            const Evaluation& e = run.withEffect;
+            json probe = {{"strength", run.strength}, {"error", e.error}, {"ok", run.ok}};
+            if (!run.retried.empty()) {
+                probe["retried"] = run.retried;
+                say("  " + run.retried);
+            }
+            if (!run.ok) {
+                probe["failure"] = run.failure;
+                if (firstFailure.empty()) firstFailure = run.failure + (run.retried.empty() ? "" : "; " + run.retried);
                 score.fingerprint.push_back(probe);
                 continue;
             }
-            const Eigen::VectorXd delta = asVector(e.residual) - r;
+            const Eigen::VectorXd delta = asVector(e.residual) - asVector(run.reference.residual);
             const Eigen::VectorXd pd = project(delta);
             // The effect's own direction, at any share of this strength up to all of it.
             double alpha = pd.squaredNorm() > 0 ? -pd.dot(pr) / pd.squaredNorm() : 0.0;
@@ -588,13 +664,14 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
             if (explained > bestExplained) {
                 bestExplained = explained;
                 bestAlpha = alpha;
-                score.strength = s;
+                score.strength = run.strength;
                 bestChanges = moved;
             }
         }
         score.explained = std::max(0.0, bestExplained);
         if (bestExplained <= -1e299) {
-            score.why = "every probe of this effect failed to run; see the fingerprint";
+            score.probed = false;
+            score.why = "could not be probed, so it is not ranked: " + firstFailure;
         } else {
             char head[200];
             std::snprintf(head, sizeof head, "at %s%s it moves %s", number(score.strength).c_str(),
@@ -612,10 +689,21 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         }
         d.ranking.push_back(score);
     }
-    std::sort(d.ranking.begin(), d.ranking.end(), [](const EffectScore& a, const EffectScore& b) { return a.explained > b.explained; });
+    // Effects that could not be probed come last and are named in the conclusion: they are
+    // not ranked, their share is unknown.
+    std::stable_sort(d.ranking.begin(), d.ranking.end(), [](const EffectScore& a, const EffectScore& b) {
+        return a.probed != b.probed ? a.probed : a.explained > b.explained;
+    });
+    std::string unprobed;
+    for (const EffectScore& s : d.ranking)
+        if (!s.probed) unprobed += (unprobed.empty() ? "" : ", ") + s.effect;
     const bool withinScatter = d.seedScatter > 0 && d.errorCalibrated < 1.5 * d.seedScatter;
     if (d.ranking.empty()) {
         d.conclusion = "every effect of the catalogue is already in the model";
+    } else if (!d.ranking.front().probed) {
+        d.conclusion = "no candidate effect could be probed on this specimen (" + unprobed +
+                       "): see each effect's reason; a finer calibration specimen (calibration.upscaling) may let them run";
+        unprobed.clear();
     } else if (d.ranking.front().explained < options.explainedThreshold) {
         char buf[400];
         std::snprintf(buf, sizeof buf,
@@ -641,6 +729,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
                       d.ranking.front().effect.c_str(), 100 * d.ranking.front().explained, d.ranking.front().effect.c_str());
         d.conclusion = buf;
     }
+    if (!unprobed.empty()) d.conclusion += "; not ranked because no probe of it could run: " + unprobed + " (see its reason)";
     return d;
 }
 
@@ -648,7 +737,7 @@ json Diagnosis::json() const {
     nlohmann::json ranked = nlohmann::json::array();
     for (const EffectScore& s : ranking)
         ranked.push_back({{"effect", s.effect}, {"explained", s.explained}, {"strength", s.strength}, {"unit", s.unit},
-                          {"why", s.why}, {"fingerprint", s.fingerprint}});
+                          {"why", s.why}, {"probed", s.probed}, {"fingerprint", s.fingerprint}});
     nlohmann::json params = nlohmann::json::object();
     for (const auto& [p, v] : calibration.parameters) params[p] = v;
     return {{"error_before", errorBefore},

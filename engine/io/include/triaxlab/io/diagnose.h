@@ -147,6 +147,26 @@ AddedEffect addEffect(const EffectInfo& effect, std::vector<FreeParameter> free,
 Calibration calibrate(ModelEvaluator& model, const std::vector<FreeParameter>& free, const std::vector<std::string>& fixed,
                       const CalibrationOptions& options, const std::function<void(int, double, double)>& onIteration = {});
 
+/// One probe of an effect as the diagnosis runs it. When the model with the effect cannot run
+/// on the calibration specimen (a consolidation that cannot converge, an instability), the
+/// probe is retried on a finer specimen (grain_size.upscaling divided by kFinerSpecimen, with
+/// the calibrated model run on it as the reference), then at a strength halfway to the nearest
+/// other probe; `retried` says what was done and why.
+struct Probe {
+    bool ok = false;
+    double strength = 0;           ///< the strength simulated (a neighbouring one after a retry)
+    Evaluation withEffect;         ///< the model with the effect
+    Evaluation reference;          ///< the calibrated model on the same specimen
+    std::string failure;           ///< the first failure (when retried or not ok)
+    std::string retried;           ///< what was done instead of the asked probe ("" when it ran)
+};
+inline constexpr double kFinerSpecimen = 1.4;   ///< upscaling divisor of a retry (2.7x the spheres)
+using EvaluateFn = std::function<Evaluation(const std::vector<std::string>& overrides)>;
+/// `at` are the calibrated model's overrides, `reference` its evaluation on the calibration
+/// specimen (grain_size.upscaling `upscaling`), `others` the effect's other probe strengths.
+Probe probeEffect(const EvaluateFn& evaluate, const EffectInfo& effect, double strength, const std::vector<double>& others,
+                  const std::vector<std::string>& at, const Evaluation& reference, double upscaling);
+
 struct EffectScore {
     std::string effect;
     double explained = 0;       ///< share of the remaining residual explained beyond re-tuning [0, 1]
@@ -154,6 +174,7 @@ struct EffectScore {
     std::string unit;
     std::string why;            ///< plain-language reason from the fingerprint
     nlohmann::json fingerprint; ///< per probe: strength, error, explained, feature changes
+    bool probed = true;         ///< false: no probe ran, even after the retries (`why` says why)
 };
 
 struct Diagnosis {
