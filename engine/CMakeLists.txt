@@ -13,8 +13,16 @@ add_library(triaxlab_engine
   src/world.cpp
   src/specimen_state.cpp
   src/triaxial_test.cpp
+  src/version.cpp
 )
-target_include_directories(triaxlab_engine PUBLIC include PRIVATE src)
+target_include_directories(triaxlab_engine PUBLIC include PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# The version and git commit (version.cpp), refreshed at every build.
+add_custom_target(triaxlab_version_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/triaxlab_version_generated.h -P ${PROJECT_SOURCE_DIR}/cmake/write_version.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/triaxlab_version_generated.h
+  COMMENT "triaxlab version and commit")
+add_dependencies(triaxlab_engine triaxlab_version_header)
 target_link_libraries(triaxlab_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX Threads::Threads PRIVATE triaxlab_warnings)
 target_compile_options(triaxlab_engine PRIVATE $<$<CONFIG:Release>:-O3>)
 

@@ -22,7 +22,7 @@ add_executable(triaxlab_tests
   engine/effects_trends_test.cpp
 )
 target_link_libraries(triaxlab_tests PRIVATE triaxlab_io GTest::gtest GTest::gtest_main triaxlab_warnings)
-target_compile_definitions(triaxlab_tests PRIVATE TRIAXLAB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+target_compile_definitions(triaxlab_tests PRIVATE TRIAXLAB_DATA="${PROJECT_SOURCE_DIR}/resources/data"
   TRIAXLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)
 gtest_discover_tests(triaxlab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
@@ -51,6 +51,9 @@ set_tests_properties(cli_run_seeds_reports_their_scatter PROPERTIES TIMEOUT 600)
 add_test(NAME cli_bad_config_exits_2
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_config_check.cmake)
+add_test(NAME cli_version_and_exit_codes
+  COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/version_and_exit_codes_check.cmake)
 add_test(NAME cli_presets_load
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESETS=${PROJECT_SOURCE_DIR}/resources/presets
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/presets_check.cmake)
@@ -89,6 +92,9 @@ if(TRIAXLAB_BUILD_GUI)
   # Needs an X server: scripts/test.sh runs CTest under xvfb-run.
   add_test(NAME gui_runs_a_small_specimen COMMAND triaxlab_gui_tests)
   set_tests_properties(gui_runs_a_small_specimen PROPERTIES TIMEOUT 600)
+  add_test(NAME gui_prints_its_version COMMAND triaxlab --version)
+  set_tests_properties(gui_prints_its_version PROPERTIES TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "triaxlab ${PROJECT_VERSION} \\(commit ([0-9a-f]+(-modified)?|unknown)\\)")
 endif()
 if(TRIAXLAB_BUILD_RENDER)
   add_test(NAME run_snapshot_every_writes_frames

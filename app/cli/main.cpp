@@ -5,11 +5,13 @@
 
 #include "commands.h"
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/version.h"
 
 int main(int argc, char** argv) {
     using namespace triaxlab::cli;
     CLI::App app{"triaxlab: DEM drained triaxial tests on sand"};
     app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("triaxlab-cli ") + triaxlab::version() + " (commit " + triaxlab::commit() + ")");
 
     RunOptions run;
     auto* runCmd = app.add_subcommand("run", "Run the series of a config (all confining stresses)");
@@ -141,7 +143,13 @@ int main(int argc, char** argv) {
 
     auto* paramsCmd = app.add_subcommand("params", "List every configuration field with unit, range and default");
 
-    CLI11_PARSE(app, argc, argv);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        // --help and --version end here too (exit code 0); every argument error is bad input, 2.
+        const int code = app.exit(e);
+        return code == 0 ? 0 : 2;
+    }
     try {
         if (*runCmd) return runCommand(run);
         if (*benchCmd) return benchCommand(bench);

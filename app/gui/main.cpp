@@ -13,14 +13,17 @@
 #include "../../ui/gui/main_window.h"
 #include "../../ui/gui/compare_window.h"
 #include "../../ui/gui/sweep_window.h"
+#include "triaxlab/version.h"
 
 int main(int argc, char** argv) {
     QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
     QApplication app(argc, argv);
     QApplication::setApplicationName("triaxlab");
+    QApplication::setApplicationVersion(QString("%1 (commit %2)").arg(triaxlab::version(), triaxlab::commit()));
     QCommandLineParser parser;
     parser.setApplicationDescription("DEM drained triaxial tests on sand: the desktop lab");
     parser.addHelpOption();
+    parser.addVersionOption();
     parser.addPositionalArgument("config", "configuration to open (JSON)");
     QCommandLineOption run("run", "start the whole series at once");
     parser.addOption(run);

@@ -1,4 +1,4 @@
-// Macroscopic parameters of triaxial tests, PHYSICS.md section 9 (the paper's Figure 4).
+// Macroscopic parameters of triaxial tests, docs/physics.md, "Macroscopic parameters" (the paper's Figure 4).
 #include "triaxlab/analysis.h"
 
 #include <algorithm>
@@ -120,7 +120,7 @@ double poissonRatio(const TestCurve& curve, double qLimit) {
     const std::size_t n = curve.axialStrain.size();
     std::vector<double> radial(n);
     for (std::size_t i = 0; i < n; ++i) {
-        // Small-strain split eps_v = eps_a + 2 eps_r (PHYSICS.md section 1).
+        // Small-strain split eps_v = eps_a + 2 eps_r (docs/physics.md, "Conventions").
         radial[i] = 0.5 * (curve.volumetricStrain[i] - curve.axialStrain[i]);
     }
     // Only the leading run counts: points after the peak that drop below q_peak/2 again

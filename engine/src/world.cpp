@@ -80,7 +80,7 @@ double World::stableTimeStep(double safety) const {
         mMin = std::min(mMin, m_particles.mass[i]);
     }
     double dt = 1e300;
-    // Rayleigh wave step (PHYSICS.md section 2).
+    // Rayleigh wave step (docs/physics.md, "Contact law").
     auto rayleigh = [&](const HertzNormal& h) {
         const double nu = h.poissonRatio;
         return std::numbers::pi * rMin * std::sqrt(m_particles.density / h.shearModulus) / (0.1631 * nu + 0.8766);

@@ -1,4 +1,4 @@
-// Contact yield and liquid bridges against their closed forms (PHYSICS.md sections 5 and 6).
+// Contact yield and liquid bridges against their closed forms (docs/physics.md, "Capillary bridges", "Contact law").
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,7 +13,7 @@ namespace {
 constexpr double kG = 1e9, kNu = 0.25;
 constexpr double kPi = std::numbers::pi;
 
-// Yield overlap and force from PHYSICS.md's definitions, independent of the law's code:
+// Yield overlap and force from the definitions of docs/physics.md, independent of the law's code:
 // the Hertz mean pressure Fn / (pi R* delta) reaches p_y.
 struct YieldPoint {
     double overlap, force;

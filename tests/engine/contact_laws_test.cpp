@@ -1,4 +1,4 @@
-// Contact laws against closed forms (PHYSICS.md sections 2 and 4).
+// Contact laws against closed forms (docs/physics.md, "Contact law", "Rolling resistance").
 #include <gtest/gtest.h>
 
 #include <cmath>

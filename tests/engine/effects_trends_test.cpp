@@ -1,5 +1,5 @@
 // End to end on coarse specimens: contact yield and liquid bridges move the failure envelope
-// the way the physics says (PHYSICS.md sections 5, 6 and 9).
+// the way the physics says (docs/physics.md, "Capillary bridges", "Contact law", "Macroscopic parameters").
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -44,7 +44,7 @@ io::SeriesResult run(const SimulationConfig& c, const char* label) {
     return r;
 }
 
-// Grain damage at high stress (PHYSICS.md section 6): with a yield pressure that few contacts
+// Grain damage at high stress (docs/physics.md, "Contact law"): with a yield pressure that few contacts
 // reach at 50 kPa, the peak friction angle hardly moves there but falls by degrees at
 // 1600 kPa, so the friction angle falls with pressure more steeply than with elastic grains.
 // (The Hertz mean contact pressure grows only as sigma^(1/3): 30 MPa sits between the two.)
@@ -67,7 +67,7 @@ TEST(EffectsTrend, ContactYieldLowersThePeakFrictionAngleMoreAtHighPressure) {
     EXPECT_LT(yielding.envelope.phi_deg, elastic.envelope.phi_deg - 4.0);
 }
 
-// Liquid bridges (PHYSICS.md section 5) add a pressure-independent strength: q_peak rises
+// Liquid bridges (docs/physics.md, "Capillary bridges") add a pressure-independent strength: q_peak rises
 // most at low confinement and the envelope gains cohesion. Water's 0.072 N/m on these
 // 14-fold upscaled grains gives c of order 0.05 kPa, below the scatter of a 400-sphere
 // specimen; gamma = 2 N/m gives the capillary stress of water on grains about 28 times

@@ -1,4 +1,4 @@
-// The explicit step against closed forms (PHYSICS.md sections 2 and 3): Cundall's local
+// The explicit step against closed forms (docs/physics.md, "Contact law", "Damping"): Cundall's local
 // damping as a restitution, rotation blocked and the paper's RF scheme, the tangential spring
 // under a rigid rotation of the pair, and the Rayleigh time step.
 #include <gtest/gtest.h>

@@ -26,8 +26,7 @@ std::string errorOf(const std::string& path) {
 }
 
 TEST(Measurements, KarlsruheDenseTestReadsWithItsMetadata) {
-    const std::string dat = std::string(TRIAXLAB_SHARED_DATA) + "/karlsruhe-fine-sand/TMD18.dat";
-    if (!std::filesystem::exists(dat)) GTEST_SKIP() << "shared data not beside the checkout: " << dat;
+    const std::string dat = std::string(TRIAXLAB_DATA) + "/karlsruhe-fine-sand/TMD18.dat";
     const io::MeasuredTest t = io::readKarlsruheDat(dat);
     EXPECT_EQ(t.name, "TMD18");
     EXPECT_DOUBLE_EQ(t.sigma3_kPa, 200.3);   // tests.csv: sigma_r0

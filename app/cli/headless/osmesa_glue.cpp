@@ -1,4 +1,4 @@
-// Rendering with no X server (../shared/RENDERING.md): Debian's VTK 9.1 is built for GLX and
+// Rendering with no X server: Debian's VTK 9.1 is built for GLX and
 // finds GL functions through GLEW, which asks glXGetProcAddressARB. While an OSMesa context is
 // current, these definitions (exported from the executable, ENABLE_EXPORTS) answer with
 // OSMesa's functions and forward to the real GLX ones otherwise; glewInit's GLX-only failures

@@ -1,4 +1,4 @@
-// Macroscopic parameters of drained triaxial tests (PHYSICS.md sections 1 and 9): the features
+// Macroscopic parameters of drained triaxial tests (docs/physics.md, "Conventions", "Macroscopic parameters"): the features
 // of one stress-strain-volume curve, and the Mohr-Coulomb envelope over several tests.
 // Conventions: SI units, compression positive, dilation means eps_v < 0.
 #pragma once

@@ -6,7 +6,7 @@
 
 namespace triaxlab {
 
-/// Willett et al. (2000) liquid bridge between two spheres (PHYSICS.md section 5): an
+/// Willett et al. (2000) liquid bridge between two spheres (docs/physics.md, "Capillary bridges"): an
 /// attractive force along the normal, alive from first contact until the gap exceeds the
 /// Lian et al. (1993) rupture distance. The per-contact state is the bridge volume
 /// (PairHistory::bridgeVolume).

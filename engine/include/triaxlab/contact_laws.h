@@ -22,7 +22,7 @@ struct NormalResponse {
     double tangentialStiffness = 0;  ///< stiffness of the tangential spring [N/m]
 };
 
-/// Hertz normal force with the Mindlin tangential stiffness (PHYSICS.md section 2).
+/// Hertz normal force with the Mindlin tangential stiffness (docs/physics.md, "Contact law").
 struct HertzNormal {
     double effectiveModulus;   ///< E* = G / (1 - nu) [Pa]
     double effectiveShear;     ///< G* = G / (2 (2 - nu)) [Pa]
@@ -52,11 +52,11 @@ struct LinearNormal {
     }
 };
 
-/// Thornton (1997) elastic-perfectly plastic spheres (PHYSICS.md section 6): Hertz until the
+/// Thornton (1997) elastic-perfectly plastic spheres (docs/physics.md, "Contact law"): Hertz until the
 /// mean contact pressure Fn / (pi a^2) reaches the yield pressure p_y, then Fn grows linearly
 /// with the contact area, Fn = F_y + pi p_y R* (overlap - overlap_y), so the mean pressure
 /// stays p_y. Thornton defines p_y as the limiting *peak* pressure, which makes the stiffness
-/// continuous at yield; this lab follows PHYSICS.md and limits the mean pressure, so the
+/// continuous at yield; this lab follows docs/physics.md and limits the mean pressure, so the
 /// tangent stiffness drops from Hertz's 1.5 pi p_y R* to pi p_y R* at yield.
 /// Unloading is Thornton's: Hertz with the enlarged curvature radius R_p from the largest
 /// overlap, returning Fn to 0 at the plastic overlap delta_p > 0. The per-contact state is the

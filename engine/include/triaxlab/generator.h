@@ -1,5 +1,5 @@
 #pragma once
-// Specimen generation (PHYSICS.md section 8, the paper's section 3.1): random placement of
+// Specimen generation (docs/physics.md, "Protocol"; the paper's section 3.1): random placement of
 // shrunk spheres in the cylinder; TriaxialTest then grows them back in stages.
 #include <cstdint>
 

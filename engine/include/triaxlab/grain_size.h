@@ -1,5 +1,5 @@
 #pragma once
-// Grain size curve processing (PHYSICS.md section 8): cut the tails, upscale, and turn the
+// Grain size curve processing (docs/physics.md, "Protocol"): cut the tails, upscale, and turn the
 // curve into size classes with particle counts for a target porosity.
 #include <cstdint>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Local strain of each sphere from a reference configuration (PHYSICS.md section 10; Falk and
+// Local strain of each sphere from a reference configuration (docs/physics.md, "Local strain and shear bands"; Falk and
 // Langer 1998): best-fit deformation gradient F over the neighbours within a cut-off,
 // small-strain tensor, maximum shear strain gamma = eps_max - eps_min and the non-affine
 // residual D2min.

@@ -1,5 +1,5 @@
 #pragma once
-// Shear band detection from a per-sphere shear strain field (PHYSICS.md section 10): how
+// Shear band detection from a per-sphere shear strain field (docs/physics.md, "Local strain and shear bands"): how
 // localised the shear is, and the plane, inclination and thickness of the band when there is
 // one, compared with the Coulomb, Roscoe and Arthur angles.
 #include <vector>

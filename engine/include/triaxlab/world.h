@@ -110,7 +110,7 @@ public:
     /// While radii change (generation), the Verlet check also counts their growth since the
     /// last rebuild.
     void setRadiiChanging(bool changing) { m_radiiChanging = changing; }
-    /// Switches the liquid bridges on (PHYSICS.md section 5): shares `waterVolume` [m^3]
+    /// Switches the liquid bridges on (docs/physics.md, "Capillary bridges"): shares `waterVolume` [m^3]
     /// equally over the pairs touching now, gives later contacts bridges of the same volume,
     /// and widens the Verlet skin to the rupture distance so no live bridge leaves the pair
     /// list. Returns the volume of one bridge [m^3] (0 when no pair touches: stays dry).

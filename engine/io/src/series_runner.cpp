@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "triaxlab/version.h"
 #include "triaxlab/io/config_json.h"
 #include "triaxlab/io/measurements.h"
 #include "triaxlab/io/writers.h"
@@ -302,7 +303,7 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
         t["preparation_rests"] = r.preparationRests;
         if (!r.preparationNote.empty()) t["preparation_note"] = r.preparationNote;
         t["sigma3_measured_kPa"] = f.sigma3_kPa;
-        // The shear band (PHYSICS.md section 10): the onset is where the band that is there at
+        // The shear band (docs/physics.md, "Local strain and shear bands"): the onset is where the band that is there at
         // the end formed. With hysteresis: it forms when an evaluation is localised and is gone
         // only when the contrast falls below 0.9 times the threshold, so a lone early evaluation
         // over the threshold (the first increments' strain is small and noisy) is no onset,
@@ -351,6 +352,8 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
     }
     json s;
     s["name"] = config.name;
+    s["triaxlab_version"] = version();
+    s["commit"] = commit();
     s["config_hash"] = configHash(config);
     s["tests"] = tests;
     auto envelopeJson = [](const FailureEnvelope& e) {
