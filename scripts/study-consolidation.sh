@@ -4,7 +4,7 @@
 # specimen), every lateral boundary (rigid, membrane, 2 / 5 / 11 / 20 segments), free and
 # blocked rotation, both preparations, at 50, 100, 400 and 800 kPa, sheared 0.3 % only.
 # Prints a Markdown table: consolidation steps per confining stress, or the failure.
-# Usage: scripts/study-consolidation.sh [OUT_DIR]   (about 7 minutes on 2 cores)
+# Usage: scripts/study-consolidation.sh [OUT_DIR]   (about 4 minutes on 2 cores)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/consolidation}

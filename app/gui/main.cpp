@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <QCommandLineParser>
 #include <QSurfaceFormat>
@@ -16,14 +17,18 @@
 #include "triaxlab/version.h"
 
 int main(int argc, char** argv) {
+    // Answered before the QApplication, which needs a display.
+    for (int i = 1; i < argc; ++i)
+        if (std::strcmp(argv[i], "--version") == 0 || std::strcmp(argv[i], "-v") == 0) {
+            std::printf("triaxlab %s (commit %s)\n", triaxlab::version(), triaxlab::commit());
+            return 0;
+        }
     QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
     QApplication app(argc, argv);
     QApplication::setApplicationName("triaxlab");
-    QApplication::setApplicationVersion(QString("%1 (commit %2)").arg(triaxlab::version(), triaxlab::commit()));
     QCommandLineParser parser;
     parser.setApplicationDescription("DEM drained triaxial tests on sand: the desktop lab");
-    parser.addHelpOption();
-    parser.addVersionOption();
+    const QCommandLineOption help = parser.addHelpOption();
     parser.addPositionalArgument("config", "configuration to open (JSON)");
     QCommandLineOption run("run", "start the whole series at once");
     parser.addOption(run);
@@ -43,7 +48,11 @@ int main(int argc, char** argv) {
     QCommandLineOption compareWith("compare-with", "open the Compare workspace with this measurement file (repeatable) and run the "
                                    "comparison; prints the error; with --screenshot, saves the workspace when done", "FILE");
     parser.addOption(compareWith);
-    parser.process(app);
+    if (!parser.parse(QApplication::arguments())) {   // bad input: exit code 2, as the CLI's
+        std::fprintf(stderr, "error: %s\n", qPrintable(parser.errorText()));
+        return 2;
+    }
+    if (parser.isSet(help)) parser.showHelp(0);
     triaxlab::gui::MainWindow window;
     window.show();
     const QStringList args = parser.positionalArguments();

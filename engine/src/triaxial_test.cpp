@@ -238,12 +238,24 @@ std::string TriaxialTest::consolidationFailure(const char* what, int wall, doubl
     for (double r : m_world.particles().fullRadius) dMax = std::max(dMax, 2.0 * r);
     std::ostringstream msg;
     msg.precision(3);
-    msg << "isotropic consolidation to " << m_confining / 1e3 << " kPa " << what << ": ";
+    msg << "isotropic consolidation to " << m_confining / 1e3 << " kPa " << what
+        << (m_preparation != Preparation::Compaction ? ""
+            : m_world.walls().membrane.active()   ? " (preparation)"
+                                                  : " (preparation, in one rigid cylinder)")
+        << ": ";
+    if (error < m_config.protocol.stressTolerance) {
+        // Every wall on target: what keeps it from converging is the grains' motion.
+        msg << "every wall is within protocol.stress_tolerance (worst " << error * 100 << " %), but the unbalanced force ratio "
+            << unbalanced << " stayed above protocol.unbalanced_tolerance " << m_config.protocol.unbalancedTolerance << " for "
+            << steps << " steps. Raise protocol.unbalanced_tolerance or protocol.consolidation_max_steps";
+        return msg.str();
+    }
     if (wall < 0) {
         msg << "the platens (sigma_1 " << w.platenStress() / 1e3 << " kPa) stayed " << error * 100 << " % off";
     } else {
         const double h = w.segmentHeight();
-        msg << (w.segments() > 1 ? "lateral segment " + std::to_string(wall + 1) + " of " + std::to_string(w.segments()) : std::string("the lateral wall"));
+        msg << (w.segments() > 1 ? "lateral segment " + std::to_string(wall + 1) + " of " + std::to_string(w.segments())
+                                 : std::string(w.membrane.active() ? "the membrane" : "the lateral wall"));
         if (w.segments() > 1) msg << " (z " << 1e3 * (w.bottom + wall * h) << " to " << 1e3 * (w.bottom + (wall + 1) * h) << " mm)";
         msg << " stayed " << error * 100 << " % off, at " << w.segmentStress(wall) / 1e3 << " kPa on "
             << w.segmentContacts[wall] << " grain contacts";

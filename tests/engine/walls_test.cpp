@@ -171,9 +171,16 @@ TEST(ServoProgress, StallsOnlyWhenTheErrorStopsFalling) {
     for (int k = 0; !stalled && k < 100; ++k, s += 100) stalled = p.stalled(e * (1 + 0.005 * (k % 2)), s, true, tolerance, window);
     EXPECT_TRUE(stalled);
     EXPECT_NEAR(double(s - since), double(window), 200.0);
+    // A wall that keeps losing and finding its last contact does not hold the clock back.
+    ServoProgress flicker;
+    stalled = false;
+    std::int64_t t = 100;
+    for (; !stalled && t < 10000; t += 100) stalled = flicker.stalled(0.03, t, (t / 100) % 2 == 0, tolerance, window);
+    EXPECT_TRUE(stalled);
+    EXPECT_LE(t, 100 + window + 300);
     // Stuck below the tolerance is not a stall (the unbalanced force decides there).
     ServoProgress q;
-    for (std::int64_t t = 100; t < 10000; t += 100) EXPECT_FALSE(q.stalled(0.005, t, true, tolerance, window));
+    for (std::int64_t u = 100; u < 10000; u += 100) EXPECT_FALSE(q.stalled(0.005, u, true, tolerance, window));
 }
 
 // The coarse specimens of a diagnosis (issue: the segmented wall's probes failed): the paper's

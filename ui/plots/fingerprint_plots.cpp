@@ -50,11 +50,22 @@ Fingerprint fingerprintOf(io::ModelEvaluator& model, const io::Diagnosis& diagno
         probe.explained = p.value("explained", 0.0);
         if (probe.ok && effect) {
             // The same overrides as the diagnosis's probe, hence the same config hash: a cache read.
+            // A probe retried on a finer specimen is the change against the calibrated model on
+            // that specimen (io::probeEffect).
             std::vector<std::string> o = diagnosis.calibration.bestOverrides;
+            std::vector<double> reference = calibrated.residual;
+            const std::string specimen = p.value("specimen", std::string());
+            if (!specimen.empty()) {
+                std::vector<std::string> r = o;
+                r.push_back(specimen);
+                const io::Evaluation fine = model.evaluate(r);
+                reference = fine.ok ? fine.residual : std::vector<double>{};
+            }
             for (const std::string& e : io::effectOverrides(*effect, probe.strength)) o.push_back(e);
+            if (!specimen.empty()) o.push_back(specimen);
             const io::Evaluation e = model.evaluate(o);
-            if (e.ok && e.residual.size() == calibrated.residual.size())
-                for (std::size_t i = 0; i < e.residual.size(); ++i) probe.change.push_back(e.residual[i] - calibrated.residual[i]);
+            if (e.ok && e.residual.size() == calibrated.residual.size() && reference.size() == e.residual.size())
+                for (std::size_t i = 0; i < e.residual.size(); ++i) probe.change.push_back(e.residual[i] - reference[i]);
             else
                 probe.ok = false;
         }

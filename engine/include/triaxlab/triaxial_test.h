@@ -73,17 +73,20 @@ TestCurve curveOf(const std::vector<Measurement>& measurements);
 
 /// Progress of a consolidation's servos: the worst wall stress error at each check. Stalled
 /// when the error has stayed above the tolerance without improving on its best by 1 % for a
-/// window of steps while every wall bears: the servos have stopped approaching the target
-/// (lumpy stress on a wall that holds a few large grains, a limit cycle), and more steps will
-/// not help.
+/// window of steps since every wall first bore: the servos have stopped approaching the
+/// target (lumpy stress on a wall that holds a few large grains, a wall that keeps losing and
+/// finding its last contact), and more steps will not help.
 struct ServoProgress {
     double best = 1e300;
     std::int64_t bestAt = 0;
-    void restart() { best = 1e300; bestAt = 0; }
-    /// True when stalled: `error` at `step` (counted from the last restart), every wall bearing.
+    bool bore = false;   ///< every wall has borne since the last restart
+    void restart() { *this = ServoProgress{}; }
+    /// True when stalled: `error` at `step` (counted from the last restart); `wallsBear` when
+    /// every wall has contacts now (the clock starts at the first such check).
     bool stalled(double error, std::int64_t step, bool wallsBear, double tolerance, std::int64_t window) {
-        if (!wallsBear || error < 0.99 * best) {
-            if (wallsBear) best = error;
+        bore = bore || wallsBear;
+        if (!bore || error < 0.99 * best) {
+            if (bore) best = error;
             bestAt = step;
             return false;
         }

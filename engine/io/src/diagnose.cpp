@@ -524,11 +524,13 @@ Probe probeEffect(const EvaluateFn& evaluate, const EffectInfo& effect, double s
                 p.ok = true;
                 p.withEffect = fine;
                 p.reference = fineReference;
+                p.specimen = specimen;
                 p.retried = "run on a finer specimen (grain_size.upscaling " + number(finer) + " instead of " + number(upscaling) +
                             ") because on the calibration specimen: " + p.failure;
                 return p;
             }
-            tried.push_back("a finer specimen (grain_size.upscaling " + number(finer) + "): " + fine.failure);
+            tried.push_back("a finer specimen (grain_size.upscaling " + number(finer) + "): " +
+                            (fine.failure.empty() ? "its curves do not cover the measurement" : fine.failure));
         } else {
             tried.push_back("a finer specimen (grain_size.upscaling " + number(finer) + "), where the calibrated model itself fails: " +
                             fineReference.failure);
@@ -551,7 +553,7 @@ Probe probeEffect(const EvaluateFn& evaluate, const EffectInfo& effect, double s
                 if (!tried.empty()) p.retried += "; also tried " + tried.front();
                 return p;
             }
-            tried.push_back(number(s) + unit() + ": " + neighbour.failure);
+            tried.push_back(number(s) + unit() + ": " + (neighbour.failure.empty() ? "its curves do not cover the measurement" : neighbour.failure));
         }
     }
     if (!tried.empty()) {
@@ -634,22 +636,31 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         double bestExplained = -1e300, bestAlpha = 0;
         std::vector<Change> bestChanges;
         std::string firstFailure;
+        std::vector<double> simulated;   // strengths that ran (two failed probes may fall back to one neighbour)
         for (double s : effect->probes) {
             say("fingerprint of " + effect->name + " at " + number(s) + (effect->unit == "-" ? "" : " " + effect->unit));
             const Probe run = probeEffect([&](const std::vector<std::string>& o) { return model.evaluate(o); }, *effect, s,
                                           effect->probes, d.calibration.bestOverrides, star, model.base().grainSize.upscaling);
             const Evaluation& e = run.withEffect;
+            if (run.ok && run.strength != s &&
+                std::find(simulated.begin(), simulated.end(), run.strength) != simulated.end()) {
+                say("  " + number(s) + " falls back to " + number(run.strength) + ", already in the fingerprint");
+                continue;
+            }
             json probe = {{"strength", run.strength}, {"error", e.error}, {"ok", run.ok}};
             if (!run.retried.empty()) {
                 probe["retried"] = run.retried;
                 say("  " + run.retried);
             }
+            if (!run.specimen.empty()) probe["specimen"] = run.specimen;
             if (!run.ok) {
                 probe["failure"] = run.failure;
-                if (firstFailure.empty()) firstFailure = run.failure + (run.retried.empty() ? "" : "; " + run.retried);
+                firstFailure += (firstFailure.empty() ? "" : "; at " + number(s) + ": ") + run.failure +
+                                (run.retried.empty() ? "" : "; " + run.retried);
                 score.fingerprint.push_back(probe);
                 continue;
             }
+            simulated.push_back(run.strength);
             const Eigen::VectorXd delta = asVector(e.residual) - asVector(run.reference.residual);
             const Eigen::VectorXd pd = project(delta);
             // The effect's own direction, at any share of this strength up to all of it.
@@ -657,7 +668,8 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
             alpha = std::clamp(alpha, 0.0, 1.0);
             const double explained = remaining > 0 ? 1.0 - (pr + alpha * pd).squaredNorm() / remaining : 0.0;
             const double explainedFull = remaining > 0 ? 1.0 - (pr + pd).squaredNorm() / remaining : 0.0;
-            const std::vector<Change> moved = changes(starFeatures, featuresOf(e.tests, false));
+            // Against the calibrated model on the same specimen (the finer one after a retry).
+            const std::vector<Change> moved = changes(featuresOf(run.reference.tests, false), featuresOf(e.tests, false));
             probe.update({{"explained", explained}, {"explained_at_full_strength", explainedFull}, {"share_of_strength", alpha},
                           {"changes", joinTop(moved, 4)}});
             score.fingerprint.push_back(probe);

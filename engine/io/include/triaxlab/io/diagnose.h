@@ -159,6 +159,7 @@ struct Probe {
     Evaluation reference;          ///< the calibrated model on the same specimen
     std::string failure;           ///< the first failure (when retried or not ok)
     std::string retried;           ///< what was done instead of the asked probe ("" when it ran)
+    std::string specimen;          ///< the override of the finer specimen ("" on the calibration specimen)
 };
 inline constexpr double kFinerSpecimen = 1.4;   ///< upscaling divisor of a retry (2.7x the spheres)
 using EvaluateFn = std::function<Evaluation(const std::vector<std::string>& overrides)>;
