@@ -219,9 +219,9 @@ void TriaxialTest::stepConsolidation() {
     const auto& pr = m_config.protocol;
     const bool converged = worst < pr.stressTolerance && unbalanced < pr.unbalancedTolerance;
     m_consolidatedChecks = converged ? m_consolidatedChecks + 1 : 0;
-    bool bearing = w.bottomContacts > 0 && w.topContacts > 0;
-    for (int i = 0; i < w.segments(); ++i) bearing = bearing && w.segmentContacts[i] > 0;
-    if (w.membrane.active()) bearing = w.bottomContacts > 0 && w.topContacts > 0;
+    bool bearing = w.bottomContacts > 0 && w.topContacts > 0;   // the membrane's nodes always bear
+    if (!w.membrane.active())
+        for (int i = 0; i < w.segments(); ++i) bearing = bearing && w.segmentContacts[i] > 0;
     const std::int64_t window = std::max<std::int64_t>(20000, pr.consolidationMaxSteps / 10);
     if (m_consolidatedChecks >= kConvergedChecks) {
         consolidated();

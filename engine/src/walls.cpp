@@ -63,9 +63,8 @@ void WallSystem::control(double dt) {
             // axial load (the rims of unequal segments, a bridge of grains on a wall), since
             // then neither end can reach the target: the pair climbs at the clamp speed with
             // the walls and grains, forever (a coarse specimen with 11 segments did).
-            const double meanForce = 0.5 * (bottomForce + topForce);
-            const double stiffness = 0.5 * (bottomStiffness + topStiffness);
-            const double opening = std::clamp(servoGain * (meanForce - target) / (stiffness * dt), -maxSpeed, maxSpeed);
+            const double opening = servoSpeed(0.5 * (bottomForce + topForce), target, 0.5 * (bottomStiffness + topStiffness),
+                                              bottomContacts + topContacts, servoGain, maxSpeed, dt);
             topVelocity = opening;
             bottomVelocity = -opening;
         } else {

@@ -500,6 +500,7 @@ Probe probeEffect(const EvaluateFn& evaluate, const EffectInfo& effect, double s
         return o;
     };
     auto usable = [&](const Evaluation& e) { return e.ok && e.residual.size() == reference.residual.size(); };
+    auto reason = [](const Evaluation& e) { return e.failure.empty() ? std::string("its curves do not cover the measurement") : e.failure; };
     auto unit = [&] { return effect.unit == "-" ? std::string() : " " + effect.unit; };
     Probe p;
     p.strength = strength;
@@ -509,7 +510,7 @@ Probe probeEffect(const EvaluateFn& evaluate, const EffectInfo& effect, double s
         p.ok = true;
         return p;
     }
-    p.failure = p.withEffect.failure.empty() ? "its curves do not cover the measurement" : p.withEffect.failure;
+    p.failure = reason(p.withEffect);
     std::vector<std::string> tried;
     // 1. The same strength on a finer specimen, against the calibrated model on that specimen.
     const double finer = upscaling / kFinerSpecimen;
@@ -529,11 +530,10 @@ Probe probeEffect(const EvaluateFn& evaluate, const EffectInfo& effect, double s
                             ") because on the calibration specimen: " + p.failure;
                 return p;
             }
-            tried.push_back("a finer specimen (grain_size.upscaling " + number(finer) + "): " +
-                            (fine.failure.empty() ? "its curves do not cover the measurement" : fine.failure));
+            tried.push_back("a finer specimen (grain_size.upscaling " + number(finer) + "): " + reason(fine));
         } else {
             tried.push_back("a finer specimen (grain_size.upscaling " + number(finer) + "), where the calibrated model itself fails: " +
-                            fineReference.failure);
+                            reason(fineReference));
         }
     }
     // 2. A neighbouring strength, halfway (on the effect's scale) to the nearest other probe.
@@ -553,7 +553,7 @@ Probe probeEffect(const EvaluateFn& evaluate, const EffectInfo& effect, double s
                 if (!tried.empty()) p.retried += "; also tried " + tried.front();
                 return p;
             }
-            tried.push_back(number(s) + unit() + ": " + (neighbour.failure.empty() ? "its curves do not cover the measurement" : neighbour.failure));
+            tried.push_back(number(s) + unit() + ": " + reason(neighbour));
         }
     }
     if (!tried.empty()) {
