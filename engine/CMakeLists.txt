@@ -29,6 +29,8 @@ target_compile_options(triaxlab_engine PRIVATE $<$<CONFIG:Release>:-O3>)
 # Input/output around the engine: JSON configs, CSV/VTK/summary writers, the series runner.
 add_library(triaxlab_io
   io/src/config_json.cpp
+  io/src/files.cpp
+  io/src/output_folder.cpp
   io/src/csv_writer.cpp
   io/src/vtk_writer.cpp
   io/src/compare.cpp

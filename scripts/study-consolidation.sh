@@ -13,7 +13,7 @@ preset=$PWD/resources/presets/hai-duong-paper.json
 mkdir -p "$out"
 one() {   # lateral segments upscaling rolling preparation
   local dir="$out/$1-$2-$3-$4-$5"
-  "$cli" run "$preset" --out "$dir" --quiet --cores 1 --set boundary.lateral="$1" --set boundary.segments="$2" \
+  "$cli" run "$preset" --out "$dir" --force --quiet --cores 1 --set boundary.lateral="$1" --set boundary.segments="$2" \
     --set grain_size.upscaling="$3" --set contact.rolling="$4" --set protocol.preparation="$5" \
     --set protocol.final_axial_strain_pct=0.3 --set 'protocol.confining_kPa=[50,100,400,800]' > "$dir.log" 2>&1 || true
 }

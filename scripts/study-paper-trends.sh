@@ -10,10 +10,10 @@ cli=./build/app/triaxlab-cli
 preset=resources/presets/hai-duong-paper.json
 mkdir -p "$out"
 for g in 2.5e8 5e8 1e9; do
-  $cli run $preset --out "$out/G$g" --set specimen.seed=1 --set material.shear_modulus_Pa=$g --set 'protocol.confining_kPa=[200]' --quiet > "$out/G$g.log"
+  $cli run $preset --force --out "$out/G$g" --set specimen.seed=1 --set material.shear_modulus_Pa=$g --set 'protocol.confining_kPa=[200]' --quiet > "$out/G$g.log"
 done
 for mu in 0.1 0.25 0.5; do
-  $cli run $preset --out "$out/mu$mu" --set specimen.seed=1 --set material.friction=$mu --set 'protocol.confining_kPa=[200]' --quiet > "$out/mu$mu.log"
+  $cli run $preset --force --out "$out/mu$mu" --set specimen.seed=1 --set material.friction=$mu --set 'protocol.confining_kPa=[200]' --quiet > "$out/mu$mu.log"
 done
 python3 - "$out" <<'PY'
 import json, sys, statistics as st

@@ -12,10 +12,10 @@ cli=./build/app/triaxlab-cli
 preset=resources/presets/hai-duong-paper.json
 mkdir -p "$out"
 start=$(date +%s)
-$cli run $preset --seeds "$seeds" --out "$out/series" --quiet > "$out/series.log"
-$cli run $preset --seeds "$seeds" --out "$out/half-rate" --set 'protocol.confining_kPa=[200]' \
+$cli run $preset --force --seeds "$seeds" --out "$out/series" --quiet > "$out/series.log"
+$cli run $preset --force --seeds "$seeds" --out "$out/half-rate" --set 'protocol.confining_kPa=[200]' \
   --set protocol.strain_rate_per_s=0.5 --quiet > "$out/half-rate.log"
-$cli run $preset --seeds "$seeds" --out "$out/half-step" --set 'protocol.confining_kPa=[200]' \
+$cli run $preset --force --seeds "$seeds" --out "$out/half-step" --set 'protocol.confining_kPa=[200]' \
   --set protocol.timestep_safety=0.15 --quiet > "$out/half-step.log"
 echo "ran in $(( $(date +%s) - start )) s" >&2
 python3 - "$out" "$seeds" <<'PY'

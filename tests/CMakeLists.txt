@@ -141,7 +141,7 @@ if(TRIAXLAB_BUILD_GUI)
   set(compare_gui ${CMAKE_CURRENT_BINARY_DIR}/compare_gui)
   add_test(NAME gui_compare_synth_hidden_platen_friction
     COMMAND $<TARGET_FILE:triaxlab-cli> synth ${CMAKE_CURRENT_SOURCE_DIR}/ui/data/compare_small.json --noise 1
-            --out ${compare_gui}/set --set boundary.platen_friction=0.5)
+            --out ${compare_gui}/set --force --set boundary.platen_friction=0.5)
   set_tests_properties(gui_compare_synth_hidden_platen_friction PROPERTIES TIMEOUT 300 FIXTURES_SETUP compare_gui_set)
   foreach(check measuredOverlayOnLivePlots addAndCalibrateRecordsTheErrorHistory fingerprintPlotHasASeriesPerProbe)
     add_test(NAME gui_compare_${check} COMMAND triaxlab_compare_gui_tests ${check})

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "commands.h"
+#include "triaxlab/io/files.h"
 #include "triaxlab/triaxial_test.h"
 
 namespace triaxlab::cli {
@@ -131,13 +132,7 @@ int benchCommand(const BenchOptions& options) {
         }
     }
     if (!options.json.empty()) {
-        std::ofstream out(options.json);
-        out << nlohmann::json{{"runs", runs}}.dump(2) << "\n";
-        out.close();
-        if (!out) {
-            std::fprintf(stderr, "bench: cannot write %s\n", options.json.c_str());
-            return 1;
-        }
+        io::writeFileAtomically(options.json, nlohmann::json{{"runs", runs}}.dump(2) + "\n");
     }
     return 0;
 }

@@ -12,6 +12,7 @@ namespace triaxlab::cli {
 struct RunOptions {
     std::string config;
     std::string outDir = "out";
+    bool force = false;               ///< replace an earlier run's results in outDir
     std::vector<std::string> overrides;
     int cores = 0;
     int seeds = 1;                    ///< packings per confining stress (specimen.seed, seed + 1, ...)
@@ -38,6 +39,7 @@ int benchCommand(const BenchOptions& options);
 struct SynthOptions {
     std::string config;
     std::string outDir = "synthetic";
+    bool force = false;       ///< replace an earlier set's files in outDir
     std::vector<std::string> overrides;
     double noise_pct = 0;     ///< Gaussian noise, % of each curve's largest magnitude
     std::int64_t seed = 7;
@@ -65,6 +67,8 @@ struct SweepOptions {
     int cores = 0;                      ///< without MPI: cores in all (0 = all); with: threads per rank (0 = 1)
     bool quiet = false;
     bool retryFailed = false;           ///< run stored failed cases again
+    bool resume = false;                ///< go on with the same sweep stored in outDir
+    bool force = false;                 ///< replace the sweep stored in outDir
     bool plots = true;
     bool list = false;                  ///< print the cases and whether each is stored; run nothing
 };

@@ -16,24 +16,26 @@ int main(int argc, char** argv) {
     RunOptions run;
     auto* runCmd = app.add_subcommand("run", "Run the series of a config (all confining stresses)");
     runCmd->add_option("config", run.config, "JSON configuration (see resources/presets)")->required()->check(CLI::ExistingFile);
-    runCmd->add_option("--out", run.outDir, "Output folder")->capture_default_str();
+    runCmd->add_option("--out", run.outDir, "Output folder (empty or new; see --force)")->capture_default_str();
+    runCmd->add_flag("--force", run.force, "Replace the results of an earlier run in --out (other files stay)");
     runCmd->add_option("--set", run.overrides, "Override a field: path.to.field=value (repeatable)");
-    runCmd->add_option("--cores", run.cores, "Cores to use (0 = all)")->capture_default_str();
+    runCmd->add_option("--cores", run.cores, "Cores to use (0 = all)")->capture_default_str()->check(CLI::Range(0, 1024));
     runCmd->add_option("--seeds", run.seeds,
                        "Packings per confining stress (seeds specimen.seed, +1, ...), run in parallel; summary.json gets "
                        "seed_stats (mean, sd, n) and the plots a band of one sd")
         ->capture_default_str()
         ->check(CLI::Range(1, 64));
     runCmd->add_flag("--quiet", run.quiet, "No progress bars");
-    runCmd->add_option("--snapshot-every", run.snapshotEvery, "Write a PNG frame every N steps (headless rendering)");
+    runCmd->add_option("--snapshot-every", run.snapshotEvery, "Write a PNG frame every N steps (headless rendering)")
+        ->check(CLI::NonNegativeNumber);
     runCmd->add_option("--color-by", run.colorBy, "Colour field of the frames")->capture_default_str();
     runCmd->add_flag("--band-plane", run.bandPlane, "Draw the fitted shear band plane on the frames");
 
     BenchOptions bench;
     auto* benchCmd = app.add_subcommand("bench", "Time the step loop on dense packings");
-    benchCmd->add_option("--sizes", bench.sizes, "Particle counts")->delimiter(',')->capture_default_str();
-    benchCmd->add_option("--threads", bench.threads, "Thread counts")->delimiter(',')->capture_default_str();
-    benchCmd->add_option("--steps", bench.steps, "Timed steps per run (0 = automatic)");
+    benchCmd->add_option("--sizes", bench.sizes, "Particle counts")->delimiter(',')->capture_default_str()->check(CLI::Range(100L, 20000000L));
+    benchCmd->add_option("--threads", bench.threads, "Thread counts")->delimiter(',')->capture_default_str()->check(CLI::Range(1, 1024));
+    benchCmd->add_option("--steps", bench.steps, "Timed steps per run (0 = automatic)")->check(CLI::Range(0, 100000000));
     benchCmd->add_option("--kernel", bench.kernels, "What to time: shearing, consolidation")
         ->delimiter(',')->check(CLI::IsMember({"shearing", "consolidation"}))->capture_default_str();
     benchCmd->add_option("--rolling", bench.rolling, "Rolling modes of the shearing kernel")
@@ -71,18 +73,22 @@ int main(int argc, char** argv) {
     auto* bandCmd = app.add_subcommand("band", "Shear band of a saved state: localisation index, inclination, thickness");
     bandCmd->add_option("state", band.state, "State (*_particles.vtp of a run)")->required()->check(CLI::ExistingFile);
     bandCmd->add_option("--reference", band.reference, "Reference state (default: the start of shearing)")->check(CLI::ExistingFile);
-    bandCmd->add_option("--cutoff", band.cutoffDiameters, "Local strain neighbourhood [mean diameters]")->capture_default_str();
-    bandCmd->add_option("--smooth", band.smoothDiameters, "Coarse-graining radius [mean diameters]")->capture_default_str();
-    bandCmd->add_option("--margin", band.marginDiameters, "Boundary layer left out [mean diameters]")->capture_default_str();
+    bandCmd->add_option("--cutoff", band.cutoffDiameters, "Local strain neighbourhood [mean diameters]")->capture_default_str()
+        ->check(CLI::Range(0.5, 20.0));
+    bandCmd->add_option("--smooth", band.smoothDiameters, "Coarse-graining radius [mean diameters]")->capture_default_str()
+        ->check(CLI::Range(0.5, 50.0));
+    bandCmd->add_option("--margin", band.marginDiameters, "Boundary layer left out [mean diameters]")->capture_default_str()
+        ->check(CLI::Range(0.0, 20.0));
 
     SynthOptions synth;
     auto* synthCmd = app.add_subcommand("synth", "Write a synthetic measurement set (lab CSV) from a simulation, with noise");
     synthCmd->add_option("config", synth.config, "JSON configuration")->required()->check(CLI::ExistingFile);
     synthCmd->add_option("--noise", synth.noise_pct, "Noise, % of each curve's largest value")->required()->check(CLI::Range(0.0, 100.0));
-    synthCmd->add_option("--out", synth.outDir, "Output folder")->capture_default_str();
+    synthCmd->add_option("--out", synth.outDir, "Output folder (empty or new; see --force)")->capture_default_str();
+    synthCmd->add_flag("--force", synth.force, "Replace the files of an earlier set or run in --out (other files stay)");
     synthCmd->add_option("--set", synth.overrides, "Override a field: path.to.field=value (repeatable)");
     synthCmd->add_option("--seed", synth.seed, "Seed of the noise")->capture_default_str();
-    synthCmd->add_option("--cores", synth.cores, "Cores to use (0 = all)");
+    synthCmd->add_option("--cores", synth.cores, "Cores to use (0 = all)")->check(CLI::Range(0, 1024));
 
     CompareOptions compare;
     auto* compareCmd = app.add_subcommand("compare", "Run the model at the measured confining stresses and compare the curves");
@@ -91,7 +97,7 @@ int main(int argc, char** argv) {
     compareCmd->add_option("--json", compare.json, "Write the comparison as JSON")->required();
     compareCmd->add_option("--plot", compare.plot, "Write the curves as PNG, failing ranges shaded");
     compareCmd->add_option("--set", compare.overrides, "Override a field: path.to.field=value (repeatable)");
-    compareCmd->add_option("--cores", compare.cores, "Cores to use (0 = all)");
+    compareCmd->add_option("--cores", compare.cores, "Cores to use (0 = all)")->check(CLI::Range(0, 1024));
 
     std::vector<std::string> measuredFiles;
     auto* measuredCmd = app.add_subcommand("measured", "Read laboratory tests (lab CSV or Karlsruhe .dat) and print their features");
@@ -105,8 +111,9 @@ int main(int argc, char** argv) {
         cmd->add_option("--set", m.overrides, "Override a field: path.to.field=value (repeatable)");
         cmd->add_option("--params", m.params, "Free parameters: config paths, G, mu or effect names")->delimiter(',')->capture_default_str();
         cmd->add_option("--cache", m.cache, "Folder of cached simulations (by config hash)")->capture_default_str();
-        cmd->add_option("--cores", m.cores, "Cores to use (0 = all)");
-        cmd->add_option("--max-evaluations", m.maxEvaluations, "Simulations per calibration")->capture_default_str();
+        cmd->add_option("--cores", m.cores, "Cores to use (0 = all)")->check(CLI::Range(0, 1024));
+        cmd->add_option("--max-evaluations", m.maxEvaluations, "Simulations per calibration")->capture_default_str()
+            ->check(CLI::Range(1, 10000));
         cmd->add_flag("--full-specimen", m.fullSpecimen, "Use the config's specimen, not its calibration specimen");
         cmd->add_flag("--quiet", m.quiet, "No progress lines");
     };
@@ -121,9 +128,11 @@ int main(int argc, char** argv) {
     SweepOptions sweep;
     auto* sweepCmd = app.add_subcommand("sweep", "Run a parameter study (sweep file), resumable; under mpirun the cases go over the ranks");
     sweepCmd->add_option("sweep", sweep.sweep, "Sweep file (see resources/sweeps)")->required()->check(CLI::ExistingFile);
-    sweepCmd->add_option("--out", sweep.outDir, "Output folder (cases already in it are not run again)")->capture_default_str();
+    sweepCmd->add_option("--out", sweep.outDir, "Output folder (new or empty; see --resume and --force)")->capture_default_str();
+    sweepCmd->add_flag("--resume", sweep.resume, "Go on with the same sweep in --out: cases already stored are not run again");
+    sweepCmd->add_flag("--force", sweep.force, "Replace the sweep stored in --out (its cases are deleted)");
     sweepCmd->add_option("--set", sweep.overrides, "Override a field of every case: path.to.field=value (repeatable)");
-    sweepCmd->add_option("--cores", sweep.cores, "Cores to use (0 = all); under MPI: threads per rank (0 = 1)");
+    sweepCmd->add_option("--cores", sweep.cores, "Cores to use (0 = all); under MPI: threads per rank (0 = 1)")->check(CLI::Range(0, 1024));
     sweepCmd->add_flag("--quiet", sweep.quiet, "No progress lines");
     sweepCmd->add_flag("--retry-failed", sweep.retryFailed, "Run cases that failed before again");
     sweepCmd->add_flag("!--no-plots", sweep.plots, "Do not draw the PNG plots");

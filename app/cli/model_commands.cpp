@@ -1,4 +1,6 @@
 // `diagnose` and `calibrate`: the model against a measurement set (engine/io/diagnose.h).
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +10,7 @@
 #include "commands.h"
 #include "triaxlab/io/config_json.h"
 #include "triaxlab/io/diagnose.h"
+#include "triaxlab/io/files.h"
 #include "triaxlab/io/measurements.h"
 
 namespace triaxlab::cli {
@@ -47,10 +50,20 @@ SimulationConfig modelConfig(const ModelOptions& o) {
 
 void progressLine(const std::string& s) { std::cerr << s << std::endl; }
 
+// Names of the effect catalogue, for messages.
+std::string effectNames() {
+    std::string known;
+    for (const auto& e : io::effectCatalogue()) known += (known.empty() ? "" : ", ") + e.name;
+    return known;
+}
+
 }  // namespace
 
 int diagnoseCommand(const ModelOptions& o) {
     const auto measured = readSet(o.measured);
+    for (const std::string& e : o.effects)
+        if (!io::findEffect(e)) throw ConfigError::located("--effects", "--effects " + e + ": no such effect (known: " + effectNames() + ")");
+    io::checkOutputFile(o.json, "--json");
     io::ModelEvaluator model(modelConfig(o), measured, o.cache, o.cores);
     model.onSimulation = [&](const std::string& label, int n) {
         if (!o.quiet) std::cerr << "  simulation " << n + 1 << ": " << label << std::endl;
@@ -64,7 +77,7 @@ int diagnoseCommand(const ModelOptions& o) {
     out["simulations"] = model.simulations();
     out["cache_hits"] = model.cacheHits();
     out["particles_note"] = o.fullSpecimen ? "full specimen" : "calibration specimen (calibration.* of the config)";
-    std::ofstream(o.json) << out.dump(2) << "\n";
+    io::writeFileAtomically(o.json, out.dump(2) + "\n");
     std::printf("error %.4f as given, %.4f after calibrating (seed-to-seed scatter %.4f)", d.errorBefore, d.errorCalibrated, d.seedScatter);
     for (const auto& [p, v] : d.calibration.parameters) std::printf(" %s=%.4g", p.c_str(), v);
     std::printf("\n");
@@ -87,6 +100,7 @@ int diagnoseCommand(const ModelOptions& o) {
 
 int calibrateCommand(const ModelOptions& o) {
     auto measured = readSet(o.measured);
+    io::checkOutputFile(o.json, "--json");
     // Hold-out: calibrate on the other pressures, predict these.
     std::vector<io::MeasuredTest> train, held;
     for (const auto& m : measured) {
@@ -94,6 +108,13 @@ int calibrateCommand(const ModelOptions& o) {
         for (double h : o.holdOut) out = out || std::abs(m.sigma3_kPa - h) < 0.5;
         (out ? held : train).push_back(m);
     }
+    for (double h : o.holdOut)
+        if (std::none_of(measured.begin(), measured.end(), [h](const io::MeasuredTest& m) { return std::abs(m.sigma3_kPa - h) < 0.5; })) {
+            std::string pressures;
+            for (const auto& m : measured) pressures += (pressures.empty() ? "" : ", ") + std::to_string(std::lround(m.sigma3_kPa));
+            throw ConfigError::located("--hold-out", "--hold-out " + std::to_string(std::lround(h)) + ": no measured test at this confining stress (the tests are at " +
+                                                pressures + " kPa)");
+        }
     if (train.empty()) throw ConfigError("--hold-out", "--hold-out leaves no test to calibrate on");
     const SimulationConfig base = modelConfig(o);
     io::ModelEvaluator model(base, train, o.cache, o.cores);
@@ -104,9 +125,7 @@ int calibrateCommand(const ModelOptions& o) {
     if (!o.add.empty()) {
         added = io::findEffect(o.add);
         if (!added) {
-            std::string known;
-            for (const auto& e : io::effectCatalogue()) known += " " + e.name;
-            throw ConfigError("--add", "--add " + o.add + ": no such effect (known:" + known + ")");
+            throw ConfigError::located("--add", "--add " + o.add + ": no such effect (known: " + effectNames() + ")");
         }
     }
     io::AddedEffect problem{freeParameters(o.params), {}};
@@ -144,7 +163,7 @@ int calibrateCommand(const ModelOptions& o) {
         out["holdout"] = {{"sigma3_kPa", h}, {"error_before", before}, {"error_after", after}};
         std::printf("hold-out (%zu tests): error %.4f as given, %.4f with the calibrated parameters\n", held.size(), before, after);
     }
-    std::ofstream(o.json) << out.dump(2) << "\n";
+    io::writeFileAtomically(o.json, out.dump(2) + "\n");
     std::printf("error %.4f as given, %.4f after %zu evaluations:", given.error, cal.errorAfter, cal.history.size());
     for (const auto& [p, v] : cal.parameters) std::printf(" %s=%.4g", p.c_str(), v);
     std::printf("\ncalibration in %s\n", o.json.c_str());

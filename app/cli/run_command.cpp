@@ -8,16 +8,21 @@
 #include <string>
 
 #include "commands.h"
+#include "triaxlab/grain_size.h"
 #include "progress.h"
 #include "triaxlab/io/config_json.h"
 #include "triaxlab/io/compare.h"
 #include "triaxlab/io/measurements.h"
+#include "triaxlab/io/files.h"
+#include "triaxlab/io/output_folder.h"
 #include "triaxlab/io/series_runner.h"
 
 namespace triaxlab::cli {
 
 int runCommand(const RunOptions& options) {
     const SimulationConfig config = io::loadConfig(options.config, options.overrides);
+    // Before any work: the folder is new, empty or replaced on request, and takes files.
+    io::prepareOutputFolder(options.outDir, options.force);
     std::vector<std::string> labels;
     for (int k = 0; k < options.seeds; ++k)
         for (double s : config.protocol.confining_kPa)
@@ -102,6 +107,8 @@ int compareCommand(const CompareOptions& o) {
         throw ConfigError("", e.what());
     }
     SimulationConfig config = io::loadConfig(o.config, o.overrides);
+    io::checkOutputFile(o.json, "--json");
+    if (!o.plot.empty()) io::checkOutputFile(o.plot, "--plot");
     if (io::takeMeasuredState(config, set)) std::printf("the model starts shearing at each test's measured e0\n");
     validate(config);   // e.g. two measured tests at the same pressure
     io::SeriesOptions series;
@@ -116,7 +123,7 @@ int compareCommand(const CompareOptions& o) {
         tests.push_back(io::compareTest(curve, set[i]));
         curves.push_back(curve);
     }
-    std::ofstream(o.json) << io::comparisonJson(tests).dump(2) << "\n";
+    io::writeFileAtomically(o.json, io::comparisonJson(tests).dump(2) + "\n");
     if (!o.plot.empty()) {
 #ifdef TRIAXLAB_HAVE_PLOTS
         char title[200];
@@ -141,10 +148,10 @@ int compareCommand(const CompareOptions& o) {
 
 int synthCommand(const SynthOptions& o) {
     const SimulationConfig config = io::loadConfig(o.config, o.overrides);
+    io::prepareOutputFolder(o.outDir, o.force);
     io::SeriesOptions series;
     series.cores = o.cores;
     const io::SeriesResult result = io::runSeries(config, series);
-    std::filesystem::create_directories(o.outDir);
     for (const auto& t : result.tests)
         if (t.stage != Stage::Finished)
             std::fprintf(stderr, "sigma3 %.0f kPa failed, not written: %s\n", t.sigma3 / 1e3, t.failure.c_str());
@@ -177,6 +184,19 @@ int measuredCommand(const std::vector<std::string>& files) {
 
 int checkCommand(const std::string& path, const std::vector<std::string>& overrides) {
     const SimulationConfig config = io::loadConfig(path, overrides);
+    // The count from the grain size curve, before any sphere is placed; a specimen this large
+    // is not placed just to be checked (placing takes about 20 s per million spheres).
+    constexpr std::int64_t kPlacedByCheck = 300000;
+    const double r = 0.5e-3 * config.specimen.diameter_mm, h = 1e-3 * config.specimen.height_mm;
+    const GrainSizeDistribution estimate = buildDistribution(config.grainSize, (1.0 - config.specimen.porosity) * 3.141592653589793 * r * r * h);
+    std::int64_t expected = 0;
+    for (const SizeClass& k : estimate.classes) expected += k.count;
+    if (expected > kPlacedByCheck) {
+        std::printf("%s: valid\n  about %lld particles (from the grain size curve; not placed by check above %lld), diameters %.3f-%.3f mm, "
+                    "d50 %.3f mm\n", path.c_str(), static_cast<long long>(expected), static_cast<long long>(kPlacedByCheck),
+                    estimate.diameter.front() * 1e3, estimate.diameter.back() * 1e3, estimate.d50 * 1e3);
+        return 0;
+    }
     const TriaxialTest test(config);
     const auto& d = test.distribution();
     std::printf("%s: valid\n  %zu particles, diameters %.3f-%.3f mm, d50 %.3f mm\n", path.c_str(),

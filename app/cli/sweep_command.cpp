@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <thread>
 #include <unistd.h>
 
@@ -20,6 +21,8 @@
 
 #include "commands.h"
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/files.h"
+#include "triaxlab/io/output_folder.h"
 #include "triaxlab/io/sweep.h"
 
 namespace triaxlab::cli {
@@ -109,24 +112,64 @@ void mpiWorker(const std::vector<io::SweepCase>& cases, const std::string& workD
 // The sweep folder holds what it needs to be reported on again later: the base config as
 // base.json and the sweep file as sweep.json, pointing at it, with `--set` folded into `set`;
 // loading that copy gives the same cases and hashes.
-void writeSweepFolder(const SweepOptions& options, const io::SweepSpec& spec, const std::vector<io::SweepCase>& cases) {
-    const fs::path dir(options.outDir);
-    std::ifstream in(options.sweep);
-    json doc = json::parse(in);
-    {
-        std::ifstream base(spec.basePath);
-        std::ofstream copy(dir / "base.json");
-        copy << base.rdbuf();
-    }
+json sweepFolderDocument(const SweepOptions& options) {
+    json doc = io::parseJsonDocument(io::readInputFile(options.sweep, "sweep file"), options.sweep);
     doc["base"] = "base.json";
     for (const std::string& o : options.overrides) {
         const auto eq = o.find('=');
         doc["set"][o.substr(0, eq)] = io::parseOverrideValue(o.substr(eq + 1));
     }
-    std::ofstream(dir / "sweep.json") << doc.dump(2) << "\n";
-    std::ofstream manifest(dir / "cases.csv");
+    return doc;
+}
+
+void writeSweepFolder(const SweepOptions& options, const io::SweepSpec& spec, const std::vector<io::SweepCase>& cases) {
+    const fs::path dir(options.outDir);
+    io::writeFileAtomically(dir / "base.json", io::readInputFile(spec.basePath, "base configuration"));
+    io::writeFileAtomically(dir / "sweep.json", sweepFolderDocument(options).dump(2) + "\n");
+    std::ostringstream manifest;
     manifest << "case,config_hash,label\n";
     for (const io::SweepCase& c : cases) manifest << c.index << "," << c.hash << ",\"" << c.label() << "\"\n";
+    io::writeFileAtomically(dir / "cases.csv", manifest.str());
+}
+
+// The folder a sweep writes into: new or empty; the same sweep again only with --resume (its
+// stored cases are kept); another sweep, a run or other files only with --force (a sweep's
+// tables and cases are deleted, other files stay). ConfigError before anything is written.
+void prepareSweepFolder(const SweepOptions& options, const io::SweepSpec& spec) {
+    const io::FolderContents found = io::inspectFolder(options.outDir);
+    const std::string where = "--out " + options.outDir;
+    if (found.kind == io::FolderKind::Sweep) {
+        const fs::path dir(options.outDir);
+        bool same = false;
+        std::string name = "?";
+        try {
+            const json stored = io::parseJsonDocument(io::readInputFile((dir / "sweep.json").string(), "sweep file"), (dir / "sweep.json").string());
+            name = stored.value("name", std::string("?"));
+            same = stored == sweepFolderDocument(options) &&
+                   io::readInputFile((dir / "base.json").string(), "base configuration") == io::readInputFile(spec.basePath, "base configuration");
+        } catch (const std::exception&) {
+            same = false;   // a torn or missing sweep.json: not provably the same sweep
+        }
+        if (options.force) {
+            for (const char* f : {"sweep.json", "base.json", "cases.csv", "results.csv", "relations.json", "plots", "cases", ".work"}) {
+                std::error_code ec;
+                fs::remove_all(dir / f, ec);
+                if (ec) throw ConfigError("", where + ": cannot remove the earlier " + f + ": " + ec.message());
+            }
+        } else if (!options.resume) {
+            throw ConfigError("", where + ": the folder holds " + (same ? "this sweep ('" + name + "')" : "another sweep ('" + name + "')") +
+                                      (same ? "; add --resume to go on with it (stored cases are not run again)"
+                                            : "; choose another folder, or add --force to replace it (its cases are deleted)"));
+        } else if (!same) {
+            throw ConfigError("", where + ": the folder holds another sweep ('" + name +
+                                      "': its sweep.json or base.json differs from this one); --resume goes on with the same sweep only; "
+                                      "choose another folder, or add --force to replace it");
+        }
+    } else if (found.kind != io::FolderKind::Missing && found.kind != io::FolderKind::Empty && !options.force) {
+        throw ConfigError("", where + ": the folder already holds " + found.description +
+                                  "; choose another folder, or add --force to write the sweep beside it");
+    }
+    io::checkOutputFolder(options.outDir, "--out");
 }
 
 }  // namespace
@@ -152,7 +195,27 @@ int sweepCommand(const SweepOptions& options) {
     // rank is one worker with `--cores` threads (default 1: the ranks fill the cores).
     const int totalCores = options.cores > 0 ? options.cores : hardware;
 
+    // Rank 0 checks the folder (the others would race with it); they all stop on its verdict.
+    int refused = 0;
+    std::string refusal;
+    if (rank == 0 && !options.list) {
+        try {
+            prepareSweepFolder(options, spec);
+        } catch (const ConfigError& e) {
+            refused = 1;
+            refusal = e.what();
+        }
+    }
 #ifdef TRIAXLAB_HAVE_MPI
+    if (ranks > 1) MPI_Bcast(&refused, 1, MPI_INT, 0, MPI_COMM_WORLD);
+#endif
+    if (refused) {
+        if (rank == 0) throw ConfigError("", refusal);
+        return 2;
+    }
+
+#ifdef TRIAXLAB_HAVE_MPI
+    if (rank != 0 && options.list) return 0;
     if (rank != 0) {
         mpiWorker(cases, workDir, options.cores > 0 ? options.cores : 1);
         std::error_code ignored;
@@ -266,9 +329,9 @@ int sweepReport(const std::string& sweepDir, bool quiet, bool plots) {
     const io::SweepSpec spec = io::loadSweep(sweepFile, {});
     const std::vector<io::SweepCase> cases = io::expandSweep(spec);
     const std::string table = io::sweepTable(spec, cases, sweepDir);
-    std::ofstream(fs::path(sweepDir) / "results.csv") << table;
+    io::writeFileAtomically(fs::path(sweepDir) / "results.csv", table);
     const json relations = io::sweepRelations(spec, cases, sweepDir);
-    std::ofstream(fs::path(sweepDir) / "relations.json") << relations.dump(2) << "\n";
+    io::writeFileAtomically(fs::path(sweepDir) / "relations.json", relations.dump(2) + "\n");
     int stored = 0;
     for (const io::SweepCase& c : cases) stored += !io::storedSweepCase(sweepDir, c.hash).is_null();
     if (!quiet) {

@@ -15,6 +15,9 @@ void validate(const SimulationConfig& c) {
     // Ranges of single fields are checked where they are read (config_json.cpp); these are the
     // relations between fields.
     if (c.protocol.confining_kPa.empty()) throw ConfigError("protocol.confining_kPa", "needs at least one confining stress");
+    if (c.protocol.confining_kPa.size() > kMaxTestsPerConfig)
+        throw ConfigError("protocol.confining_kPa", std::to_string(c.protocol.confining_kPa.size()) + " confining stresses: at most " +
+                                                        std::to_string(kMaxTestsPerConfig) + " tests per config");
     for (double s : c.protocol.confining_kPa)
         if (!(s > 0)) throw ConfigError("protocol.confining_kPa", "confining stresses must be > 0 kPa");
     checkGrainSizeCurve(c.grainSize);

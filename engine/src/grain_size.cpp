@@ -76,7 +76,10 @@ GrainSizeDistribution buildDistribution(const GrainSizeConfig& config, double so
         if (mf <= 0) continue;
         SizeClass c{out.diameter[k - 1], out.diameter[k], mf, 0};
         const double meanVolume = std::numbers::pi / 6.0 * meanCubedDiameter(c.minDiameter, c.maxDiameter);
-        c.count = std::llround(solidVolume * mf / meanVolume);
+        // In floating point first: a tiny upscaling must not overflow the integer count.
+        const double count = solidVolume * mf / meanVolume;
+        if (!(count < 1e10)) throw ConfigError("grain_size.upscaling", "gives more than 10 billion spheres in one size class");
+        c.count = std::llround(count);
         out.classes.push_back(c);
     }
     if (out.classes.empty()) throw ConfigError("grain_size.passing_pct", "leaves no size class after the cut");

@@ -5,7 +5,7 @@ if(PLOTS)
   set(PLOT_ARGS --plot ${OUT}/rough.png)
 endif()
 file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${CLI} synth ${PRESET} --noise 0 --out ${OUT}/set --set protocol.confining_kPa=[100,200] ${common}
+execute_process(COMMAND ${CLI} synth ${PRESET} --noise 0 --out ${OUT}/set --force --set protocol.confining_kPa=[100,200] ${common}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "synth failed: ${err}")

@@ -4,7 +4,7 @@
 set(common --set grain_size.upscaling=14 --set protocol.final_axial_strain_pct=3
            --set calibration.upscaling=0 --set calibration.final_axial_strain_pct=0)
 file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${CLI} synth ${PRESET} --noise 2 --out ${OUT}/set --set protocol.confining_kPa=[100,300]
+execute_process(COMMAND ${CLI} synth ${PRESET} --noise 2 --out ${OUT}/set --force --set protocol.confining_kPa=[100,300]
                 --set boundary.platen_friction=0.5 ${common} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "synth failed: ${err}")

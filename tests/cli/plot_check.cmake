@@ -1,7 +1,7 @@
 # `plot` on a coarse, short run: the PNGs exist, have the requested size and are not blank; a
 # run folder without band columns gets no localisation plot; bad folders exit 2 naming the file.
 file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${CLI} run ${PRESET} --out ${OUT}/run --quiet
+execute_process(COMMAND ${CLI} run ${PRESET} --out ${OUT}/run --force --quiet
                 --set grain_size.upscaling=12 --set protocol.confining_kPa=[100,200]
                 --set protocol.final_axial_strain_pct=1.5
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

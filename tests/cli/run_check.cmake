@@ -1,6 +1,6 @@
 # A coarse, short run of the paper preset through the CLI; checks the stable output names.
 file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${CLI} run ${PRESET} --out ${OUT} --quiet
+execute_process(COMMAND ${CLI} run ${PRESET} --out ${OUT} --force --quiet
                 --set grain_size.upscaling=12 --set protocol.confining_kPa=[100,200]
                 --set protocol.final_axial_strain_pct=3
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

@@ -4,7 +4,7 @@
 # target for every test, or a preparation_note saying why not; the plots draw the mean with a
 # band.
 file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${CLI} run ${PRESET} --out ${OUT}/run --quiet --seeds 3
+execute_process(COMMAND ${CLI} run ${PRESET} --out ${OUT}/run --force --quiet --seeds 3
                 --set grain_size.upscaling=12 --set protocol.confining_kPa=[100,300]
                 --set protocol.final_axial_strain_pct=1.5
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

@@ -48,13 +48,40 @@ wait $pid 2>/dev/null || true
 before=$(stored "$out/resume")
 [ "$before" -ge 2 ] && [ "$before" -lt 6 ] || fail "$before cases stored when the run was killed (expected 2..5)"
 sums_before=$(cd "$out/resume/cases" && md5sum */result.json | sort)
-log=$("$cli" sweep "$sweep" --out "$out/resume" --no-plots 2>&1)
+# Without --resume the folder of a sweep is refused, and nothing in it changes.
+set +e
+msg=$("$cli" sweep "$sweep" --out "$out/resume" --no-plots 2>&1); rc=$?
+set -e
+[ "$rc" -eq 2 ] || fail "a second sweep into a sweep folder without --resume exited $rc, expected 2: $msg"
+echo "$msg" | grep -q -- "--resume" || fail "the refusal does not say --resume: $msg"
+[ "$(cd "$out/resume/cases" && md5sum */result.json | sort)" = "$sums_before" ] || fail "the refused sweep changed the stored cases"
+log=$("$cli" sweep "$sweep" --out "$out/resume" --resume --no-plots 2>&1)
 echo "$log" | grep -q "$before already done" || fail "the restart did not skip the $before finished cases: $log"
 echo "$log" | grep -q "$((6 - before)) to run" || fail "the restart did not run the other $((6 - before)): $log"
 sums_after=$(cd "$out/resume/cases" && md5sum */result.json | sort | grep -F -f <(echo "$sums_before" | awk '{print $2}'))
 [ "$sums_before" = "$sums_after" ] || fail "finished cases were rewritten by the restart"
 cmp "$out/serial/results.csv" "$out/resume/results.csv" || fail "resumed table differs from the serial one"
 echo "resume: $before cases kept, $((6 - before)) run after the restart"
+
+# 2b. A damaged stored case (a torn summary) is run again, not used; the table comes out whole.
+victim=$(ls "$out/resume/cases" | head -1)
+truncate -s 100 "$out/resume/cases/$victim/summary.json"
+log=$("$cli" sweep "$sweep" --out "$out/resume" --resume --no-plots 2>&1)
+echo "$log" | grep -q "5 already done" || fail "the damaged case was counted as done: $log"
+cmp "$out/serial/results.csv" "$out/resume/results.csv" || fail "the table after re-running the damaged case differs"
+echo "damaged case: detected and run again"
+
+# 2c. Another sweep into this folder is refused (with or without --resume); its table stays.
+table=$(md5sum < "$out/resume/results.csv")
+for flag in "" --resume; do
+  set +e
+  msg=$("$cli" sweep "$(dirname "$sweep")/sweep_failing.json" --out "$out/resume" $flag --no-plots 2>&1); rc=$?
+  set -e
+  [ "$rc" -eq 2 ] || fail "another sweep into a sweep folder ($flag) exited $rc, expected 2: $msg"
+  echo "$msg" | grep -q "another sweep" || fail "the refusal does not name the other sweep: $msg"
+done
+[ "$(md5sum < "$out/resume/results.csv")" = "$table" ] || fail "a refused sweep changed results.csv"
+echo "another sweep: refused, the folder unchanged"
 
 # 3. A case that fails is reported, the other finishes, the exit code says so.
 failing=$(dirname "$sweep")/sweep_failing.json

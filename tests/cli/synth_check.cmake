@@ -1,6 +1,6 @@
 # synth writes a measurement set that the measured reader takes back, naming no effect.
 file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${CLI} synth ${PRESET} --noise 2 --out ${OUT}
+execute_process(COMMAND ${CLI} synth ${PRESET} --noise 2 --out ${OUT} --force
                 --set grain_size.upscaling=12 --set protocol.confining_kPa=[100,200] --set protocol.final_axial_strain_pct=3
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)

@@ -2,7 +2,7 @@
 # CLI from the same config: the workspace runs the model itself and must find error ~0 with a
 # row per test, and save a picture of the workspace. Needs an X server (xvfb-run).
 file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${CLI} synth ${CONFIG} --noise 0 --out ${OUT}/set RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+execute_process(COMMAND ${CLI} synth ${CONFIG} --noise 0 --out ${OUT}/set --force RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "synth failed: ${err}")
 endif()

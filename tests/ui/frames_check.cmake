@@ -1,7 +1,7 @@
 # run --snapshot-every writes PNG frames headless (DISPLAY unset).
 unset(ENV{DISPLAY})
 file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${CLI} run ${PRESET} --out ${OUT} --quiet --snapshot-every 1500 --color-by shear_strain
+execute_process(COMMAND ${CLI} run ${PRESET} --out ${OUT} --force --quiet --snapshot-every 1500 --color-by shear_strain
                 --set grain_size.upscaling=12 --set protocol.confining_kPa=[100] --set protocol.final_axial_strain_pct=1
                 --set protocol.growth_stages=10 --set protocol.relax_steps=200
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

@@ -37,6 +37,8 @@
 #include "plot_panel.h"
 #include "setup_panel.h"
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/files.h"
+#include "triaxlab/io/output_folder.h"
 #include "triaxlab/io/writers.h"
 #include "triaxlab/render/state_io.h"
 
@@ -339,7 +341,21 @@ void MainWindow::showFrame(int index) {
 void MainWindow::saveRun() {
     const QString dir = QFileDialog::getExistingDirectory(this, "Save the run into");
     if (dir.isEmpty()) return;
+    // The folder's earlier results are replaced only when the user says so.
+    const io::FolderContents found = io::inspectFolder(dir.toStdString());
+    if (found.kind != io::FolderKind::Missing && found.kind != io::FolderKind::Empty) {
+        if (found.kind == io::FolderKind::Sweep) {
+            QMessageBox::warning(this, "Cannot save the run", dir + " holds a sweep; choose another folder.");
+            return;
+        }
+        const auto answer = QMessageBox::question(this, "Replace the folder's results?",
+                                                  dir + " already holds " + QString::fromStdString(found.description) +
+                                                      ".\nReplace its triaxlab files (other files stay)?",
+                                                  QMessageBox::Yes | QMessageBox::Cancel, QMessageBox::Cancel);
+        if (answer != QMessageBox::Yes) return;
+    }
     try {
+        io::prepareOutputFolder(dir.toStdString(), true, "folder");
         saveRunTo(dir);
         statusBar()->showMessage("run saved to " + dir, 10000);
     } catch (const std::exception& e) {
@@ -350,7 +366,8 @@ void MainWindow::saveRun() {
 void MainWindow::saveRunTo(const QString& dirName) {
     const std::string dir = dirName.toStdString();
     std::filesystem::create_directories(dir);
-    std::ofstream(dir + "/config.json") << io::toJson(m_config).dump(2) << "\n";
+    io::markIncomplete(dir, "saving the desktop lab's run");
+    io::writeFileAtomically(dir + "/config.json", io::toJson(m_config).dump(2) + "\n");
     const auto p = m_engine->latest();
     for (std::size_t i = 0; i < p->confining_kPa.size(); ++i) {
         const std::string stem = dir + "/test_" + std::to_string(std::llround(p->confining_kPa[i])) + "kPa";
@@ -363,6 +380,7 @@ void MainWindow::saveRunTo(const QString& dirName) {
             io::writeParticlesVtp(stem + "_frames" + name, *p->frames[i][k]);
         }
     }
+    io::markComplete(dir);
 }
 
 void MainWindow::openRun(const QString& dirName) {
@@ -398,6 +416,8 @@ void MainWindow::openRun(const QString& dirName) {
     m_plots->clear();
     m_plots->setCurves(curves, config.protocol.confining_kPa);
     setWindowTitle("triaxlab - run " + QFileInfo(dirName).fileName());
+    if (std::filesystem::exists(std::filesystem::path(dir) / io::kIncompleteMarker))
+        statusBar()->showMessage("this run did not finish writing (see its INCOMPLETE file): some curves or frames may be missing", 15000);
     updateReplay();
     m_replay->setValue(0);
     showFrame(0);
@@ -416,8 +436,11 @@ void MainWindow::saveConfig() {
     }
     const QString path = QFileDialog::getSaveFileName(this, "Save config", QString::fromStdString(c.name) + ".json", "JSON (*.json)");
     if (path.isEmpty()) return;
-    std::ofstream out(path.toStdString());
-    out << io::toJson(c).dump(2) << "\n";
+    try {
+        io::writeFileAtomically(path.toStdString(), io::toJson(c).dump(2) + "\n");
+    } catch (const std::exception& e) {
+        QMessageBox::warning(this, "Cannot save the config", QString::fromStdString(e.what()));
+    }
 }
 
 void MainWindow::exportPlots() {

@@ -1,4 +1,5 @@
 #include "compare_plots.h"
+#include "save_image.h"
 
 #include "triaxlab/analysis.h"
 #include "triaxlab/io/compare.h"
@@ -147,7 +148,7 @@ bool saveComparisonPng(const std::vector<ComparedTest>& tests, const QString& ti
     painter.drawImage(0, 40, left);
     painter.drawImage(half.width(), 40, right);
     painter.end();
-    return image.save(path, "PNG");
+    return saveImageAtomically(image, path);
 }
 
 }  // namespace triaxlab::plots

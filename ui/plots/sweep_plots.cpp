@@ -1,4 +1,5 @@
 #include "sweep_plots.h"
+#include "save_image.h"
 
 #include <QChart>
 #include <QChartView>
@@ -243,7 +244,7 @@ bool saveChartPng(QChart& chart, const QString& path, QSize size) {
     const QImage image = view.grab().toImage();
     view.hide();
     view.setChart(new QChart);   // release the caller's chart: the view deletes only its own
-    return !image.isNull() && image.save(path, "PNG");
+    return saveImageAtomically(image, path);
 }
 
 }  // namespace triaxlab::plots

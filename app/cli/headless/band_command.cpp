@@ -14,15 +14,20 @@ namespace triaxlab::cli {
 
 int bandCommand(const BandCommandOptions& o) {
     const Snapshot state = render::readSnapshotVtp(o.state);
+    // Local strain needs neighbours all round and a band some grains thick.
+    constexpr std::size_t kFewestSpheres = 50;
+    if (state.position.size() < kFewestSpheres)
+        throw ConfigError("", o.state + ": " + std::to_string(state.position.size()) + " spheres; the band analysis needs at least " +
+                                  std::to_string(kFewestSpheres));
     std::vector<Vec3> reference(state.position.size());
     if (!o.reference.empty()) {
         const Snapshot ref = render::readSnapshotVtp(o.reference);
         if (ref.position.size() != state.position.size())
-            throw std::runtime_error(o.reference + ": " + std::to_string(ref.position.size()) + " spheres, " + o.state + " has " +
+            throw ConfigError("", o.reference + ": " + std::to_string(ref.position.size()) + " spheres, " + o.state + " has " +
                                      std::to_string(state.position.size()));
         reference = ref.position;
     } else {
-        if (state.displacement.size() != state.position.size()) throw std::runtime_error(o.state + ": no displacement array");
+        if (state.displacement.size() != state.position.size()) throw ConfigError("", o.state + ": no displacement array");
         for (std::size_t i = 0; i < reference.size(); ++i) reference[i] = state.position[i] - state.displacement[i];
     }
     BandAnalysis a;

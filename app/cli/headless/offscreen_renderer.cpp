@@ -6,6 +6,8 @@
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
+#include <filesystem>
+#include <unistd.h>
 #include <vtkRenderer.h>
 #include <vtkWindowToImageFilter.h>
 
@@ -86,11 +88,22 @@ void OffscreenRenderer::render(const Snapshot& snapshot, const render::SceneOpti
     grab->ReadFrontBufferOff();
     grab->SetInputBufferTypeToRGB();
     grab->Update();
+    // Written beside the target and renamed over it: an earlier PNG survives a failed write.
+    const std::string temporary = pngPath + ".tmp-" + std::to_string(::getpid()) + ".png";
     vtkNew<vtkPNGWriter> writer;
-    writer->SetFileName(pngPath.c_str());
+    writer->SetFileName(temporary.c_str());
     writer->SetInputConnection(grab->GetOutputPort());
     writer->Write();
-    if (writer->GetErrorCode() != 0) throw std::runtime_error(pngPath + ": cannot write the PNG");
+    std::error_code ec;
+    if (writer->GetErrorCode() != 0) {
+        std::filesystem::remove(temporary, ec);
+        throw std::runtime_error(pngPath + ": cannot write the PNG");
+    }
+    std::filesystem::rename(temporary, pngPath, ec);
+    if (ec) {
+        std::filesystem::remove(temporary, ec);
+        throw std::runtime_error(pngPath + ": cannot put the PNG in place: " + ec.message());
+    }
 }
 
 }  // namespace triaxlab::cli

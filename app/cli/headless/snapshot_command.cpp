@@ -11,6 +11,7 @@
 #include "triaxlab/render/snapshot_adapter.h"
 #include "triaxlab/render/state_io.h"
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/files.h"
 
 namespace triaxlab::cli {
 
@@ -22,6 +23,7 @@ int snapshotCommand(const SnapshotOptions& o) {
     int width = 0, height = 0;
     if (std::sscanf(o.size.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 || width > 8192 || height > 8192)
         throw ConfigError("--size", "'" + o.size + "' is not WIDTHxHEIGHT (16..8192)");
+    io::checkOutputFile(o.out, "--out");
     std::shared_ptr<const Snapshot> snapshot;
     if (std::filesystem::path(o.input).extension() == ".vtp") {
         snapshot = std::make_shared<Snapshot>(render::readSnapshotVtp(o.input));

@@ -127,6 +127,9 @@ struct SimulationConfig {
 };
 
 /// A configuration error; `field` is the dotted JSON path ("material.shear_modulus_Pa").
+/// Most confining stresses (tests) one config may ask for.
+inline constexpr std::size_t kMaxTestsPerConfig = 100;
+
 class ConfigError : public std::runtime_error {
 public:
     ConfigError(std::string field, const std::string& message)

@@ -1,4 +1,6 @@
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/files.h"
+#include "triaxlab/version.h"
 
 #include <algorithm>
 #include <cmath>
@@ -106,8 +108,11 @@ struct Binder {
 
 void collectLeaves(const json& node, const std::string& prefix, std::vector<std::string>& out) {
     if (node.is_object()) {
-        for (auto it = node.begin(); it != node.end(); ++it)
+        for (auto it = node.begin(); it != node.end(); ++it) {
+            // "material.friction": 0.5 would read as the field but is a key of its own.
+            if (it.key().find('.') != std::string::npos) throw ConfigError::located(prefix, it.key());
             collectLeaves(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
+        }
     } else {
         out.push_back(prefix);
     }
@@ -116,7 +121,53 @@ void collectLeaves(const json& node, const std::string& prefix, std::vector<std:
 
 }  // namespace
 
+namespace {
+
+// A pass over the text before nlohmann parses it, for what nlohmann lets through: a key that
+// appears twice in one object (nlohmann keeps the last) and nesting deep enough to exhaust
+// memory in the readers that walk the document. It follows only strings, brackets and colons;
+// a syntax error is left for the parser to report.
+void checkStructure(const std::string& text, const std::string& source) {
+    struct Level {
+        bool object;
+        std::set<std::string> keys;
+    };
+    std::vector<Level> stack;
+    int line = 1;
+    std::string lastString;
+    bool haveString = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (c == '\n') {
+            ++line;
+        } else if (c == '"') {
+            std::size_t j = i + 1;
+            while (j < text.size() && text[j] != '"') j += text[j] == '\\' ? 2 : 1;
+            if (j >= text.size()) return;   // unterminated: the parser says where
+            lastString.assign(text, i + 1, j - i - 1);
+            haveString = true;
+            i = j;
+            continue;
+        } else if (c == ':') {
+            if (haveString && !stack.empty() && stack.back().object && !stack.back().keys.insert(lastString).second)
+                throw ConfigError::located(lastString, source + ":" + std::to_string(line) + ": \"" + lastString +
+                                                  "\" appears twice in one object (remove one: the reader does not pick one for you)");
+        } else if (c == '{' || c == '[') {
+            stack.push_back({c == '{', {}});
+            if (stack.size() > kMaxJsonDepth)
+                throw ConfigError("", source + ":" + std::to_string(line) + ": nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+        } else if (c == '}' || c == ']') {
+            if (stack.empty()) return;
+            stack.pop_back();
+        }
+        if (c != ' ' && c != '\t' && c != '\r' && c != '\n') haveString = false;
+    }
+}
+
+}  // namespace
+
 json parseJsonDocument(const std::string& text, const std::string& source) {
+    checkStructure(text, source);
     try {
         return json::parse(text);
     } catch (const json::parse_error& e) {
@@ -163,7 +214,16 @@ SimulationConfig parseConfig(const std::string& text, const std::string& source,
         return source + (line > 0 ? ":" + std::to_string(line) : "") + ": ";
     };
     std::vector<std::string> leaves;
-    collectLeaves(doc, "", leaves);
+    try {
+        collectLeaves(doc, "", leaves);
+    } catch (const ConfigError& e) {   // field(): the section, what(): the dotted key
+        const std::string key = e.what();
+        const std::size_t at = text.find("\"" + key + "\"");
+        const int line = at == std::string::npos ? 0 : 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+        throw ConfigError::located(key, source + (line > 0 ? ":" + std::to_string(line) : "") + ": \"" + key + "\"" +
+                                            (e.field().empty() ? "" : " in " + e.field()) +
+                                            ": a key with a dot in it; nest the sections instead ({\"material\": {\"friction\": ...}})");
+    }
     for (const std::string& leaf : leaves)
         if (!known.count(leaf) && leaf.rfind("_comment", 0) != 0 && leaf.find("._comment") == std::string::npos) {
             if (const auto it = renamedFields().find(leaf); it != renamedFields().end())
@@ -180,11 +240,7 @@ SimulationConfig parseConfig(const std::string& text, const std::string& source,
 }
 
 SimulationConfig loadConfig(const std::string& path, const std::vector<std::string>& overrides) {
-    std::ifstream in(path);
-    if (!in) throw ConfigError("", path + ": cannot open the configuration file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return parseConfig(ss.str(), path, overrides);
+    return parseConfig(readInputFile(path, "configuration file", kMaxConfigBytes), path, overrides);
 }
 
 json toJson(const SimulationConfig& config) {
@@ -211,6 +267,9 @@ std::string configHash(const SimulationConfig& config) {
     const json defaults = toJson(SimulationConfig{}), actual = toJson(config);
     json changed = json::object();
     changed["simulation_revision"] = kSimulationRevision;
+    // The engine that computes it: a cache or a sweep resumed after a change of the code
+    // runs again instead of serving the old engine's result.
+    changed["engine"] = std::string(version()) + " " + commit();
     SimulationConfig walk;
     visitFields(walk, [&](const FieldSpec& f, auto&) {
         const json::json_pointer p = fieldPointer(f.path);

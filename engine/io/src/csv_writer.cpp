@@ -3,14 +3,15 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "triaxlab/io/files.h"
 #include "triaxlab/io/writers.h"
 
 namespace triaxlab::io {
 
 void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement>& rows,
                           const std::vector<std::pair<std::string, std::string>>& metadata) {
-    std::ofstream out(path);
-    if (!out) throw std::runtime_error(path + ": cannot write");
+    AtomicFile file(path);
+    std::ostream& out = file.stream();
     for (const auto& [key, value] : metadata) out << "# " << key << ": " << value << "\n";
     out << "eps_a_pct,q_kPa,eps_v_pct,p_kPa,sigma1_kPa,sigma3_kPa,time_s,step,coordination,unbalanced,"
            "kinetic_J,inertial,porosity,sxx_particle_kPa,syy_particle_kPa,szz_particle_kPa,localisation_index,"
@@ -30,7 +31,7 @@ void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement
             for (double s : m.segmentSigma3) out << ',' << s / 1e3;
         out << "\n";
     }
-    if (!out) throw std::runtime_error(path + ": write failed");
+    file.commit();
 }
 
 std::vector<Measurement> readMeasurementsCsv(const std::string& path) {

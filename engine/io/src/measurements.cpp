@@ -1,10 +1,12 @@
 #include "triaxlab/io/measurements.h"
+#include "triaxlab/io/files.h"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -76,8 +78,26 @@ void keepMonotone(MeasuredTest& t, int firstDataLine) {
     if (dropped) t.metadata["dropped_rows"] = std::to_string(dropped);
 }
 
+// A reading within what a triaxial test can show; a value beyond it is a unit or column
+// mistake (or damage), named with its line.
+double bounded(const std::string& path, int line, const std::string& column, double v, double lo, double hi, const char* unit) {
+    if (v < lo || v > hi) {
+        std::ostringstream m;
+        m << "column " << column << ": " << v << " is outside [" << lo << ", " << hi << "] " << unit << " (wrong unit or column?)";
+        fail(path, line, m.str());
+    }
+    return v;
+}
+
+constexpr std::size_t kMaxRows = 1000000;   // a test with more rows is refused, not read for minutes
+
 // Opens a measurement file and names the test after it.
 MeasuredTest openMeasurement(const std::string& path, std::ifstream& in) {
+    try {
+        checkInputFile(path, "measurement file", 64ull << 20);
+    } catch (const std::exception& e) {
+        throw std::runtime_error(e.what());
+    }
     in.open(path);
     if (!in) fail(path, 0, "cannot open the measurement file");
     MeasuredTest t;
@@ -105,6 +125,7 @@ MeasuredTest readMeasuredCsv(const std::string& path) {
     std::vector<std::string> header;
     int ea = -1, q = -1, ev = -1;
     bool haveSigma3 = false;
+    std::map<std::string, int> metadataLine;
     while (std::getline(in, line)) {
         ++number_;
         const std::string s = trim(line);
@@ -113,9 +134,15 @@ MeasuredTest readMeasuredCsv(const std::string& path) {
             const auto colon = s.find(':');
             if (colon == std::string::npos) continue;
             const std::string key = trim(s.substr(1, colon - 1)), value = trim(s.substr(colon + 1));
+            if (const auto [it, fresh] = metadataLine.emplace(key, number_); !fresh)
+                fail(path, number_, "'# " + key + ":' again (first on line " + std::to_string(it->second) + "); keep one");
             t.metadata[key] = value;
-            if (key == "sigma3_kPa") { t.sigma3_kPa = number(path, number_, "sigma3_kPa", value); haveSigma3 = true; }
-            else if (key == "e0") t.e0 = number(path, number_, "e0", value);
+            if (key == "sigma3_kPa") {
+                t.sigma3_kPa = bounded(path, number_, "sigma3_kPa", number(path, number_, "sigma3_kPa", value), 1e-3, 1e5, "kPa");
+                haveSigma3 = true;
+            } else if (key == "e0") {
+                t.e0 = bounded(path, number_, "e0", number(path, number_, "e0", value), 0.01, 5.0, "");
+            }
             else if (key == "name") t.name = value;
             continue;
         }
@@ -124,6 +151,11 @@ MeasuredTest readMeasuredCsv(const std::string& path) {
         for (std::string c; std::getline(ss, c, ',');) cells.push_back(trim(c));
         if (header.empty()) {
             header = cells;
+            for (std::size_t a = 0; a < header.size(); ++a)
+                for (std::size_t b = a + 1; b < header.size(); ++b)
+                    if (header[a] == header[b])
+                        fail(path, number_, "column '" + header[a] + "' appears twice (columns " + std::to_string(a + 1) + " and " +
+                                                std::to_string(b + 1) + ")");
             auto find = [&](const std::string& name, const std::vector<std::string>& wrongUnits) {
                 for (std::size_t k = 0; k < header.size(); ++k)
                     if (header[k] == name) return static_cast<int>(k);
@@ -142,9 +174,10 @@ MeasuredTest readMeasuredCsv(const std::string& path) {
         if (cells.size() != header.size())
             fail(path, number_, std::to_string(cells.size()) + " values for " + std::to_string(header.size()) + " columns");
         if (firstData == 0) firstData = number_;
-        t.axialStrain.push_back(number(path, number_, header[ea], cells[ea]) / 100.0);
-        t.deviatoricStress.push_back(1e3 * number(path, number_, header[q], cells[q]));
-        t.volumetricStrain.push_back(number(path, number_, header[ev], cells[ev]) / 100.0);
+        if (t.axialStrain.size() >= kMaxRows) fail(path, number_, "more than " + std::to_string(kMaxRows) + " data rows");
+        t.axialStrain.push_back(bounded(path, number_, header[ea], number(path, number_, header[ea], cells[ea]), -100, 100, "%") / 100.0);
+        t.deviatoricStress.push_back(1e3 * bounded(path, number_, header[q], number(path, number_, header[q], cells[q]), -1e6, 1e6, "kPa"));
+        t.volumetricStrain.push_back(bounded(path, number_, header[ev], number(path, number_, header[ev], cells[ev]), -100, 100, "%") / 100.0);
     }
     if (header.empty()) fail(path, 0, "no header line (eps_a_pct, q_kPa, eps_v_pct, ...)");
     if (!haveSigma3) fail(path, 1, "no '# sigma3_kPa: value' line");
@@ -162,12 +195,15 @@ MeasuredTest readKarlsruheDat(const std::string& path, const std::string& testsC
     ++n;
     std::stringstream names(line);
     std::vector<std::string> header;
-    for (std::string h; names >> h;) header.push_back(h);
+    for (std::string h; names >> h;)
+        if (h.find_first_not_of('*') != std::string::npos) header.push_back(h);   // TMD10 starts "** eps1"
     // Columns as the data set's README lists them: eps1 epsv eps3 epsq e q p eta.
     if (header.size() < 3 || header[0] != "eps1" || header[1] != "epsv")
         fail(path, 1, "not a Karlsruhe .dat file: the header should start 'eps1 epsv eps3 epsq ...'");
-    std::getline(in, line);   // units
-    ++n;
+    // A units line ("[%] [%] ...") follows in most files, a blank line in TMD10.
+    const std::streampos afterHeader = in.tellg();
+    if (std::getline(in, line) && trim(line).starts_with("[")) ++n;
+    else in.seekg(afterHeader);
     while (std::getline(in, line)) {
         ++n;
         std::stringstream ss(line);
@@ -176,11 +212,13 @@ MeasuredTest readKarlsruheDat(const std::string& path, const std::string& testsC
         if (cells.empty()) continue;
         if (cells.size() < 8) fail(path, n, std::to_string(cells.size()) + " values, expected 8 (eps1 epsv eps3 epsq e q p eta)");
         if (firstData == 0) firstData = n;
-        t.axialStrain.push_back(number(path, n, "eps1", cells[0]) / 100.0);
-        t.volumetricStrain.push_back(number(path, n, "epsv", cells[1]) / 100.0);
-        t.deviatoricStress.push_back(1e3 * number(path, n, "q", cells[5]));
+        if (t.axialStrain.size() >= kMaxRows) fail(path, n, "more than " + std::to_string(kMaxRows) + " data rows");
+        t.axialStrain.push_back(bounded(path, n, "eps1", number(path, n, "eps1", cells[0]), -100, 100, "%") / 100.0);
+        t.volumetricStrain.push_back(bounded(path, n, "epsv", number(path, n, "epsv", cells[1]), -100, 100, "%") / 100.0);
+        t.deviatoricStress.push_back(1e3 * bounded(path, n, "q", number(path, n, "q", cells[5]), -1e6, 1e6, "kPa"));
     }
     const std::string testsCsv = testsCsvIn.empty() ? (std::filesystem::path(path).parent_path() / "tests.csv").string() : testsCsvIn;
+    if (!std::filesystem::is_regular_file(testsCsv)) fail(testsCsv, 0, "cannot open the tests table (needed for sigma3 and e0 of " + t.name + ")");
     std::ifstream meta(testsCsv);
     if (!meta) fail(testsCsv, 0, "cannot open the tests table (needed for sigma3 and e0 of " + t.name + ")");
     std::getline(meta, line);
@@ -190,8 +228,9 @@ MeasuredTest readKarlsruheDat(const std::string& path, const std::string& testsC
         std::vector<std::string> cells;
         for (std::string c; std::getline(ss, c, ',');) cells.push_back(trim(c));
         if (cells.size() < 4 || cells[0] != t.name) continue;
-        t.sigma3_kPa = number(testsCsv, m, "sigma_r0_kPa", cells[1]);
-        t.e0 = number(testsCsv, m, "e0", cells[3]);
+        if (found) fail(testsCsv, m, "a second row for test " + t.name);
+        t.sigma3_kPa = bounded(testsCsv, m, "sigma_r0_kPa", number(testsCsv, m, "sigma_r0_kPa", cells[1]), 1e-3, 1e5, "kPa");
+        t.e0 = bounded(testsCsv, m, "e0", number(testsCsv, m, "e0", cells[3]), 0.01, 5.0, "");
         t.metadata["Dr0_percent"] = cells.size() > 4 ? cells[4] : "";
         found = true;
     }
@@ -209,13 +248,14 @@ std::vector<MeasuredTest> readMeasurementSet(const std::vector<std::string>& pat
 }
 
 void writeMeasuredCsv(const std::string& path, const MeasuredTest& t) {
-    std::ofstream out(path);
-    if (!out) fail(path, 0, "cannot write");
+    AtomicFile file(path);
+    std::ostream& out = file.stream();
     out << "# name: " << t.name << "\n# sigma3_kPa: " << t.sigma3_kPa << "\n";
     if (t.e0 >= 0) out << "# e0: " << t.e0 << "\n";
     out << "eps_a_pct,q_kPa,eps_v_pct\n" << std::setprecision(10);
     for (std::size_t k = 0; k < t.axialStrain.size(); ++k)
         out << 100 * t.axialStrain[k] << ',' << t.deviatoricStress[k] / 1e3 << ',' << 100 * t.volumetricStrain[k] << "\n";
+    file.commit();
 }
 
 bool takeMeasuredState(SimulationConfig& config, const std::vector<MeasuredTest>& set) {

@@ -18,6 +18,8 @@
 
 #include "triaxlab/version.h"
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/files.h"
+#include "triaxlab/io/output_folder.h"
 #include "triaxlab/io/measurements.h"
 #include "triaxlab/io/writers.h"
 
@@ -97,6 +99,13 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
         if (error) std::rethrow_exception(error);
     };
 
+    // The folder takes files before any work starts; until everything is written it says
+    // that it holds an incomplete run (an interrupted run leaves the marker behind).
+    if (!options.outDir.empty()) {
+        checkOutputFolder(options.outDir, "--out");
+        markIncomplete(options.outDir, "the run of '" + config.name + "'");
+    }
+
     // One generation per packing serves every confining stress: the specimens start
     // identical, as the paper's three tests started from one preparation procedure.
     const auto t0 = Clock::now();
@@ -131,7 +140,6 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
     // Results do not depend on the thread count, so this only moves cores around.
     std::atomic<int> running{0};
     result.tests.resize(tests);
-    if (!options.outDir.empty()) std::filesystem::create_directories(options.outDir);
 
     auto runOne = [&](int job) {
         const auto start = Clock::now();
@@ -204,10 +212,9 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
     result.envelope = fitFailureEnvelope(failure);
     result.wallSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
     if (!options.outDir.empty()) {
-        std::ofstream out(options.outDir + "/summary.json");
-        out << summaryJson(config, result).dump(2) << "\n";
-        std::ofstream cfg(options.outDir + "/config.json");
-        cfg << toJson(config).dump(2) << "\n";
+        writeFileAtomically(options.outDir + "/config.json", toJson(config).dump(2) + "\n");
+        writeFileAtomically(options.outDir + "/summary.json", summaryJson(config, result).dump(2) + "\n");
+        markComplete(options.outDir);
     }
     return result;
 }

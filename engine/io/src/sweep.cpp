@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/files.h"
 #include "triaxlab/io/series_runner.h"
 
 namespace triaxlab::io {
@@ -21,13 +22,7 @@ using nlohmann::json;
 
 namespace {
 
-std::string readText(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw ConfigError("", path + ": cannot open the file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
+std::string readText(const std::string& path) { return readInputFile(path, "file"); }
 
 // nlohmann keeps no line numbers: the line of the n-th occurrence of a quoted key.
 int lineOfKey(const std::string& text, const std::string& key, int occurrence = 0) {
@@ -78,8 +73,9 @@ std::vector<double> rangeValues(const json& r, bool log, const std::string& wher
     if (!r.is_array() || r.size() != 3 || !r[0].is_number() || !r[1].is_number() || !r[2].is_number_integer())
         throw ConfigError("", where + ": expected [first, last, count]");
     const double a = r[0].get<double>(), b = r[1].get<double>();
-    const int n = r[2].get<int>();
-    if (n < 1 || n > 100000) throw ConfigError("", where + ": count must be 1..100000");
+    const double count = r[2].get<double>();   // as a double: a huge integer must not wrap
+    if (count < 1 || count > 100000) throw ConfigError("", where + ": count must be 1..100000");
+    const int n = static_cast<int>(count);
     if (log && (a <= 0 || b <= 0)) throw ConfigError("", where + ": a log range needs positive ends");
     std::vector<double> v;
     for (int i = 0; i < n; ++i) {
@@ -109,7 +105,7 @@ std::string SweepCase::label() const {
 }
 
 SweepSpec loadSweep(const std::string& path, const std::vector<std::string>& overrides) {
-    const std::string text = readText(path);
+    const std::string text = readInputFile(path, "sweep file");
     const json doc = parseJsonDocument(text, path);
     auto at = [&](const std::string& key, int occurrence = 0) {
         const int line = lineOfKey(text, key, occurrence);
@@ -282,7 +278,20 @@ std::vector<std::vector<double>> sobolPoints(int count, int dims) {
 }
 
 std::vector<SweepCase> expandSweep(const SweepSpec& spec) {
-    const std::string baseText = readText(spec.basePath);
+    // Bounded before anything is expanded: the product of the axes (times the samples), in
+    // floating point so that it cannot overflow.
+    double product = 1;
+    for (const SweepAxis& axis : spec.grid) product *= static_cast<double>(axis.values.size());
+    if (!spec.sample.method.empty()) product *= std::max(1, spec.sample.count);
+    if (product > kMaxSweepCases) {
+        std::ostringstream m;
+        m << spec.source << ": " << product << " cases (the product of the axes";
+        for (const SweepAxis& axis : spec.grid) m << (&axis == &spec.grid.front() ? ": " : " x ") << axis.values.size() << " " << axis.path;
+        if (!spec.sample.method.empty()) m << " x " << spec.sample.count << " samples";
+        m << "), more than the " << kMaxSweepCases << " a sweep may have; split it into several sweeps";
+        throw ConfigError("vary", m.str());
+    }
+    const std::string baseText = readInputFile(spec.basePath, "base configuration", kMaxConfigBytes);
     std::vector<std::vector<std::pair<std::string, json>>> combos{{}};
     for (const SweepAxis& axis : spec.grid) {
         std::vector<std::vector<std::pair<std::string, json>>> next;
@@ -380,20 +389,20 @@ json runSweepCase(const SweepCase& sweepCase, const std::string& workDir, int co
 void storeSweepCase(const std::string& sweepDir, const json& packed) {
     const fs::path dir = fs::path(sweepDir) / "cases" / packed.at("hash").get<std::string>();
     fs::create_directories(dir);
+    // result.json goes last and lists a digest of every file: a case counts as stored only
+    // when all its files are there as written (storedSweepCase).
+    std::error_code ignored;
+    fs::remove(dir / "result.json", ignored);
+    json digests = json::object();
     for (const auto& [name, content] : packed.at("files").items()) {
-        std::ofstream out(dir / name, std::ios::binary);
-        out << content.get<std::string>();
-        if (!out) throw std::runtime_error((dir / name).string() + ": cannot write");
+        const std::string& text = content.get_ref<const std::string&>();
+        writeFileAtomically(dir / name, text);
+        digests[name] = digest(text);
     }
     json record = packed;
     record.erase("files");
-    const fs::path tmp = dir / "result.json.tmp";
-    {
-        std::ofstream out(tmp);
-        out << record.dump(2) << "\n";
-        if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
-    }
-    fs::rename(tmp, dir / "result.json");
+    record["digests"] = digests;
+    writeFileAtomically(dir / "result.json", record.dump(2) + "\n");
 }
 
 namespace {
@@ -415,8 +424,18 @@ json caseSummary(const std::string& sweepDir, const SweepCase& c) { return caseF
 
 json storedSweepCase(const std::string& sweepDir, const std::string& hash) {
     json r = caseFile(sweepDir, hash, "result.json");
-    if (r.is_object() && r.value("hash", "") == hash) return r;
-    return nullptr;   // none, or a torn or foreign file: the case runs again
+    if (!r.is_object() || r.value("hash", "") != hash || !r.contains("digests") || !r["digests"].is_object())
+        return nullptr;   // none, or a torn, foreign or unverifiable record: the case runs again
+    // Every file as it was written: a truncated CSV or a torn summary is not a result.
+    for (const auto& [name, expected] : r["digests"].items()) {
+        const fs::path file = fs::path(sweepDir) / "cases" / hash / name;
+        try {
+            if (!expected.is_string() || digest(readInputFile(file.string(), "stored result")) != expected.get<std::string>()) return nullptr;
+        } catch (const std::exception&) {
+            return nullptr;
+        }
+    }
+    return r;
 }
 
 namespace {

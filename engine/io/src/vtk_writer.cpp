@@ -4,6 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "triaxlab/io/files.h"
 #include "triaxlab/io/writers.h"
 
 namespace triaxlab::io {
@@ -25,8 +26,8 @@ void scalarArray(std::ostream& out, const char* name, const std::vector<double>&
 
 void writeParticlesVtp(const std::string& path, const Snapshot& s) {
     const std::vector<double>& contactForce = s.contactForce;
-    std::ofstream out(path);
-    if (!out) throw std::runtime_error(path + ": cannot write");
+    AtomicFile file(path);
+    std::ostream& out = file.stream();
     const std::size_t n = s.position.size();
     out << std::setprecision(9);
     out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
@@ -65,7 +66,7 @@ void writeParticlesVtp(const std::string& path, const Snapshot& s) {
     out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
     for (std::size_t i = 0; i < n; ++i) out << i + 1 << '\n';
     out << "</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
-    if (!out) throw std::runtime_error(path + ": write failed");
+    file.commit();
     if (s.walls.membrane.active()) writeMembraneVtp(membraneVtpPath(path), s.walls.membrane);
 }
 
@@ -78,8 +79,8 @@ std::string membraneVtpPath(const std::string& particlesPath) {
 }
 
 void writeMembraneVtp(const std::string& path, const Membrane& m) {
-    std::ofstream out(path);
-    if (!out) throw std::runtime_error(path + ": cannot write");
+    AtomicFile file(path);
+    std::ostream& out = file.stream();
     out << std::setprecision(9);
     out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
         << "<FieldData>\n<DataArray type=\"Int32\" Name=\"membrane_grid\" NumberOfTuples=\"2\" format=\"ascii\">\n"
@@ -95,12 +96,12 @@ void writeMembraneVtp(const std::string& path, const Membrane& m) {
     out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
     for (std::size_t k = 0; k < m.triangles.size(); ++k) out << 3 * (k + 1) << '\n';
     out << "</DataArray>\n</Polys>\n</Piece>\n</PolyData>\n</VTKFile>\n";
-    if (!out) throw std::runtime_error(path + ": write failed");
+    file.commit();
 }
 
 void writeWallsVtp(const std::string& path, const WallSystem& w, double platenRadius) {
-    std::ofstream out(path);
-    if (!out) throw std::runtime_error(path + ": cannot write");
+    AtomicFile file(path);
+    std::ostream& out = file.stream();
     constexpr int kSides = 48;
     std::vector<Vec3> points;
     std::vector<std::vector<int>> polys;
@@ -151,7 +152,7 @@ void writeWallsVtp(const std::string& path, const WallSystem& w, double platenRa
     std::size_t offset = 0;
     for (const auto& p : polys) out << (offset += p.size()) << '\n';
     out << "</DataArray>\n</Polys>\n</Piece>\n</PolyData>\n</VTKFile>\n";
-    if (!out) throw std::runtime_error(path + ": write failed");
+    file.commit();
 }
 
 }  // namespace triaxlab::io

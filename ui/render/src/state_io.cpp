@@ -8,16 +8,44 @@
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
+#include "triaxlab/config.h"
+#include "triaxlab/io/files.h"
 #include "triaxlab/io/writers.h"
 
 namespace triaxlab::render {
 
+namespace {
+
+// A state is bad input when a number in it cannot be a sphere's: the reader refuses it here,
+// naming the sphere, instead of letting the analyses divide by it.
+void checkState(const std::string& path, const Snapshot& s) {
+    auto finite = [](const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); };
+    auto bad = [&](std::size_t i, const std::string& what) {
+        return ConfigError("", path + ": sphere " + std::to_string(i) + ": " + what + " (a damaged state file?)");
+    };
+    if (s.position.empty()) throw ConfigError("", path + ": no spheres (not a state written by triaxlab, or damaged)");
+    for (std::size_t i = 0; i < s.position.size(); ++i) {
+        if (!finite(s.position[i])) throw bad(i, "position is not a finite number");
+        if (!(std::isfinite(s.radius[i]) && s.radius[i] > 0)) throw bad(i, "radius " + std::to_string(s.radius[i]) + " is not positive");
+        if (!finite(s.velocity[i]) || !finite(s.displacement[i]) || !finite(s.rotation[i]))
+            throw bad(i, "velocity, displacement or rotation is not a finite number");
+    }
+    if (!(std::isfinite(s.walls.bottom) && std::isfinite(s.walls.top) && s.walls.bottom < s.walls.top))
+        throw ConfigError("", path + ": platen_z: the platens are not two finite heights, bottom below top");
+    for (double r : s.walls.radius)
+        if (!(std::isfinite(r) && r > 0)) throw ConfigError("", path + ": segment_radius: a wall radius is not positive");
+}
+
+}  // namespace
+
 Snapshot readSnapshotVtp(const std::string& path) {
+    io::checkInputFile(path, "state file", 1ull << 34);
     vtkNew<vtkXMLPolyDataReader> reader;
-    if (!reader->CanReadFile(path.c_str())) throw std::runtime_error(path + ": not a VTK PolyData (.vtp) file");
+    if (!reader->CanReadFile(path.c_str())) throw ConfigError("", path + ": not a VTK PolyData (.vtp) file");
     reader->SetFileName(path.c_str());
     reader->Update();
     vtkPolyData* poly = reader->GetOutput();
@@ -27,7 +55,7 @@ Snapshot readSnapshotVtp(const std::string& path) {
     auto need = [&](const char* name, int components) {
         vtkDataArray* a = pd->GetArray(name);
         if (!a || a->GetNumberOfComponents() != components || a->GetNumberOfTuples() != n)
-            throw std::runtime_error(path + ": point array '" + name + "' missing or malformed (write it with triaxlab-cli run)");
+            throw ConfigError("", path + ": point array '" + name + "' missing or malformed (write it with triaxlab-cli run)");
         return a;
     };
     vtkDataArray* radius = need("radius", 1);
@@ -52,7 +80,8 @@ Snapshot readSnapshotVtp(const std::string& path) {
     vtkDataArray* platens = fd ? fd->GetArray("platen_z") : nullptr;
     vtkDataArray* segments = fd ? fd->GetArray("segment_radius") : nullptr;
     if (!platens || !segments || platens->GetNumberOfTuples() != 2 || segments->GetNumberOfTuples() < 1)
-        throw std::runtime_error(path + ": field data 'platen_z' / 'segment_radius' missing (write it with triaxlab-cli run)");
+        throw ConfigError("", path + ": field data 'platen_z' / 'segment_radius' missing (write it with triaxlab-cli run)");
+    if (segments->GetNumberOfTuples() > 1000) throw ConfigError("", path + ": segment_radius: more than 1000 wall segments");
     s.walls.setup(segments->GetTuple1(0), platens->GetTuple1(0), platens->GetTuple1(1), static_cast<int>(segments->GetNumberOfTuples()));
     for (vtkIdType k = 0; k < segments->GetNumberOfTuples(); ++k) s.walls.radius[k] = segments->GetTuple1(k);
     if (vtkDataArray* state = fd->GetArray("state"); state && state->GetNumberOfTuples() == 4) {
@@ -66,12 +95,14 @@ Snapshot readSnapshotVtp(const std::string& path) {
         s.step = static_cast<std::int64_t>(step->GetTuple1(0));
     if (vtkDataArray* time = fd->GetArray("time"); time && time->GetNumberOfTuples() == 1) s.time = time->GetTuple1(0);
     s.stage = Stage::Finished;
+    checkState(path, s);
     if (const std::string membrane = io::membraneVtpPath(path); std::filesystem::exists(membrane))
         s.walls.membrane = readMembraneVtp(membrane);
     return s;
 }
 
 Membrane readMembraneVtp(const std::string& path) {
+    io::checkInputFile(path, "membrane state file", 1ull << 34);
     vtkNew<vtkXMLPolyDataReader> reader;
     if (!reader->CanReadFile(path.c_str())) throw std::runtime_error(path + ": not a VTK PolyData (.vtp) file");
     reader->SetFileName(path.c_str());
@@ -83,8 +114,11 @@ Membrane readMembraneVtp(const std::string& path) {
     if (!grid || grid->GetNumberOfTuples() != 2 || !nodeRadius || nodeRadius->GetNumberOfTuples() != 1)
         throw std::runtime_error(path + ": field data 'membrane_grid' / 'node_radius' missing (write it with triaxlab-cli run)");
     Membrane m;
-    m.rings = static_cast<int>(grid->GetTuple1(0));
-    m.columns = static_cast<int>(grid->GetTuple1(1));
+    const double rings = grid->GetTuple1(0), columns = grid->GetTuple1(1);
+    if (!(rings >= 2 && rings <= 1e5 && columns >= 3 && columns <= 1e5) || !(std::isfinite(nodeRadius->GetTuple1(0)) && nodeRadius->GetTuple1(0) > 0))
+        throw ConfigError("", path + ": membrane_grid / node_radius out of range (a damaged file?)");
+    m.rings = static_cast<int>(rings);
+    m.columns = static_cast<int>(columns);
     m.nodeRadius = nodeRadius->GetTuple1(0);
     const vtkIdType n = poly->GetNumberOfPoints();
     if (n != static_cast<vtkIdType>(m.rings) * m.columns)
@@ -92,6 +126,8 @@ Membrane readMembraneVtp(const std::string& path) {
     for (vtkIdType i = 0; i < n; ++i) {
         double x[3];
         poly->GetPoint(i, x);
+        if (!(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2])))
+            throw ConfigError("", path + ": membrane node " + std::to_string(i) + ": position is not a finite number");
         m.position.emplace_back(x[0], x[1], x[2]);
     }
     m.velocity.assign(m.position.size(), Vec3::Zero());
@@ -106,7 +142,9 @@ Membrane readMembraneVtp(const std::string& path) {
     vtkIdType count = 0;
     const vtkIdType* ids = nullptr;
     while (polys->GetNextCell(count, ids)) {
-        if (count != 3) throw std::runtime_error(path + ": a membrane cell is not a triangle");
+        if (count != 3) throw ConfigError("", path + ": a membrane cell is not a triangle");
+        for (int k = 0; k < 3; ++k)
+            if (ids[k] < 0 || ids[k] >= n) throw ConfigError("", path + ": a membrane triangle names node " + std::to_string(ids[k]) + " of " + std::to_string(n));
         m.triangles.push_back({static_cast<std::int32_t>(ids[0]), static_cast<std::int32_t>(ids[1]), static_cast<std::int32_t>(ids[2])});
     }
     return m;

@@ -1,6 +1,7 @@
 #pragma once
 // JSON configuration documents: reading with field-level errors (file, line, field), `--set`
 // overrides, writing back, and a stable hash for caching.
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -17,10 +18,16 @@ SimulationConfig loadConfig(const std::string& path, const std::vector<std::stri
 SimulationConfig parseConfig(const std::string& text, const std::string& source,
                              const std::vector<std::string>& overrides = {});
 nlohmann::json toJson(const SimulationConfig& config);
-/// 16 hex digits identifying the configuration: FNV-1a of the canonical JSON of the fields
-/// that differ from their defaults (so adding a field with a neutral default keeps hashes).
+/// 16 hex digits identifying the configuration and the engine that simulates it: FNV-1a of
+/// the canonical JSON of the fields that differ from their defaults (so adding a field with a
+/// neutral default keeps hashes), the simulation revision, the version and the git commit.
 std::string configHash(const SimulationConfig& config);
-/// A JSON document; a syntax error throws ConfigError "SOURCE:LINE: not valid JSON: ...".
+/// Deepest nesting of objects and arrays a document may have.
+inline constexpr std::size_t kMaxJsonDepth = 64;
+/// Largest configuration file [bytes].
+inline constexpr std::uintmax_t kMaxConfigBytes = 16ull << 20;
+/// A JSON document; a syntax error, a key given twice in one object or nesting deeper than
+/// kMaxJsonDepth throws ConfigError "SOURCE:LINE: ...".
 nlohmann::json parseJsonDocument(const std::string& text, const std::string& source);
 /// The JSON pointer of a dotted field path ("material.friction" -> /material/friction).
 nlohmann::json::json_pointer fieldPointer(const std::string& dotted);

@@ -57,7 +57,10 @@ using ProgressCallback = std::function<void(int test, Stage stage, double fracti
 using FrameCallback = std::function<void(int test, const Snapshot& snapshot, std::int64_t frame)>;
 
 struct SeriesOptions {
-    std::string outDir;                  ///< empty: write nothing
+    /// Empty: write nothing. The folder is created and checked before any work; it holds an
+    /// INCOMPLETE marker until everything is written (the caller refuses a folder of another
+    /// run first: output_folder.h).
+    std::string outDir;
     int cores = 0;                       ///< 0 = hardware concurrency
     /// Packings per confining stress (specimen.seed, seed + 1, ...), run in parallel; > 1
     /// names the files test_<s3>kPa_seed<seed>.* and adds seed_stats to summary.json.

@@ -82,6 +82,9 @@ struct SweepCase {
     std::string label() const;   ///< "material.friction=0.3 contact.rolling=rf"
 };
 
+/// Most cases a sweep may have (the product of its axes and samples), checked before expansion.
+inline constexpr int kMaxSweepCases = 10000;
+
 /// All cases in a stable order (grid in file order, the last axis fastest; then samples).
 std::vector<SweepCase> expandSweep(const SweepSpec& spec);
 

@@ -1,0 +1,111 @@
+#include "triaxlab/io/output_folder.h"
+
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "triaxlab/config.h"
+#include "triaxlab/io/files.h"
+#include "triaxlab/version.h"
+
+namespace triaxlab::io {
+namespace fs = std::filesystem;
+
+namespace {
+
+bool isRunFile(const std::string& name) {
+    static const std::set<std::string> files{"summary.json", "config.json", kIncompleteMarker, "plots"};
+    return files.count(name) || name.starts_with("test_") || name.starts_with("frames_") || name.find(".tmp-") != std::string::npos;
+}
+
+bool isSweepFile(const std::string& name) {
+    static const std::set<std::string> files{"sweep.json", "base.json", "cases", "cases.csv", "results.csv", "relations.json"};
+    return files.count(name) > 0;
+}
+
+// "a run of 'NAME' (100, 200, 400 kPa)", from the folder's summary.json.
+std::string describeRun(const fs::path& summary) {
+    try {
+        const nlohmann::json s = nlohmann::json::parse(readInputFile(summary.string(), "summary"));
+        std::set<long long> seen;
+        std::string pressures;
+        for (const auto& t : s.value("tests", nlohmann::json::array())) {
+            if (!t.is_object() || !t.contains("sigma3_kPa") || !t["sigma3_kPa"].is_number()) continue;
+            const long long p = std::llround(t["sigma3_kPa"].get<double>());
+            if (seen.insert(p).second) pressures += (pressures.empty() ? "" : ", ") + std::to_string(p);
+        }
+        return "a run of '" + s.value("name", std::string("?")) + "'" + (pressures.empty() ? "" : " (" + pressures + " kPa)");
+    } catch (const std::exception&) {
+        return "a run whose summary.json cannot be read";
+    }
+}
+
+}  // namespace
+
+FolderContents inspectFolder(const std::string& dir) {
+    std::error_code ec;
+    if (!fs::exists(dir, ec)) return {FolderKind::Missing, "nothing"};
+    if (!fs::is_directory(dir, ec)) return {FolderKind::Other, "not a folder"};
+    int entries = 0, testFiles = 0;
+    bool summary = false, incomplete = false, sweep = false;
+    std::string example;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+        const std::string name = e.path().filename().string();
+        if (name.find(".triaxlab-write-check") != std::string::npos) continue;
+        ++entries;
+        if (example.empty()) example = name;
+        summary |= name == "summary.json";
+        incomplete |= name == kIncompleteMarker;
+        sweep |= isSweepFile(name);
+        testFiles += name.starts_with("test_");
+    }
+    if (ec) return {FolderKind::Other, "a folder that cannot be read (" + ec.message() + ")"};
+    if (entries == 0) return {FolderKind::Empty, "nothing"};
+    if (sweep) return {FolderKind::Sweep, "a sweep (sweep.json, cases/)"};
+    if (incomplete) return {FolderKind::IncompleteRun, "an incomplete run (see its INCOMPLETE file)"};
+    if (summary) return {FolderKind::Run, describeRun(fs::path(dir) / "summary.json")};
+    if (testFiles > 0) return {FolderKind::MeasurementSet, std::to_string(testFiles) + " test files (a measurement set or part of a run)"};
+    return {FolderKind::Other, std::to_string(entries) + " other entr" + (entries == 1 ? "y" : "ies") + " (" + example + (entries > 1 ? ", ..." : "") + ")"};
+}
+
+void prepareOutputFolder(const std::string& dir, bool replace, const char* option) {
+    const FolderContents found = inspectFolder(dir);
+    const std::string where = std::string(option) + " " + dir;
+    if (found.kind == FolderKind::Sweep)
+        throw ConfigError("", where + ": the folder holds " + found.description + "; write the run into another folder");
+    if (found.kind != FolderKind::Missing && found.kind != FolderKind::Empty) {
+        if (!replace)
+            throw ConfigError("", where + ": the folder already holds " + found.description + "; choose another folder, or add --force to " +
+                                      (found.kind == FolderKind::Other ? "write into it (its files stay)" : "replace the earlier results"));
+        std::error_code ec;
+        for (const auto& e : fs::directory_iterator(dir, ec))
+            if (isRunFile(e.path().filename().string())) {
+                fs::remove_all(e.path(), ec);
+                if (ec) throw ConfigError("", where + ": cannot remove the earlier " + e.path().filename().string() + ": " + ec.message());
+            }
+    }
+    checkOutputFolder(dir, option);
+}
+
+void markIncomplete(const std::string& dir, const std::string& what) {
+    const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+    char when[64];
+    std::strftime(when, sizeof when, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
+    std::string subject = what;
+    if (!subject.empty()) subject[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(subject[0])));
+    writeFileAtomically(fs::path(dir) / kIncompleteMarker,
+                        subject + " started writing into this folder at " + when + " (triaxlab " + version() + ", commit " + commit() +
+                            ") and has not finished: its files may be missing or from an interrupted run. Run it again with --force "
+                            "to replace them.\n");
+}
+
+void markComplete(const std::string& dir) {
+    std::error_code ignored;
+    fs::remove(fs::path(dir) / kIncompleteMarker, ignored);
+}
+
+}  // namespace triaxlab::io
