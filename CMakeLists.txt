@@ -52,6 +52,7 @@ if(TRIAXLAB_BUILD_RENDER)
   find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 endif()
 
+include(GNUInstallDirs)
 add_subdirectory(engine)
 if(TRIAXLAB_BUILD_RENDER)
   add_subdirectory(ui/render)
@@ -63,6 +64,13 @@ if(TRIAXLAB_BUILD_GUI)
   add_subdirectory(ui/gui)
 endif()
 add_subdirectory(app)
+# `cmake --install build --prefix PREFIX`: the programs in PREFIX/bin, the presets, sweeps and
+# data in PREFIX/share/triaxlab (where the installed programs look for them), the README,
+# licence and docs in PREFIX/share/doc/triaxlab.
+install(DIRECTORY resources/ DESTINATION ${CMAKE_INSTALL_DATADIR}/triaxlab)
+install(FILES README.md LICENSE CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
 if(TRIAXLAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -30,3 +30,8 @@ if(TRIAXLAB_BUILD_GUI)
   add_executable(triaxlab gui/main.cpp)
   target_link_libraries(triaxlab PRIVATE triaxlab_gui triaxlab_warnings)
 endif()
+
+install(TARGETS triaxlab-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TRIAXLAB_BUILD_GUI)
+  install(TARGETS triaxlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

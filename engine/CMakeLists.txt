@@ -31,6 +31,7 @@ add_library(triaxlab_io
   io/src/config_json.cpp
   io/src/files.cpp
   io/src/output_folder.cpp
+  io/src/resources.cpp
   io/src/csv_writer.cpp
   io/src/vtk_writer.cpp
   io/src/compare.cpp
@@ -40,4 +41,7 @@ add_library(triaxlab_io
   io/src/diagnose.cpp
 )
 target_include_directories(triaxlab_io PUBLIC io/include)
+# The source tree's resources, for programs run from the build tree (resources.cpp); an
+# installed program finds <prefix>/share/triaxlab instead.
+set_source_files_properties(io/src/resources.cpp PROPERTIES COMPILE_DEFINITIONS TRIAXLAB_SOURCE_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 target_link_libraries(triaxlab_io PUBLIC triaxlab_engine nlohmann_json::nlohmann_json PRIVATE Boost::headers triaxlab_warnings)

@@ -20,6 +20,7 @@ add_executable(triaxlab_tests
   engine/band_formation_test.cpp
   engine/triaxial_trends_test.cpp
   engine/effects_trends_test.cpp
+  engine/files_test.cpp
 )
 target_link_libraries(triaxlab_tests PRIVATE triaxlab_io GTest::gtest GTest::gtest_main triaxlab_warnings)
 target_compile_definitions(triaxlab_tests PRIVATE TRIAXLAB_DATA="${PROJECT_SOURCE_DIR}/resources/data"
@@ -54,6 +55,19 @@ add_test(NAME cli_bad_config_exits_2
 add_test(NAME cli_version_and_exit_codes
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
           -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/version_and_exit_codes_check.cmake)
+if(TRIAXLAB_BUILD_GUI)
+  set(install_gui ON)
+else()
+  set(install_gui OFF)
+endif()
+add_test(NAME install_tree_finds_its_resources
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-test -DGUI=${install_gui}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_check.cmake)
+# Files, folders and readers: the cases of tests/cli/hostile that run in seconds.
+add_test(NAME cli_hostile_inputs_fast
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile/hostile_check.sh $<TARGET_FILE:triaxlab-cli> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/hostile fast)
+set_tests_properties(cli_hostile_inputs_fast PROPERTIES TIMEOUT 600)
 add_test(NAME cli_presets_load
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESETS=${PROJECT_SOURCE_DIR}/resources/presets
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/presets_check.cmake)

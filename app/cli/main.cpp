@@ -5,17 +5,28 @@
 
 #include "commands.h"
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/resources.h"
 #include "triaxlab/version.h"
 
 int main(int argc, char** argv) {
     using namespace triaxlab::cli;
     CLI::App app{"triaxlab: DEM drained triaxial tests on sand"};
     app.require_subcommand(1);
+    // A config argument: a file, or the name of a preset (hai-duong-paper) of the installed or
+    // source resources.
+    const CLI::Validator configFile(
+        [](std::string& s) {
+            const std::string path = triaxlab::io::resolveConfigArgument(s);
+            if (path.empty()) return "no such file, and no preset of that name (presets: " + triaxlab::io::presetNames() + ")";
+            s = path;
+            return std::string();
+        },
+        "FILE|PRESET");
     app.set_version_flag("--version", std::string("triaxlab-cli ") + triaxlab::version() + " (commit " + triaxlab::commit() + ")");
 
     RunOptions run;
     auto* runCmd = app.add_subcommand("run", "Run the series of a config (all confining stresses)");
-    runCmd->add_option("config", run.config, "JSON configuration (see resources/presets)")->required()->check(CLI::ExistingFile);
+    runCmd->add_option("config", run.config, "JSON configuration, or a preset's name (hai-duong-paper, ...)")->required()->transform(configFile);
     runCmd->add_option("--out", run.outDir, "Output folder (empty or new; see --force)")->capture_default_str();
     runCmd->add_flag("--force", run.force, "Replace the results of an earlier run in --out (other files stay)");
     runCmd->add_option("--set", run.overrides, "Override a field: path.to.field=value (repeatable)");
@@ -45,7 +56,7 @@ int main(int argc, char** argv) {
     std::string checkConfig;
     std::vector<std::string> checkOverrides;
     auto* checkCmd = app.add_subcommand("check", "Validate a config and print the specimen it gives");
-    checkCmd->add_option("config", checkConfig, "JSON configuration")->required()->check(CLI::ExistingFile);
+    checkCmd->add_option("config", checkConfig, "JSON configuration, or a preset's name")->required()->transform(configFile);
     checkCmd->add_option("--set", checkOverrides, "Override a field: path.to.field=value (repeatable)");
 
     SnapshotOptions snap;
@@ -82,7 +93,7 @@ int main(int argc, char** argv) {
 
     SynthOptions synth;
     auto* synthCmd = app.add_subcommand("synth", "Write a synthetic measurement set (lab CSV) from a simulation, with noise");
-    synthCmd->add_option("config", synth.config, "JSON configuration")->required()->check(CLI::ExistingFile);
+    synthCmd->add_option("config", synth.config, "JSON configuration, or a preset's name")->required()->transform(configFile);
     synthCmd->add_option("--noise", synth.noise_pct, "Noise, % of each curve's largest value")->required()->check(CLI::Range(0.0, 100.0));
     synthCmd->add_option("--out", synth.outDir, "Output folder (empty or new; see --force)")->capture_default_str();
     synthCmd->add_flag("--force", synth.force, "Replace the files of an earlier set or run in --out (other files stay)");
@@ -92,7 +103,7 @@ int main(int argc, char** argv) {
 
     CompareOptions compare;
     auto* compareCmd = app.add_subcommand("compare", "Run the model at the measured confining stresses and compare the curves");
-    compareCmd->add_option("config", compare.config, "JSON configuration")->required()->check(CLI::ExistingFile);
+    compareCmd->add_option("config", compare.config, "JSON configuration, or a preset's name")->required()->transform(configFile);
     compareCmd->add_option("--measured", compare.measured, "Measurement files (lab CSV or Karlsruhe .dat)")->required()->check(CLI::ExistingFile);
     compareCmd->add_option("--json", compare.json, "Write the comparison as JSON")->required();
     compareCmd->add_option("--plot", compare.plot, "Write the curves as PNG, failing ranges shaded");
@@ -105,7 +116,7 @@ int main(int argc, char** argv) {
 
     ModelOptions diag, cal;
     auto modelOptions = [&](CLI::App* cmd, ModelOptions& m) {
-        cmd->add_option("config", m.config, "JSON configuration")->required()->check(CLI::ExistingFile);
+        cmd->add_option("config", m.config, "JSON configuration, or a preset's name")->required()->transform(configFile);
         cmd->add_option("--measured", m.measured, "Measurement files (lab CSV or Karlsruhe .dat)")->required()->check(CLI::ExistingFile);
         cmd->add_option("--json", m.json, "Write the result as JSON")->required();
         cmd->add_option("--set", m.overrides, "Override a field: path.to.field=value (repeatable)");

@@ -11,6 +11,7 @@
 #include <QTimer>
 #include <QVTKOpenGLNativeWidget.h>
 
+#include "triaxlab/io/resources.h"
 #include "../../ui/gui/main_window.h"
 #include "../../ui/gui/compare_window.h"
 #include "../../ui/gui/sweep_window.h"
@@ -56,7 +57,11 @@ int main(int argc, char** argv) {
     triaxlab::gui::MainWindow window;
     window.show();
     const QStringList args = parser.positionalArguments();
-    if (!args.isEmpty()) window.loadConfigFile(args.front());
+    if (!args.isEmpty()) {
+        // A file, or a preset's name (hai-duong-paper) from the installed or source resources.
+        const std::string path = triaxlab::io::resolveConfigArgument(args.front().toStdString());
+        window.loadConfigFile(path.empty() ? args.front() : QString::fromStdString(path));
+    }
     window.setColorField(parser.value(colorBy));
     if (parser.isSet(run))
         QTimer::singleShot(0, &window, [&] { QMetaObject::invokeMethod(window.engine(), "runSeries", Qt::QueuedConnection); });

@@ -39,12 +39,10 @@
 #include "triaxlab/io/config_json.h"
 #include "triaxlab/io/files.h"
 #include "triaxlab/io/output_folder.h"
+#include "triaxlab/io/resources.h"
 #include "triaxlab/io/writers.h"
 #include "triaxlab/render/state_io.h"
 
-#ifndef TRIAXLAB_RESOURCE_DIR
-#define TRIAXLAB_RESOURCE_DIR "resources"
-#endif
 
 namespace triaxlab::gui {
 
@@ -224,7 +222,7 @@ void MainWindow::setBandPlaneShown(bool on) { m_bandBox->setChecked(on); }
 void MainWindow::buildMenus() {
     QMenu* file = menuBar()->addMenu("&File");
     file->addAction("&Open config...", this, [this] {
-        const QString path = QFileDialog::getOpenFileName(this, "Open config", TRIAXLAB_RESOURCE_DIR "/presets", "JSON (*.json)");
+        const QString path = QFileDialog::getOpenFileName(this, "Open config", QString::fromStdString(io::resourceDir()) + "/presets", "JSON (*.json)");
         if (!path.isEmpty()) loadConfigFile(path);
     });
     file->addAction("&Save config...", this, &MainWindow::saveConfig);
@@ -243,7 +241,7 @@ void MainWindow::buildMenus() {
         if (!dir.isEmpty()) openSweep(dir);
     });
     QMenu* presets = file->addMenu("&Presets");
-    const QDir dir(TRIAXLAB_RESOURCE_DIR "/presets");
+    const QDir dir(QString::fromStdString(io::resourceDir()) + "/presets");
     for (const QFileInfo& f : dir.entryInfoList({"*.json"}, QDir::Files, QDir::Name))
         presets->addAction(f.baseName(), this, [this, path = f.absoluteFilePath()] { loadConfigFile(path); });
     file->addAction("&Export plots (PNG, SVG, CSV)...", this, &MainWindow::exportPlots);

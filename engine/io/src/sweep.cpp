@@ -289,7 +289,7 @@ std::vector<SweepCase> expandSweep(const SweepSpec& spec) {
         for (const SweepAxis& axis : spec.grid) m << (&axis == &spec.grid.front() ? ": " : " x ") << axis.values.size() << " " << axis.path;
         if (!spec.sample.method.empty()) m << " x " << spec.sample.count << " samples";
         m << "), more than the " << kMaxSweepCases << " a sweep may have; split it into several sweeps";
-        throw ConfigError("vary", m.str());
+        throw ConfigError::located("vary", m.str());
     }
     const std::string baseText = readInputFile(spec.basePath, "base configuration", kMaxConfigBytes);
     std::vector<std::vector<std::pair<std::string, json>>> combos{{}};
@@ -491,7 +491,7 @@ std::string sweepTable(const SweepSpec& spec, const std::vector<SweepCase>& case
             for (const auto& [p, v] : c.values) out << "," << p;
             out << ",sigma3_kPa,status,failure";
             for (const std::string& q : quantities) out << "," << q;
-            out << ",envelope_phi_deg,envelope_c_kPa,particles\n";
+            out << ",envelope_phi_deg,envelope_c_kPa,particles,triaxlab_version,commit\n";
             header = true;
         }
         if (!header) continue;
@@ -502,7 +502,7 @@ std::string sweepTable(const SweepSpec& spec, const std::vector<SweepCase>& case
         if (tests.empty()) {   // the case failed before any test ran (e.g. generation)
             prefix();
             out << ",,failed," << csvCell(result.value("error", ""));
-            for (std::size_t k = 0; k < quantities.size() + 3; ++k) out << ",";
+            for (std::size_t k = 0; k < quantities.size() + 5; ++k) out << ",";
             out << "\n";
             continue;
         }
@@ -513,7 +513,8 @@ std::string sweepTable(const SweepSpec& spec, const std::vector<SweepCase>& case
             for (const std::string& q : quantities) out << "," << csvCell(t.value(q, json()));
             const json env = summary.value("envelope", json::object());
             out << "," << csvCell(env.value("phi_deg", json())) << "," << csvCell(env.value("c_kPa", json())) << ","
-                << csvCell(summary.value("specimen", json::object()).value("particles", json()));
+                << csvCell(summary.value("specimen", json::object()).value("particles", json())) << ","
+                << csvCell(summary.value("triaxlab_version", json(""))) << "," << csvCell(summary.value("commit", json("")));
             out << "\n";
         }
     }
