@@ -175,8 +175,10 @@ int measuredCommand(const std::vector<std::string>& files) {
                 "eps_pk%", "E50MPa", "nu", "psi_deg", "phi_deg", "q_reskPa", "eps_v_end%");
     for (const auto& t : set) {
         const TestFeatures f = deriveFeatures(t.curve());
-        std::printf("%-10s %9.1f %6.3f %8zu %10.1f %8.2f %9.1f %8.3f %9.2f %9.2f %10.1f %10.2f\n", t.name.c_str(), t.sigma3_kPa,
-                    t.e0, t.axialStrain.size(), f.q_peak_kPa, f.eps_a_peak_pct, f.E50_MPa, f.poisson, f.psi_max_deg,
+        char e0[16] = "-";   // not given by the file
+        if (t.e0 > 0) std::snprintf(e0, sizeof e0, "%.3f", t.e0);
+        std::printf("%-10s %9.1f %6s %8zu %10.1f %8.2f %9.1f %8.3f %9.2f %9.2f %10.1f %10.2f\n", t.name.c_str(), t.sigma3_kPa,
+                    e0, t.axialStrain.size(), f.q_peak_kPa, f.eps_a_peak_pct, f.E50_MPa, f.poisson, f.psi_max_deg,
                     f.phi_peak_deg, f.q_res_kPa, f.eps_v_end_pct);
     }
     return 0;

@@ -65,8 +65,11 @@ TEST(Measurements, BadFilesNameFileLineAndColumn) {
     const std::string head = "# sigma3_kPa: 100\n";
     const std::string missing = tempFile("m1.csv", head + "eps_a_pct,q_kPa\n0,0\n1,10\n2,20\n");
     EXPECT_NE(errorOf(missing).find("m1.csv:2: no column 'eps_v_pct'"), std::string::npos) << errorOf(missing);
-    const std::string unit = tempFile("m2.csv", head + "eps_a_pct,q_Pa,eps_v_pct\n0,0,0\n1,10,0\n2,20,0\n");
-    EXPECT_NE(errorOf(unit).find("'q_Pa' has the wrong unit"), std::string::npos) << errorOf(unit);
+    const std::string unit = tempFile("m2.csv", head + "eps_a_pct,q_psi,eps_v_pct\n0,0,0\n1,10,0\n2,20,0\n");
+    EXPECT_NE(errorOf(unit).find("m2.csv:2: no column 'q_kPa' (deviator stress; the header has: eps_a_pct, q_psi, eps_v_pct)"),
+              std::string::npos) << errorOf(unit);
+    const std::string unitless = tempFile("m2b.csv", head + "eps_a,q (kPa),eps_v (%)\n0,0,0\n1,10,0\n2,20,0\n");
+    EXPECT_NE(errorOf(unitless).find("column 1 'eps_a' (eps_a): no unit; write e.g. 'eps_a (%)'"), std::string::npos) << errorOf(unitless);
     const std::string text = tempFile("m3.csv", head + "eps_a_pct,q_kPa,eps_v_pct\n0,0,0\n1,abc,0\n2,20,0\n");
     EXPECT_NE(errorOf(text).find("m3.csv:4: column q_kPa: 'abc' is not a number"), std::string::npos) << errorOf(text);
     const std::string sign = tempFile("m4.csv", head + "eps_a_pct,q_kPa,eps_v_pct\n0,0,0\n-1,-100,0\n-2,-200,0\n");
@@ -87,4 +90,56 @@ TEST(Measurements, SmallStrainJitterIsDroppedAndCounted) {
 }
 
 }  // namespace
+}  // namespace triaxlab
+
+namespace triaxlab {
+namespace {
+
+io::MeasuredTest readText(const std::string& name, const std::string& text) { return io::readMeasuredCsv(tempFile(name, text)); }
+
+}  // namespace
+
+// Files as laboratories write them: other names and units, other delimiters, a decimal comma,
+// sigma3 and e0 as columns, compression negative. Each reads to the same test.
+TEST(Measurements, OtherLayoutsUnitsAndDelimitersReadToTheSameTest) {
+    const io::MeasuredTest ref = readText("ref.csv", "# sigma3_kPa: 100\n# e0: 0.7\neps_a_pct,q_kPa,eps_v_pct\n0,0,0\n1,150,0.2\n2,220,-0.1\n4,250,-1\n");
+    auto same = [&](const io::MeasuredTest& t, const char* what) {
+        ASSERT_EQ(t.axialStrain.size(), ref.axialStrain.size()) << what;
+        EXPECT_NEAR(t.sigma3_kPa, 100, 1e-9) << what;
+        EXPECT_NEAR(t.e0, 0.7, 1e-12) << what;
+        for (std::size_t k = 0; k < ref.axialStrain.size(); ++k) {
+            EXPECT_NEAR(t.axialStrain[k], ref.axialStrain[k], 1e-12) << what << " row " << k;
+            EXPECT_NEAR(t.deviatoricStress[k], ref.deviatoricStress[k], 1e-6) << what << " row " << k;
+            EXPECT_NEAR(t.volumetricStrain[k], ref.volumetricStrain[k], 1e-12) << what << " row " << k;
+        }
+    };
+    same(readText("gds.csv", "Axial Strain (%),Deviator Stress (MPa),Volumetric Strain (-),Cell Pressure (kPa),Void Ratio\n"
+                             "0,0,0,100.5,0.7\n1,0.15,0.002,99.5,0.701\n2,0.22,-0.001,100,0.69\n4,0.25,-0.01,100,0.68\n"), "GDS-style header, MPa, fraction, sigma3 and e columns");
+    same(readText("semi.csv", "# sigma3_kPa: 100\n# e0: 0.7\neps_a [%];q [kPa];eps_v [%]\n0;0;0\n1;150;0,2\n2;220;-0,1\n4;250;-1\n"),
+         "semicolons and a decimal comma");
+    same(readText("tab.csv", "# sigma3_kPa: 100\n# e0: 0.7\neps_a_pct\tq_Pa\teps_v_pct\n0\t0\t0\n1\t150000\t0.2\n2\t220000\t-0.1\n4\t250000\t-1\n"),
+         "tabs and Pa");
+    same(readText("neg.csv", "# sigma3_kPa: 100\n# e0: 0.7\n# convention: compression negative\neps_a_pct,q_kPa,eps_v_pct\n-0,-0,-0\n-1,-150,-0.2\n-2,-220,0.1\n-4,-250,1\n"),
+         "compression negative");
+    same(readText("mapped.csv", "# sigma3_kPa: 100\n# e0: 0.7\n# column eps_a: Strain A [%]\n# column q: Dev [kPa]\n# column eps_v: DV [%]\nStrain A,Dev,DV,Time\n"
+                                "0,0,0,0\n1,150,0.2,10\n2,220,-0.1,20\n4,250,-1,40\n"),
+         "columns named by '# column' lines");
+    auto error = [](const std::string& name, const std::string& text) {
+        try {
+            readText(name, text);
+        } catch (const std::exception& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    std::string e = error("vary.csv", "eps_a (%),q (kPa),eps_v (%),sigma3 (kPa)\n0,0,0,50\n1,10,0,100\n2,20,0,200\n");
+    EXPECT_NE(e.find("vary.csv:1: column 'sigma3 (kPa)' varies from 50"), std::string::npos) << e;
+    e = error("both.csv", "# sigma3_kPa: 200\neps_a (%),q (kPa),eps_v (%),sigma3 (kPa)\n0,0,0,100\n1,10,0,100\n2,20,0,100\n");
+    EXPECT_NE(e.find("both.csv:1: '# sigma3_kPa: 200' differs from the mean 100"), std::string::npos) << e;
+    e = error("two.csv", "# sigma3_kPa: 100\neps_a (%),q (kPa),eps_v (%),Deviator Stress (kPa)\n0,0,0,0\n");
+    EXPECT_NE(e.find("two.csv:2: columns 2 'q (kPa)' and 4 'Deviator Stress (kPa)' are both q"), std::string::npos) << e;
+    e = error("map.csv", "# sigma3_kPa: 100\n# column q: Nope\neps_a (%),q (kPa),eps_v (%)\n0,0,0\n");
+    EXPECT_NE(e.find("map.csv:2: '# column q: Nope': no such column"), std::string::npos) << e;
+}
+
 }  // namespace triaxlab

@@ -2,11 +2,14 @@
 #include "triaxlab/io/files.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -44,9 +47,9 @@ void checkSigns(const MeasuredTest& t, int firstDataLine) {
     const double qMax = *std::max_element(t.deviatoricStress.begin(), t.deviatoricStress.end());
     const double qMin = *std::min_element(t.deviatoricStress.begin(), t.deviatoricStress.end());
     if (qMax <= 0 || -qMin > qMax)
-        fail(t.source, firstDataLine, "q is mostly negative: this lab takes compression positive (flip the sign of q)");
+        fail(t.source, firstDataLine, "q is mostly negative: this lab takes compression positive (flip the sign of q, or add '# convention: compression negative' when every column is so)");
     if (t.axialStrain.back() <= t.axialStrain.front())
-        fail(t.source, firstDataLine, "eps_a does not grow: this lab takes compression positive (flip the sign of eps_a)");
+        fail(t.source, firstDataLine, "eps_a does not grow: this lab takes compression positive (flip the sign of eps_a, or add '# convention: compression negative' when every column is so)");
     if (!(t.sigma3_kPa > 0)) fail(t.source, 0, "confining stress sigma3_kPa must be > 0 (got " + std::to_string(t.sigma3_kPa) + ")");
 }
 
@@ -117,15 +120,151 @@ TestCurve MeasuredTest::curve() const {
     return c;
 }
 
+namespace {
+
+// What a column of a lab file holds, and the factor to this lab's units (% strain, kPa).
+enum class Role { AxialStrain, Deviator, VolumetricStrain, Sigma3, VoidRatio, Other };
+
+struct Column {
+    Role role = Role::Other;
+    double scale = 1;       ///< value * scale is in % (strains) or kPa (stresses)
+    std::string header;     ///< as in the file
+};
+
+const char* roleName(Role r) {
+    switch (r) {
+        case Role::AxialStrain: return "eps_a";
+        case Role::Deviator: return "q";
+        case Role::VolumetricStrain: return "eps_v";
+        case Role::Sigma3: return "sigma3";
+        case Role::VoidRatio: return "e";
+        default: return "";
+    }
+}
+
+std::string lower(std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+// "Axial Strain (%)" -> {"axial_strain", "%"}; "q_kPa" -> {"q", "kpa"}; "eps1" -> {"eps1", ""}.
+std::pair<std::string, std::string> nameAndUnit(const std::string& cell) {
+    std::string text = trim(cell);
+    if (text.size() >= 2 && text.front() == '"' && text.back() == '"') text = trim(text.substr(1, text.size() - 2));
+    std::string unit;
+    for (const auto& [open, close] : {std::pair{'(', ')'}, std::pair{'[', ']'}}) {
+        const auto a = text.rfind(open), b = text.rfind(close);
+        if (a != std::string::npos && b != std::string::npos && b > a && unit.empty()) {
+            unit = lower(trim(text.substr(a + 1, b - a - 1)));
+            text = trim(text.substr(0, a) + text.substr(b + 1));
+        }
+    }
+    std::string name;
+    for (char c : lower(text)) {
+        const bool word = std::isalnum(static_cast<unsigned char>(c)) || c == '%';
+        if (word) name += c;
+        else if (!name.empty() && name.back() != '_') name += '_';
+    }
+    while (!name.empty() && name.back() == '_') name.pop_back();
+    if (unit.empty())
+        for (const char* suffix : {"_kpa", "_mpa", "_pa", "_pct", "_percent", "_frac", "_%"})
+            if (name.size() > std::strlen(suffix) && name.ends_with(suffix)) {
+                unit = std::string(suffix).substr(1);
+                name.resize(name.size() - std::strlen(suffix));
+                break;
+            }
+    return {name, unit};
+}
+
+Role roleOfName(const std::string& n) {
+    static const std::map<std::string, Role> names{
+        {"eps_a", Role::AxialStrain}, {"epsa", Role::AxialStrain}, {"eps1", Role::AxialStrain}, {"eps_1", Role::AxialStrain},
+        {"ea", Role::AxialStrain}, {"axial_strain", Role::AxialStrain}, {"epsilon_a", Role::AxialStrain},
+        {"epsilon_1", Role::AxialStrain}, {"axial", Role::AxialStrain},
+        {"q", Role::Deviator}, {"deviator", Role::Deviator}, {"deviator_stress", Role::Deviator},
+        {"deviatoric_stress", Role::Deviator}, {"dev_stress", Role::Deviator}, {"q_dev", Role::Deviator},
+        {"eps_v", Role::VolumetricStrain}, {"epsv", Role::VolumetricStrain}, {"ev", Role::VolumetricStrain},
+        {"volumetric_strain", Role::VolumetricStrain}, {"vol_strain", Role::VolumetricStrain},
+        {"volume_strain", Role::VolumetricStrain}, {"epsilon_v", Role::VolumetricStrain},
+        {"sigma3", Role::Sigma3}, {"sigma_3", Role::Sigma3}, {"s3", Role::Sigma3}, {"cell_pressure", Role::Sigma3},
+        {"confining_pressure", Role::Sigma3}, {"confining_stress", Role::Sigma3}, {"radial_stress", Role::Sigma3},
+        {"sigma_r", Role::Sigma3},
+        {"e", Role::VoidRatio}, {"void_ratio", Role::VoidRatio}};
+    const auto it = names.find(n);
+    return it == names.end() ? Role::Other : it->second;
+}
+
+// The factor to % (strains) or kPa (stresses) of a unit, or 0 when the unit does not fit.
+double unitScale(Role role, const std::string& unit) {
+    if (role == Role::AxialStrain || role == Role::VolumetricStrain) {
+        if (unit == "%" || unit == "pct" || unit == "percent") return 1;
+        if (unit == "-" || unit == "frac" || unit == "fraction") return 100;
+        return 0;
+    }
+    if (role == Role::Deviator || role == Role::Sigma3) {
+        if (unit == "kpa") return 1;
+        if (unit == "mpa") return 1e3;
+        if (unit == "pa") return 1e-3;
+        return 0;
+    }
+    if (role == Role::VoidRatio) return unit.empty() || unit == "-" ? 1 : 0;
+    return 1;
+}
+
+// The delimiter of a header line: the most frequent of , ; and tab outside quotes, else runs
+// of blanks (0).
+char detectDelimiter(const std::string& line) {
+    int comma = 0, semicolon = 0, tab = 0;
+    bool quoted = false;
+    for (char c : line) {
+        if (c == '"') quoted = !quoted;
+        if (quoted) continue;
+        comma += c == ',';
+        semicolon += c == ';';
+        tab += c == '\t';
+    }
+    if (semicolon >= comma && semicolon >= tab && semicolon > 0) return ';';
+    if (tab >= comma && tab > 0) return '\t';
+    return comma > 0 ? ',' : 0;
+}
+
+std::vector<std::string> splitCells(const std::string& line, char delimiter) {
+    std::vector<std::string> cells;
+    if (delimiter == 0) {
+        std::stringstream ss(line);
+        for (std::string c; ss >> c;) cells.push_back(c);
+        return cells;
+    }
+    std::string cell;
+    bool quoted = false;
+    for (char c : line) {
+        if (c == '"') quoted = !quoted;
+        if (c == delimiter && !quoted) {
+            cells.push_back(trim(cell));
+            cell.clear();
+        } else {
+            cell += c;
+        }
+    }
+    cells.push_back(trim(cell));
+    return cells;
+}
+
+}  // namespace
+
 MeasuredTest readMeasuredCsv(const std::string& path) {
     std::ifstream in;
     MeasuredTest t = openMeasurement(path, in);
     std::string line;
-    int number_ = 0, firstData = 0;
+    int number_ = 0, firstData = 0, headerLine = 0;
     std::vector<std::string> header;
-    int ea = -1, q = -1, ev = -1;
-    bool haveSigma3 = false;
+    std::vector<Column> columns;
+    int ea = -1, q = -1, ev = -1, s3 = -1, e = -1;
+    char delimiter = ',';
+    bool haveSigma3 = false, compressionNegative = false;
     std::map<std::string, int> metadataLine;
+    std::map<std::string, std::string> mapped;   // role -> header text, from "# column ROLE: HEADER"
+    std::vector<double> sigma3Column, voidColumn;
     while (std::getline(in, line)) {
         ++number_;
         const std::string s = trim(line);
@@ -142,45 +281,110 @@ MeasuredTest readMeasuredCsv(const std::string& path) {
                 haveSigma3 = true;
             } else if (key == "e0") {
                 t.e0 = bounded(path, number_, "e0", number(path, number_, "e0", value), 0.01, 5.0, "");
+            } else if (key == "name") {
+                t.name = value;
+            } else if (key == "convention") {
+                if (lower(value) == "compression negative") compressionNegative = true;
+                else if (lower(value) != "compression positive")
+                    fail(path, number_, "convention: '" + value + "' is not 'compression positive' or 'compression negative'");
+            } else if (key.rfind("column ", 0) == 0) {
+                const std::string role = trim(key.substr(7));
+                if (role != "eps_a" && role != "q" && role != "eps_v" && role != "sigma3" && role != "e")
+                    fail(path, number_, "'# column " + role + ":' names no quantity (eps_a, q, eps_v, sigma3, e)");
+                mapped[role] = value;
             }
-            else if (key == "name") t.name = value;
             continue;
         }
-        std::vector<std::string> cells;
-        std::stringstream ss(s);
-        for (std::string c; std::getline(ss, c, ',');) cells.push_back(trim(c));
         if (header.empty()) {
-            header = cells;
+            delimiter = detectDelimiter(s);
+            header = splitCells(s, delimiter);
+            headerLine = number_;
             for (std::size_t a = 0; a < header.size(); ++a)
                 for (std::size_t b = a + 1; b < header.size(); ++b)
                     if (header[a] == header[b])
                         fail(path, number_, "column '" + header[a] + "' appears twice (columns " + std::to_string(a + 1) + " and " +
                                                 std::to_string(b + 1) + ")");
-            auto find = [&](const std::string& name, const std::vector<std::string>& wrongUnits) {
-                for (std::size_t k = 0; k < header.size(); ++k)
-                    if (header[k] == name) return static_cast<int>(k);
-                for (const auto& w : wrongUnits)
-                    for (const auto& h : header)
-                        if (h == w) fail(path, number_, "column '" + w + "' has the wrong unit: this lab reads '" + name + "'");
-                std::string all;
-                for (const auto& h : header) all += (all.empty() ? "" : ", ") + h;
-                fail(path, number_, "no column '" + name + "' (the header has: " + all + ")");
-            };
-            ea = find("eps_a_pct", {"eps_a", "eps_a_frac", "eps1"});
-            q = find("q_kPa", {"q", "q_Pa", "q_MPa"});
-            ev = find("eps_v_pct", {"eps_v", "eps_v_frac", "epsv"});
+            // Each column's quantity, from "# column ROLE: HEADER [unit]" or from its name.
+            std::set<std::string> found;   // roles of "# column" lines that matched a header
+            for (std::size_t k = 0; k < header.size(); ++k) {
+                Column c;
+                c.header = header[k];
+                auto [name, unit] = nameAndUnit(header[k]);
+                c.role = roleOfName(name);
+                for (const auto& [role, text] : mapped) {
+                    auto [mappedName, mappedUnit] = nameAndUnit(text);
+                    if (mappedName == name) {
+                        c.role = roleOfName(role);
+                        if (!mappedUnit.empty()) unit = mappedUnit;
+                        found.insert(role);
+                    }
+                }
+                if (c.role == Role::Other) {
+                    columns.push_back(c);
+                    continue;
+                }
+                c.scale = unitScale(c.role, unit);
+                if (c.scale == 0) {
+                    const bool strain = c.role == Role::AxialStrain || c.role == Role::VolumetricStrain;
+                    fail(path, number_, "column " + std::to_string(k + 1) + " '" + header[k] + "' (" + roleName(c.role) + "): " +
+                                            (unit.empty() ? "no unit" : "unit '" + unit + "' is not one this lab converts") +
+                                            (strain ? "; write e.g. '" + std::string(roleName(c.role)) + " (%)' or '" + roleName(c.role) + " (-)' for a fraction"
+                                                    : c.role == Role::VoidRatio ? "; a void ratio has none"
+                                                                                : "; write e.g. '" + std::string(roleName(c.role)) + " (kPa)', (Pa) or (MPa)"));
+                }
+                int& slot = c.role == Role::AxialStrain ? ea : c.role == Role::Deviator ? q : c.role == Role::VolumetricStrain ? ev
+                            : c.role == Role::Sigma3 ? s3 : e;
+                if (slot >= 0)
+                    fail(path, number_, "columns " + std::to_string(slot + 1) + " '" + header[slot] + "' and " + std::to_string(k + 1) + " '" +
+                                            header[k] + "' are both " + roleName(c.role) + "; name the one to use with '# column " +
+                                            roleName(c.role) + ": HEADER'");
+                slot = static_cast<int>(k);
+                columns.push_back(c);
+            }
+            for (const auto& [role, text] : mapped)
+                if (!found.count(role)) fail(path, metadataLine["column " + role], "'# column " + role + ": " + text + "': no such column in the header");
+            std::string all;
+            for (const auto& h : header) all += (all.empty() ? "" : ", ") + h;
+            if (ea < 0) fail(path, number_, "no column 'eps_a_pct' (axial strain; the header has: " + all + ")");
+            if (q < 0) fail(path, number_, "no column 'q_kPa' (deviator stress; the header has: " + all + ")");
+            if (ev < 0) fail(path, number_, "no column 'eps_v_pct' (volumetric strain; the header has: " + all + ")");
             continue;
         }
+        std::vector<std::string> cells = splitCells(s, delimiter);
         if (cells.size() != header.size())
             fail(path, number_, std::to_string(cells.size()) + " values for " + std::to_string(header.size()) + " columns");
+        if (delimiter != ',')   // a decimal comma (European files separate with ; or tabs)
+            for (std::string& c : cells) std::replace(c.begin(), c.end(), ',', '.');
         if (firstData == 0) firstData = number_;
         if (t.axialStrain.size() >= kMaxRows) fail(path, number_, "more than " + std::to_string(kMaxRows) + " data rows");
-        t.axialStrain.push_back(bounded(path, number_, header[ea], number(path, number_, header[ea], cells[ea]), -100, 100, "%") / 100.0);
-        t.deviatoricStress.push_back(1e3 * bounded(path, number_, header[q], number(path, number_, header[q], cells[q]), -1e6, 1e6, "kPa"));
-        t.volumetricStrain.push_back(bounded(path, number_, header[ev], number(path, number_, header[ev], cells[ev]), -100, 100, "%") / 100.0);
+        auto value = [&](int k, double lo, double hi, const char* unit) {
+            return bounded(path, number_, header[k], columns[k].scale * number(path, number_, header[k], cells[k]), lo, hi, unit);
+        };
+        const double sign = compressionNegative ? -1.0 : 1.0;
+        t.axialStrain.push_back(sign * value(ea, -100, 100, "%") / 100.0);
+        t.deviatoricStress.push_back(sign * 1e3 * value(q, -1e6, 1e6, "kPa"));
+        t.volumetricStrain.push_back(sign * value(ev, -100, 100, "%") / 100.0);
+        if (s3 >= 0) sigma3Column.push_back(value(s3, 1e-3, 1e5, "kPa"));
+        if (e >= 0) voidColumn.push_back(value(e, 0.01, 5.0, ""));
     }
     if (header.empty()) fail(path, 0, "no header line (eps_a_pct, q_kPa, eps_v_pct, ...)");
-    if (!haveSigma3) fail(path, 1, "no '# sigma3_kPa: value' line");
+    if (!sigma3Column.empty()) {
+        // A drained test at constant confining stress: the column's mean, if it is constant.
+        const auto [lo, hi] = std::minmax_element(sigma3Column.begin(), sigma3Column.end());
+        double mean = 0;
+        for (double v : sigma3Column) mean += v;
+        mean /= double(sigma3Column.size());
+        if (*hi - *lo > 0.1 * mean)
+            fail(path, headerLine, "column '" + header[s3] + "' varies from " + std::to_string(*lo) + " to " + std::to_string(*hi) +
+                                       " kPa; this lab takes tests at constant confining stress");
+        if (haveSigma3 && std::abs(mean - t.sigma3_kPa) > 0.02 * t.sigma3_kPa)
+            fail(path, metadataLine["sigma3_kPa"], "'# sigma3_kPa: " + t.metadata["sigma3_kPa"] + "' differs from the mean " + std::to_string(mean) +
+                                                       " kPa of column '" + header[s3] + "'");
+        if (!haveSigma3) t.sigma3_kPa = mean;
+        haveSigma3 = true;
+    }
+    if (!voidColumn.empty() && t.e0 < 0) t.e0 = voidColumn.front();
+    if (!haveSigma3) fail(path, 1, "no '# sigma3_kPa: value' line and no sigma3 column");
     checkSigns(t, firstData);
     keepMonotone(t, firstData);
     return t;

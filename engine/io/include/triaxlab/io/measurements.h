@@ -24,8 +24,14 @@ struct MeasuredTest {
     TestCurve curve() const;
 };
 
-/// The lab's CSV: comment lines `# key: value` (sigma3_kPa required, e0, name optional), then
-/// a header naming columns with units, at least eps_a_pct, q_kPa, eps_v_pct, then numbers.
+/// A laboratory CSV: comment lines `# key: value` (sigma3_kPa, e0, name; `convention:
+/// compression negative` flips every sign; `column ROLE: HEADER [unit]` names the column of
+/// eps_a, q, eps_v, sigma3 or e), then a header, then numbers. Columns are found by name
+/// (eps_a_pct, "Axial Strain (%)", eps1 [%], "Deviator Stress (MPa)", "Cell Pressure (kPa)",
+/// "Void Ratio", ...) with their units converted (%, fraction; Pa, kPa, MPa); the delimiter
+/// is the header's most frequent of , ; and tab (else blanks), with a decimal comma read
+/// when it is not ','. sigma3 and e0 come from the metadata or from columns. A refusal
+/// names the file, the line and the column.
 MeasuredTest readMeasuredCsv(const std::string& path);
 
 /// A Karlsruhe TMD*.dat file; metadata (sigma3 = initial radial stress, e0) from `testsCsv`
