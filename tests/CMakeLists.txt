@@ -60,6 +60,9 @@ if(TRIAXLAB_BUILD_GUI)
 else()
   set(install_gui OFF)
 endif()
+add_test(NAME cli_run_writes_a_vtk_series
+  COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_vtk_series -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/vtk_series_check.cmake)
 add_test(NAME install_tree_finds_its_resources
   COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-test -DGUI=${install_gui}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_check.cmake)

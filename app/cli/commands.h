@@ -20,6 +20,7 @@ struct RunOptions {
     std::int64_t snapshotEvery = 0;   ///< steps between PNG frames (0 = none)
     std::string colorBy = "displacement";
     bool bandPlane = false;           ///< draw the fitted shear band plane on the frames
+    std::int64_t vtkEvery = 0;        ///< steps between VTK states of the series (0 = final only)
 };
 int runCommand(const RunOptions& options);
 

@@ -41,6 +41,9 @@ int main(int argc, char** argv) {
         ->check(CLI::NonNegativeNumber);
     runCmd->add_option("--color-by", run.colorBy, "Colour field of the frames")->capture_default_str();
     runCmd->add_flag("--band-plane", run.bandPlane, "Draw the fitted shear band plane on the frames");
+    runCmd->add_option("--vtk-every", run.vtkEvery,
+                       "Write the particles every N steps as a VTK series (test_<s3>kPa.pvd, opens in ParaView)")
+        ->check(CLI::NonNegativeNumber);
 
     BenchOptions bench;
     auto* benchCmd = app.add_subcommand("bench", "Time the step loop on dense packings");

@@ -33,6 +33,7 @@ int runCommand(const RunOptions& options) {
     series.outDir = options.outDir;
     series.cores = options.cores;
     series.seeds = options.seeds;
+    series.vtkEvery = options.vtkEvery;
     series.progress = [&](int test, Stage stage, double fraction, const Measurement* latest) {
         progress.update(test, stage, fraction, latest);
     };

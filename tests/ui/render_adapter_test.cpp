@@ -3,8 +3,10 @@
 
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
+#include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
+#include <vtkXMLPolyDataReader.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -287,6 +289,37 @@ TEST(SnapshotAdapter, MembraneIsDrawnAsItsTrianglesInsteadOfTheWall) {
     }
     Snapshot rigid = test::latticeSpecimen();
     EXPECT_EQ(render::membranePolyData(rigid, o)->GetNumberOfPolys(), 0);
+}
+
+TEST(StateIo, BinaryStateReadsBackBitForBitWithItsIds) {
+    Snapshot s = test::latticeSpecimen();
+    for (std::size_t i = 0; i < s.position.size(); ++i) {
+        s.position[i].x() += 1e-13 * double(i);   // digits an ASCII file of 9 digits would lose
+        s.velocity[i] = Vec3(1e-3 * double(i), -2e-7, 3.0 / 7.0);
+        s.rotation[i] = Vec3(0.1, 0.2, 1.0 / 3.0);
+        s.displacement[i] = Vec3(std::sqrt(2.0) * 1e-5, 0, -1e-6 * double(i));
+    }
+    s.contactForce.assign(s.position.size(), 1.0 / 9.0);
+    const std::string dir = ::testing::TempDir() + "/triaxlab_binary_state";
+    std::filesystem::create_directories(dir);
+    const std::string path = dir + "/state.vtp";
+    io::writeParticlesVtp(path, s);
+    const Snapshot back = render::readSnapshotVtp(path);
+    ASSERT_EQ(back.position.size(), s.position.size());
+    for (std::size_t i = 0; i < s.position.size(); ++i) {
+        EXPECT_EQ(back.position[i], s.position[i]) << i;
+        EXPECT_EQ(back.radius[i], s.radius[i]) << i;
+        EXPECT_EQ(back.velocity[i], s.velocity[i]) << i;
+        EXPECT_EQ(back.rotation[i], s.rotation[i]) << i;
+        EXPECT_EQ(back.displacement[i], s.displacement[i]) << i;
+        EXPECT_EQ(back.contactForce[i], s.contactForce[i]) << i;
+    }
+    vtkNew<vtkXMLPolyDataReader> reader;
+    reader->SetFileName(path.c_str());
+    reader->Update();
+    vtkDataArray* id = reader->GetOutput()->GetPointData()->GetArray("id");
+    ASSERT_NE(id, nullptr);
+    for (vtkIdType i = 0; i < id->GetNumberOfTuples(); ++i) ASSERT_EQ(id->GetTuple1(i), double(i));
 }
 
 TEST(StateIo, MembraneTravelsWithTheParticleState) {

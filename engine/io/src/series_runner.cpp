@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <map>
 #include <mutex>
@@ -157,15 +158,33 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
         test.world().setThreads(threadsPerTest);
         std::int64_t frame = 0, nextFrame = test.world().stepCount();
         const bool frames = options.frameEvery > 0 && options.frame && seed == 0;
+        // The VTK series: a state every vtkEvery steps, indexed by a .pvd at the end.
+        const bool series = options.vtkEvery > 0 && !options.outDir.empty() && config.output.writeVtk;
+        const std::string seriesName = testStem(r, seeds) + "_series";
+        std::vector<std::pair<double, std::string>> states;
+        std::int64_t nextState = test.world().stepCount();
+        auto writeState = [&] {
+            char name[48];
+            std::snprintf(name, sizeof name, "/state_%06zu.vtp", states.size());
+            const auto snapshot = test.snapshot();
+            writeParticlesVtp(options.outDir + "/" + seriesName + name, *snapshot);
+            states.emplace_back(snapshot->time, seriesName + name);
+        };
+        if (series) std::filesystem::create_directories(options.outDir + "/" + seriesName);
         while (test.stage() != Stage::Finished && test.stage() != Stage::Failed) {
             // Cores freed by finished tests go to the ones still running (results do not
             // depend on the thread count).
             if (config.output.threads == 0) test.world().setThreads(std::max(1, cores / std::max(1, running.load())));
-            const std::int64_t chunk = options.frameEvery > 0 ? std::min(kChunk, options.frameEvery) : kChunk;
+            std::int64_t chunk = options.frameEvery > 0 ? std::min(kChunk, options.frameEvery) : kChunk;
+            if (series) chunk = std::min(chunk, options.vtkEvery);
             test.advance(chunk);
             if (frames && test.world().stepCount() >= nextFrame) {
                 options.frame(index, *test.snapshot(), frame++);
                 nextFrame += options.frameEvery;
+            }
+            if (series && test.world().stepCount() >= nextState && test.stage() != Stage::Finished) {
+                writeState();
+                nextState += options.vtkEvery;
             }
             const Measurement* latest = test.measurements().empty() ? nullptr : &test.measurements().back();
             report(job, test.stage(), test.stageProgress(), latest);
@@ -193,6 +212,10 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
         if (!options.outDir.empty()) {
             const std::string stem = options.outDir + "/" + testStem(r, seeds);
             writeMeasurementsCsv(stem + ".csv", r.measurements, testMetadata(config, r, seeds));
+            if (series) {
+                writeState();   // the final state closes the series
+                writePvd(stem + ".pvd", states);
+            }
             if (config.output.writeVtk) {
                 writeParticlesVtp(stem + "_particles.vtp", *test.snapshot());
                 writeWallsVtp(stem + "_walls.vtp", test.world().walls(), test.world().walls().radius.front());

@@ -1,4 +1,7 @@
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <numbers>
@@ -24,13 +27,52 @@ void scalarArray(std::ostream& out, const char* name, const std::vector<double>&
 
 }  // namespace
 
+namespace {
+
+// VTK XML "binary" arrays: base64 of a UInt64 byte count followed by the raw little-endian
+// values (header_type="UInt64"); ParaView, VTK and the lab's reader take them.
+std::string base64(const unsigned char* data, std::size_t n) {
+    static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    out.reserve(4 * ((n + 2) / 3));
+    for (std::size_t i = 0; i < n; i += 3) {
+        const std::uint32_t a = data[i], b = i + 1 < n ? data[i + 1] : 0, c = i + 2 < n ? data[i + 2] : 0;
+        const std::uint32_t triple = (a << 16) | (b << 8) | c;
+        out += table[(triple >> 18) & 63];
+        out += table[(triple >> 12) & 63];
+        out += i + 1 < n ? table[(triple >> 6) & 63] : '=';
+        out += i + 2 < n ? table[triple & 63] : '=';
+    }
+    return out;
+}
+
+template <class T>
+void binaryArray(std::ostream& out, const char* type, const char* name, int components, const std::vector<T>& values) {
+    const std::uint64_t bytes = values.size() * sizeof(T);
+    std::vector<unsigned char> block(sizeof bytes + bytes);
+    std::memcpy(block.data(), &bytes, sizeof bytes);
+    if (bytes) std::memcpy(block.data() + sizeof bytes, values.data(), bytes);
+    out << "<DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\"" << components
+        << "\" format=\"binary\">\n" << base64(block.data(), block.size()) << "\n</DataArray>\n";
+}
+
+void binaryVectors(std::ostream& out, const char* name, const std::vector<Vec3>& v) {
+    std::vector<double> flat;
+    flat.reserve(3 * v.size());
+    for (const Vec3& x : v) flat.insert(flat.end(), {x.x(), x.y(), x.z()});
+    binaryArray(out, "Float64", name, 3, flat);
+}
+
+}  // namespace
+
 void writeParticlesVtp(const std::string& path, const Snapshot& s) {
+    static_assert(std::endian::native == std::endian::little, "the VTP files are written little-endian");
     const std::vector<double>& contactForce = s.contactForce;
     AtomicFile file(path);
     std::ostream& out = file.stream();
     const std::size_t n = s.position.size();
-    out << std::setprecision(9);
-    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
+    out << std::setprecision(17);
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<PolyData>\n"
         << "<FieldData>\n";
     // The walls travel with the particles so that a state file can be drawn on its own.
     out << "<DataArray type=\"Float64\" Name=\"platen_z\" NumberOfTuples=\"2\" format=\"ascii\">\n"
@@ -45,29 +87,43 @@ void writeParticlesVtp(const std::string& path, const Snapshot& s) {
         << "<DataArray type=\"Float64\" Name=\"time\" NumberOfTuples=\"1\" format=\"ascii\">\n" << s.time << "\n</DataArray>\n"
         << "</FieldData>\n"
         << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n << "\">\n<PointData Scalars=\"radius\">\n";
-    scalarArray(out, "radius", s.radius);
+    std::vector<std::int64_t> id(n);
     std::vector<double> diameter(n), angle(n), speed(n);
     for (std::size_t i = 0; i < n; ++i) {
+        id[i] = static_cast<std::int64_t>(i);   // the sphere's index, the same in every file of a test
         diameter[i] = 2 * s.radius[i];
         angle[i] = s.rotation[i].norm();
         speed[i] = s.velocity[i].norm();
     }
-    scalarArray(out, "diameter", diameter);
-    vectorArray(out, "velocity", s.velocity);
-    scalarArray(out, "speed", speed);
-    vectorArray(out, "displacement", s.displacement);
-    vectorArray(out, "rotation", s.rotation);
-    scalarArray(out, "rotation_angle", angle);
-    if (contactForce.size() == n) scalarArray(out, "contact_force", contactForce);
+    binaryArray(out, "Int64", "id", 1, id);
+    binaryArray(out, "Float64", "radius", 1, s.radius);
+    binaryArray(out, "Float64", "diameter", 1, diameter);
+    binaryVectors(out, "velocity", s.velocity);
+    binaryArray(out, "Float64", "speed", 1, speed);
+    binaryVectors(out, "displacement", s.displacement);
+    binaryVectors(out, "rotation", s.rotation);
+    binaryArray(out, "Float64", "rotation_angle", 1, angle);
+    if (contactForce.size() == n) binaryArray(out, "Float64", "contact_force", 1, contactForce);
     out << "</PointData>\n<Points>\n";
-    vectorArray(out, "position", s.position);
-    out << "</Points>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-    for (std::size_t i = 0; i < n; ++i) out << i << '\n';
-    out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-    for (std::size_t i = 0; i < n; ++i) out << i + 1 << '\n';
-    out << "</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+    binaryVectors(out, "position", s.position);
+    std::vector<std::int64_t> offsets(n);
+    for (std::size_t i = 0; i < n; ++i) offsets[i] = static_cast<std::int64_t>(i + 1);
+    out << "</Points>\n<Verts>\n";
+    binaryArray(out, "Int64", "connectivity", 1, id);
+    binaryArray(out, "Int64", "offsets", 1, offsets);
+    out << "</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
     file.commit();
     if (s.walls.membrane.active()) writeMembraneVtp(membraneVtpPath(path), s.walls.membrane);
+}
+
+void writePvd(const std::string& path, const std::vector<std::pair<double, std::string>>& steps) {
+    AtomicFile file(path);
+    std::ostream& out = file.stream();
+    out << std::setprecision(12)
+        << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n";
+    for (const auto& [time, name] : steps) out << "<DataSet timestep=\"" << time << "\" part=\"0\" file=\"" << name << "\"/>\n";
+    out << "</Collection>\n</VTKFile>\n";
+    file.commit();
 }
 
 std::string membraneVtpPath(const std::string& particlesPath) {

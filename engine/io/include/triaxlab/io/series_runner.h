@@ -68,6 +68,9 @@ struct SeriesOptions {
     ProgressCallback progress;
     std::int64_t frameEvery = 0;         ///< steps between frames (0 = none)
     FrameCallback frame;
+    /// Steps between particle states written as a VTK series (0 = the final state only):
+    /// <stem>_series/state_NNNNNN.vtp and <stem>.pvd, which ParaView opens as one time series.
+    std::int64_t vtkEvery = 0;
 };
 
 SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& options);

@@ -22,10 +22,14 @@ void writeMeasurementsCsv(const std::string& path, const std::vector<Measurement
 /// skipped). Throws std::runtime_error naming the file, the line and the column.
 std::vector<Measurement> readMeasurementsCsv(const std::string& path);
 
-/// Spheres as points with radius, velocity, displacement, rotation (vector and angle) and the
-/// magnitude of the contact forces on each sphere. Binary-free ASCII XML. With an active
+/// Spheres as points with their id (index, the same in every state of a test), radius,
+/// velocity, displacement, rotation (vector and angle) and the magnitude of the contact forces
+/// on each sphere: VTK XML PolyData, arrays base64 binary in double precision. With an active
 /// membrane, also writes it to membraneVtpPath(path).
 void writeParticlesVtp(const std::string& path, const Snapshot& snapshot);
+
+/// A ParaView collection (.pvd): one (time, file relative to the .pvd) per state, in order.
+void writePvd(const std::string& path, const std::vector<std::pair<double, std::string>>& steps);
 
 /// The membrane file beside a particle state: <stem>_particles.vtp -> <stem>_membrane.vtp,
 /// any other <name>.vtp -> <name>_membrane.vtp.
