@@ -32,6 +32,7 @@ add_library(triaxlab_io
   io/src/files.cpp
   io/src/output_folder.cpp
   io/src/resources.cpp
+  io/src/model_steps.cpp
   io/src/csv_writer.cpp
   io/src/vtk_writer.cpp
   io/src/compare.cpp

@@ -127,7 +127,7 @@ FreeParameter freeParameter(const std::string& path) {
             numeric = true;
         }
     });
-    if (!numeric) throw ConfigError(path, path + ": not a numeric config field, cannot be calibrated (see `triaxlab-cli params`)");
+    if (!numeric) throw ConfigError::located(path, "--params " + path + ": not a numeric config field, cannot be calibrated (see `triaxlab-cli params`)");
     return found;
 }
 

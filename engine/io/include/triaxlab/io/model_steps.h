@@ -1,0 +1,50 @@
+#pragma once
+// The steps of model against measurement as one call each, for every front end (the CLI's
+// diagnose and calibrate, the Python module): the request in user terms (parameter names,
+// effect names, held-out pressures), checked before any simulation, and the result as the JSON
+// the CLI writes with --json.
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "triaxlab/config.h"
+#include "triaxlab/io/diagnose.h"
+#include "triaxlab/io/measurements.h"
+
+namespace triaxlab::io {
+
+struct ModelRequest {
+    SimulationConfig config;                        ///< the model (already on its calibration specimen, if any)
+    std::vector<MeasuredTest> measured;
+    std::vector<std::string> params{"G", "mu"};     ///< free parameters: G, mu, config paths or effect names
+    std::vector<std::string> effects;               ///< diagnose: candidates (empty = every absent effect)
+    std::string add;                                ///< calibrate: effect to add
+    std::vector<double> holdOut;                    ///< calibrate: confining stresses [kPa] left out and predicted
+    std::string cache = ".triaxlab-cache";
+    int cores = 0;
+    int maxEvaluations = 30;
+    std::function<void(const std::string&)> log;    ///< progress lines (simulations, iterations)
+};
+
+/// "G" -> material.shear_modulus_Pa, "mu" -> material.friction, an effect's name -> its
+/// strength field, anything else as a config path (ConfigError when it is none).
+std::vector<FreeParameter> freeParametersNamed(const std::vector<std::string>& names);
+
+/// The effect names of the catalogue, for messages ("rolling_resistance, platen_friction, ...").
+std::string effectNames();
+
+/// Calibrates the free parameters, then ranks the absent effects (diagnose()). ConfigError
+/// for an unknown effect or parameter before any simulation. The JSON is Diagnosis::json()
+/// with `simulations` and `cache_hits`.
+nlohmann::json diagnoseMeasurements(const ModelRequest& request, Diagnosis* diagnosis = nullptr);
+
+/// Calibrates the free parameters (and an added effect's strength) on the tests not held out,
+/// then predicts the held-out ones. ConfigError for an unknown effect, a held-out pressure no
+/// test has, or nothing left to calibrate on. JSON: error_before, error_start, error_after,
+/// error_history, best_error_history, parameters, added_effect, overrides, simulations,
+/// cache_hits, calibrated_on_kPa and, with a hold-out, holdout {sigma3_kPa, error_before,
+/// error_after}.
+nlohmann::json calibrateToMeasurements(const ModelRequest& request);
+
+}  // namespace triaxlab::io

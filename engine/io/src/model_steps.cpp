@@ -1,0 +1,106 @@
+#include "triaxlab/io/model_steps.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace triaxlab::io {
+using nlohmann::json;
+
+std::vector<FreeParameter> freeParametersNamed(const std::vector<std::string>& names) {
+    std::vector<FreeParameter> free;
+    for (const std::string& n : names) {
+        std::string path = n;
+        if (n == "G") path = "material.shear_modulus_Pa";
+        else if (n == "mu") path = "material.friction";
+        else if (const EffectInfo* e = findEffect(n)) path = e->strengthPath;
+        free.push_back(freeParameter(path));
+    }
+    return free;
+}
+
+std::string effectNames() {
+    std::string known;
+    for (const auto& e : effectCatalogue()) known += (known.empty() ? "" : ", ") + e.name;
+    return known;
+}
+
+namespace {
+void reportSimulations(ModelEvaluator& model, const ModelRequest& r) {
+    model.onSimulation = [log = r.log](const std::string& label, int n) {
+        if (log) log("  simulation " + std::to_string(n + 1) + ": " + label);
+    };
+}
+}  // namespace
+
+json diagnoseMeasurements(const ModelRequest& r, Diagnosis* out) {
+    for (const std::string& e : r.effects)
+        if (!findEffect(e)) throw ConfigError::located("--effects", "--effects " + e + ": no such effect (known: " + effectNames() + ")");
+    const auto free = freeParametersNamed(r.params);
+    ModelEvaluator model(r.config, r.measured, r.cache, r.cores);
+    reportSimulations(model, r);
+    DiagnoseOptions options;
+    options.calibration.maxEvaluations = r.maxEvaluations;
+    options.effects = r.effects;
+    const Diagnosis d = diagnose(model, free, options, r.log);
+    json result = d.json();
+    result["simulations"] = model.simulations();
+    result["cache_hits"] = model.cacheHits();
+    if (out) *out = d;
+    return result;
+}
+
+json calibrateToMeasurements(const ModelRequest& r) {
+    for (double h : r.holdOut)
+        if (std::none_of(r.measured.begin(), r.measured.end(), [h](const MeasuredTest& m) { return std::abs(m.sigma3_kPa - h) < 0.5; })) {
+            std::string pressures;
+            for (const auto& m : r.measured) pressures += (pressures.empty() ? "" : ", ") + std::to_string(std::lround(m.sigma3_kPa));
+            throw ConfigError::located("--hold-out", "--hold-out " + std::to_string(std::lround(h)) +
+                                                         ": no measured test at this confining stress (the tests are at " + pressures + " kPa)");
+        }
+    // Hold-out: calibrate on the other pressures, predict these.
+    std::vector<MeasuredTest> train, held;
+    for (const auto& m : r.measured) {
+        const bool out = std::any_of(r.holdOut.begin(), r.holdOut.end(), [&m](double h) { return std::abs(m.sigma3_kPa - h) < 0.5; });
+        (out ? held : train).push_back(m);
+    }
+    if (train.empty()) throw ConfigError::located("--hold-out", "--hold-out leaves no test to calibrate on");
+    const EffectInfo* added = nullptr;
+    if (!r.add.empty() && !(added = findEffect(r.add)))
+        throw ConfigError::located("--add", "--add " + r.add + ": no such effect (known: " + effectNames() + ")");
+    AddedEffect problem{freeParametersNamed(r.params), {}};
+    // An added effect starts at the probe the diagnosis would try first.
+    if (added) problem = addEffect(*added, problem.free);
+    const auto& [free, fixed] = problem;
+
+    ModelEvaluator model(r.config, train, r.cache, r.cores);
+    reportSimulations(model, r);
+    const Evaluation given = model.evaluate({});   // the model as given (no added effect)
+    CalibrationOptions options;
+    options.maxEvaluations = r.maxEvaluations;
+    const Calibration cal = calibrate(model, free, fixed, options, [log = r.log](int it, double e, double best) {
+        char line[96];
+        std::snprintf(line, sizeof line, "  iteration %d: error %.4f (best %.4f)", it, e, best);
+        if (log) log(line);
+    });
+    json params = json::object();
+    for (const auto& [p, v] : cal.parameters) params[p] = v;
+    json result = {{"error_before", given.error},       {"error_start", cal.errorBefore}, {"error_after", cal.errorAfter},
+                   {"error_history", cal.history},      {"best_error_history", cal.bestHistory},
+                   {"parameters", params},              {"added_effect", r.add},
+                   {"overrides", cal.bestOverrides},    {"simulations", model.simulations()},
+                   {"cache_hits", model.cacheHits()}};
+    json on = json::array();
+    for (const auto& m : train) on.push_back(m.sigma3_kPa);
+    result["calibrated_on_kPa"] = on;
+    if (!held.empty()) {
+        ModelEvaluator holdout(r.config, held, r.cache, r.cores);
+        json h = json::array();
+        for (const auto& m : held) h.push_back(m.sigma3_kPa);
+        result["holdout"] = {{"sigma3_kPa", h}, {"error_before", holdout.evaluate({}).error},
+                             {"error_after", holdout.evaluate(cal.bestOverrides).error}};
+    }
+    return result;
+}
+
+}  // namespace triaxlab::io
