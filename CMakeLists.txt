@@ -15,6 +15,7 @@ option(TRIAXLAB_BUILD_GUI "Build the Qt/VTK desktop lab (ui/); implies TRIAXLAB_
 if(TRIAXLAB_BUILD_GUI)
   set(TRIAXLAB_BUILD_RENDER ON)
 endif()
+option(TRIAXLAB_BUILD_PYTHON "Build the Python module triaxlab (pybind11)" ON)
 option(TRIAXLAB_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(TRIAXLAB_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
 
@@ -64,6 +65,17 @@ if(TRIAXLAB_BUILD_GUI)
   add_subdirectory(ui/gui)
 endif()
 add_subdirectory(app)
+if(TRIAXLAB_BUILD_PYTHON)
+  # Debian's Python (with python3-numpy and pybind11-dev), not one earlier on PATH (pyenv).
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 CONFIG REQUIRED)
+  # The module is a shared object: the libraries it links are built position-independent.
+  set_target_properties(triaxlab_engine triaxlab_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_subdirectory(app/python)
+endif()
 # `cmake --install build --prefix PREFIX`: the programs in PREFIX/bin, the presets, sweeps and
 # data in PREFIX/share/triaxlab (where the installed programs look for them), the README,
 # licence and docs in PREFIX/share/doc/triaxlab.

@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(g++ cmake ninja-build pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev libgtest-dev
           libvtk9-dev libvtk9-qt-dev qtbase5-dev libqt5charts5-dev libqt5svg5-dev libqt5opengl5-dev
-          libosmesa6-dev xvfb xauth libboost-dev libopenmpi-dev openmpi-bin python3
+          libosmesa6-dev xvfb xauth libboost-dev libopenmpi-dev openmpi-bin python3 python3-dev pybind11-dev python3-numpy
           ffmpeg)   # ffmpeg: triaxlab-cli animate (optional at run time; its test is skipped without it)
 missing=()
 for p in "${packages[@]}"; do

@@ -63,9 +63,16 @@ endif()
 add_test(NAME cli_run_writes_a_vtk_series
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_vtk_series -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/vtk_series_check.cmake)
+if(TRIAXLAB_BUILD_PYTHON)
+  add_test(NAME python_module_runs_reads_and_compares
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py ${CMAKE_CURRENT_BINARY_DIR}/python
+            ${PROJECT_SOURCE_DIR}/resources/data ${PROJECT_SOURCE_DIR}/docs/examples/series.py)
+  set_tests_properties(python_module_runs_reads_and_compares PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:triaxlab_python>")
+endif()
 add_test(NAME install_tree_finds_its_resources
   COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-test -DGUI=${install_gui}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_check.cmake)
+          -DPYTHON=$<$<BOOL:${TRIAXLAB_BUILD_PYTHON}>:${Python_EXECUTABLE}> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_check.cmake)
 # Files, folders and readers: the cases of tests/cli/hostile that run in seconds.
 add_test(NAME cli_hostile_inputs_fast
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile/hostile_check.sh $<TARGET_FILE:triaxlab-cli> ${PROJECT_SOURCE_DIR}

@@ -13,6 +13,7 @@
 #include "triaxlab/io/config_json.h"
 #include "triaxlab/io/compare.h"
 #include "triaxlab/io/measurements.h"
+#include "triaxlab/io/model_steps.h"
 #include "triaxlab/io/files.h"
 #include "triaxlab/io/output_folder.h"
 #include "triaxlab/io/series_runner.h"
@@ -107,23 +108,13 @@ int compareCommand(const CompareOptions& o) {
     } catch (const std::runtime_error& e) {
         throw ConfigError("", e.what());
     }
-    SimulationConfig config = io::loadConfig(o.config, o.overrides);
+    const SimulationConfig config = io::loadConfig(o.config, o.overrides);
     io::checkOutputFile(o.json, "--json");
     if (!o.plot.empty()) io::checkOutputFile(o.plot, "--plot");
-    if (io::takeMeasuredState(config, set)) std::printf("the model starts shearing at each test's measured e0\n");
-    validate(config);   // e.g. two measured tests at the same pressure
-    io::SeriesOptions series;
-    series.cores = o.cores;
-    const io::SeriesResult result = io::runSeries(config, series);
-    std::vector<io::TestComparison> tests;
-    std::vector<TestCurve> curves;
-    for (std::size_t i = 0; i < set.size(); ++i) {
-        const auto& t = result.tests[i];
-        if (t.stage != Stage::Finished) throw std::runtime_error("the model failed at " + std::to_string(t.sigma3 / 1e3) + " kPa: " + t.failure);
-        const TestCurve curve = curveOf(t.measurements);
-        tests.push_back(io::compareTest(curve, set[i]));
-        curves.push_back(curve);
-    }
+    const io::Comparison comparison = io::compareToMeasurements(config, set, o.cores);
+    if (comparison.measuredState) std::printf("the model started shearing at each test's measured e0\n");
+    const std::vector<io::TestComparison>& tests = comparison.tests;
+    const std::vector<TestCurve>& curves = comparison.model;
     io::writeFileAtomically(o.json, io::comparisonJson(tests).dump(2) + "\n");
     if (!o.plot.empty()) {
 #ifdef TRIAXLAB_HAVE_PLOTS

@@ -33,4 +33,18 @@ if(GUI)
     message(FATAL_ERROR "the installed desktop lab does not start (rc ${rc}): ${out}${err}")
   endif()
 endif()
+if(PYTHON)
+  # The module, from the prefix's site-packages, finds the prefix's presets too.
+  file(GLOB module ${PREFIX}/lib*/python3*/site-packages/triaxlab*.so)
+  if(NOT module)
+    message(FATAL_ERROR "the Python module is not installed under ${PREFIX}/lib/python3.X/site-packages")
+  endif()
+  get_filename_component(site ${module} DIRECTORY)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${site} ${PYTHON} -c
+                          "import triaxlab; print(triaxlab.__file__); print(triaxlab.presets())"
+                  WORKING_DIRECTORY ${PREFIX} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT out MATCHES "${PREFIX}" OR NOT out MATCHES "hai-duong-paper, karlsruhe-fine-sand")
+    message(FATAL_ERROR "the installed Python module does not load or find its presets (rc ${rc}): ${out}${err}")
+  endif()
+endif()
 message(STATUS "installed under ${PREFIX}; the programs find their resources there")

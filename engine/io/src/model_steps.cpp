@@ -4,8 +4,26 @@
 #include <cmath>
 #include <cstdio>
 
+#include "triaxlab/io/series_runner.h"
+
 namespace triaxlab::io {
 using nlohmann::json;
+
+Comparison compareToMeasurements(SimulationConfig config, const std::vector<MeasuredTest>& measured, int cores) {
+    Comparison c;
+    c.measuredState = takeMeasuredState(config, measured);
+    validate(config);   // e.g. two measured tests at the same pressure
+    SeriesOptions series;
+    series.cores = cores;
+    const SeriesResult result = runSeries(config, series);
+    for (std::size_t i = 0; i < measured.size(); ++i) {
+        const auto& t = result.tests[i];
+        if (t.stage != Stage::Finished) throw std::runtime_error("the model failed at " + std::to_string(t.sigma3 / 1e3) + " kPa: " + t.failure);
+        c.model.push_back(curveOf(t.measurements));
+        c.tests.push_back(compareTest(c.model.back(), measured[i]));
+    }
+    return c;
+}
 
 std::vector<FreeParameter> freeParametersNamed(const std::vector<std::string>& names) {
     std::vector<FreeParameter> free;

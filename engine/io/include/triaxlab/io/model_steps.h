@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "triaxlab/config.h"
+#include "triaxlab/io/compare.h"
 #include "triaxlab/io/diagnose.h"
 #include "triaxlab/io/measurements.h"
 
@@ -26,6 +27,18 @@ struct ModelRequest {
     int maxEvaluations = 30;
     std::function<void(const std::string&)> log;    ///< progress lines (simulations, iterations)
 };
+
+/// The model run at the measured tests' confining stresses (and e0, when every test gives
+/// it) and compared with them.
+struct Comparison {
+    std::vector<TestComparison> tests;   ///< in the measured set's order
+    std::vector<TestCurve> model;        ///< the model's curves, same order
+    bool measuredState = false;          ///< the model started each test at its measured e0
+    nlohmann::json json() const { return comparisonJson(tests); }
+};
+/// ConfigError when the set does not make a valid series (two tests at one pressure);
+/// std::runtime_error when a model test fails.
+Comparison compareToMeasurements(SimulationConfig config, const std::vector<MeasuredTest>& measured, int cores = 0);
 
 /// "G" -> material.shear_modulus_Pa, "mu" -> material.friction, an effect's name -> its
 /// strength field, anything else as a config path (ConfigError when it is none).
