@@ -35,6 +35,7 @@ export LC_ALL=C
 # the machine down with it (it gets bad_alloc instead, which the corpus reports).
 MEM_KB=${HOSTILE_MEM_KB:-6000000}
 START=$(date +%s)
+CLI_SUM=$(md5sum <"$CLI")
 
 # ---------------------------------------------------------------------------------------------
 # Framework
@@ -45,6 +46,37 @@ declare -a CAT_ORDER FAILED
 SKIPPED=0
 
 selected() { [ "$MODE" = full ] || [ "$1" = fast ]; }
+
+# The variants of a group (badcfg, setc, opt, meas, stc, swc) run in the fast subset only when
+# listed here; every other case says its tier itself.
+declare -A FAST_VARIANTS
+for n in \
+  trailing_comma missing_brace nan_literal empty garbage deep100 deep100000 huge17M dup_top dup_nested \
+  dup_escaped dotted_top unknown_nested renamed_field type_string_number type_section_number \
+  type_list_scalar empty_list type_int_fraction type_choice_case top_array range_friction_neg \
+  range_seed_2pow64 overflow_seed_1e999 range_confining_1e300 range_void_count range_sieve_descending \
+  no_equals empty_path unknown_path section_as_path bad_value nan_value overflow_value renamed_path \
+  list_as_scalar bool_as_number json_pointer_path second_bad_of_two \
+  run_cores_negative run_seeds_65 run_color_by_unknown run_unknown_option unknown_subcommand \
+  band_cutoff_zero band_cutoff_nan band_margin_negative diagnose_max_eval_zero diagnose_effects_misspelt \
+  diagnose_params_unknown calibrate_hold_out_absent calibrate_hold_out_all calibrate_add_misspelt \
+  calibrate_max_eval_negative snapshot_size_zero snapshot_size_huge snapshot_size_garbage \
+  snapshot_color_unknown snapshot_view_unknown animate_fps_zero animate_no_frames \
+  animate_out_missing_folder bench_sizes_zero bench_sizes_1e9 bench_threads_zero synth_noise_negative \
+  synth_noise_nan plot_size_garbage plot_huge_seed_in_name plot_damaged_csv sweep_report_not_sweep \
+  measured_no_files \
+  no_header missing_column unit_q_psi duplicate_column two_sigma3 missing_sigma3 sigma3__100 sigma3_nan \
+  e0_abc cell_nan cell_text cell_extra_value too_few_rows unloading q_negative mixed_delimiters \
+  rows_1e6 wide_header size_70M two_q_columns sigma3_column_varies \
+  zero_spheres nan_position zero_radius no_radius no_field_data declared_1e12 not_xml truncated dir \
+  laughs withmem_particles \
+  unknown_key missing_base base_missing base_invalid vary_unknown_field vary_values_scalar \
+  vary_invalid_case range_count_zero range_count_1e12 range_count_huge_int two_huge_axes one_huge_axis \
+  sample_count_zero sample_count_text sample_method_unknown name_number outputs_number relation_number \
+  relation_family_not_varied confining_negative set_unknown overflow_number duplicate_key; do
+  FAST_VARIANTS[$n]=1
+done
+tier_of() { [ -n "${FAST_VARIANTS[$1]+x}" ] && echo fast || echo full; }
 
 quote() {
   local s
@@ -59,13 +91,22 @@ problem() { echo "$1|${CALL:-0}|$2" >>"$C/problems"; }
 # Crash and hang detection of the last call.
 judge_call() {
   local rc=$1 err=$2
-  if [ "$rc" = 124 ] || [ "$rc" = 137 -a "${EXPECT_KILL:-0}" = 0 ]; then
+  CALL_BAD=1 CALL_SILENT=0
+  if [ "$rc" = 124 -o "$rc" = 137 ] && [ "${WORKS_IF_ACCEPTED:-0}" = 1 ]; then CALL_BAD=0; fi
+  if [ "$rc" = 126 ] || [ "$rc" = 127 ]; then
+    problem setup "the CLI could not be started (exit code $rc): was it being rebuilt? re-run the corpus"
+  elif [ "$rc" = 124 -o "$rc" = 137 ] && [ "${WORKS_IF_ACCEPTED:-0}" = 1 ]; then
+    CALL_SILENT=1
+    problem silent "not refused: it started the simulations (stopped after ${TMO:-20} s)"
+  elif [ "$rc" = 124 ] || [ "$rc" = 137 -a "${EXPECT_KILL:-0}" = 0 ]; then
     problem hang "no answer within the timeout (exit code $rc)"
   elif [ "$rc" = 134 ] || [ "$rc" = 136 ] || [ "$rc" = 139 ] || [ "$rc" = 135 ] ||
     grep -Eq 'terminate called|Segmentation|Aborted|core dumped|Floating point exception' "$err"; then
     problem crash "crashed (exit code $rc)"
   elif grep -Eq 'std::|json\.exception\.(type_error|out_of_range|invalid_iterator|other_error)|basic_string|what\(\): |\<sto(i|l|ll|ul|ull|f|d|ld)\>' "$err"; then
     problem internal "a library exception leaked to the user (exit code $rc)"
+  else
+    CALL_BAD=0
   fi
 }
 
@@ -112,14 +153,14 @@ bg_wait() {
 
 want_rc() {
   if ! [[ "$RC" =~ ^($1)$ ]]; then
-    if [ "$RC" = 0 ]; then problem silent "exit code 0, expected $1"
+    if [ "$RC" = 0 ]; then problem silent "exit code 0, expected $1"; CALL_SILENT=1
     elif [ "$RC" = 124 ]; then :   # the hang is reported
     else problem wrong-code "exit code $RC, expected $1"
     fi
   fi
 }
-want_err() {
-  [ -z "$1" ] && return 0
+want_err() {   # (not checked after a crash, hang, leaked exception or silent success)
+  [ -z "$1" ] || [ "${CALL_BAD:-0}" = 1 ] || [ "${CALL_SILENT:-0}" = 1 ] && return 0
   grep -Eq -- "$1" "$ERR" || problem vague "stderr does not match /$1/"
 }
 # want KIND MESSAGE COMMAND...: a problem of that kind unless the command succeeds.
@@ -290,7 +331,7 @@ cd "$W"   # default outputs (snapshot.png, .triaxlab-cache, ...) of the cases la
 # ---------------------------------------------------------------------------------------------
 cfg() { printf '%s' "$2" >"$D/$1"; }   # cfg NAME TEXT (the text's newlines give the lines)
 # check: the error names the file and the line of the fault (or the one where it is detected).
-badcfg() { local name=$1 re=$2; tc config "$name" fast 2 "$re" check "$D/$name.json"; }
+badcfg() { local name=$1 re=$2; tc config "$name" "$(tier_of "$name")" 2 "$re" check "$D/$name.json"; }
 
 cfg trailing_comma.json '{
   "name": "tiny",
@@ -401,19 +442,19 @@ python3 -c 'import sys; open(sys.argv[1],"w").write("{\"a\":" * 100000)' "$D/dee
 badcfg deep_unclosed 'deep_unclosed\.json:[0-9]+:'
 python3 -c 'import sys; open(sys.argv[1],"w").write("{\"description\": \"" + "x" * (17 << 20) + "\"}")' "$D/huge17M.json"
 TMO=30 badcfg huge17M 'huge17M\.json.*MiB'
-python3 -c 'import sys; open(sys.argv[1],"w").write("{\"name\": \"big\", \"description\": \"" + "x" * (15 << 20) + "\", \"grain_size\": {\"upscaling\": 14}, \"protocol\": {\"preparation\": \"friction\"}}")' "$D/big15M.json"
-TMO=30 tc config big15M_is_read fast 0 '' check "$D/big15M.json"
+selected full && python3 -c 'import sys; open(sys.argv[1],"w").write("{\"name\": \"big\", \"description\": \"" + "x" * (15 << 20) + "\", \"grain_size\": {\"upscaling\": 14}, \"protocol\": {\"preparation\": \"friction\"}}")' "$D/big15M.json"
+TMO=30 tc config big15M_is_read full 0 '' check "$D/big15M.json"
 tc config directory fast 2 'adir' check "$D/adir"
 tc config dev_zero fast 2 '/dev/zero' check /dev/zero
-tc config dev_null fast 2 '/dev/null' check /dev/null
+tc config dev_null full 2 '/dev/null' check /dev/null
 TMO=10 tc config fifo fast 2 'fifo.*(FIFO|not a regular)' check "$D/fifo"
-[ -S "$D/socket" ] && tc config socket fast 2 'socket' check "$D/socket"
+[ -S "$D/socket" ] && tc config socket full 2 'socket' check "$D/socket"
 tc config missing_file fast 2 'no-such\.json' check "$D/no-such.json"
-tc config symlink_loop fast 2 'loop_a' check "$D/loop_a"
-tc config dangling_symlink fast 2 'dangling\.json' check "$D/dangling.json"
-tc config trailing_slash fast 2 'tiny\.json/' check "$T/"
-tc config proc_self_mem fast 2 'mem' check /proc/self/mem
-tc config proc_status fast 2 'status' check /proc/self/status
+tc config symlink_loop full 2 'loop_a' check "$D/loop_a"
+tc config dangling_symlink full 2 'dangling\.json' check "$D/dangling.json"
+tc config trailing_slash full 2 'tiny\.json/' check "$T/"
+tc config proc_self_mem full 2 'mem' check /proc/self/mem
+tc config proc_status full 2 'status' check /proc/self/status
 cfg top_array.json '[{"name": "tiny"}]'
 badcfg top_array 'top_array\.json:1:.*object'
 cfg top_string.json '"tiny"'
@@ -665,17 +706,17 @@ TMO=30 CHECK='want loss "a folder of the refused run was left" test ! -e "$W/gia
 CHECK='want loss "run left a folder for a refused config" test ! -e "$W/badrun1"' \
   tc config run_refuses_before_folder fast 2 'trailing_comma\.json:(6|7):' run "$D/trailing_comma.json" --out "$W/badrun1"
 CHECK='want loss "run left a folder for a refused config" test ! -e "$W/badrun2"' \
-  tc config run_refuses_unknown_field fast 2 'unknown_nested\.json:4:' run "$D/unknown_nested.json" --out "$W/badrun2"
-tc config synth_refuses_bad_config fast 2 'dup_top\.json:3:' synth "$D/dup_top.json" --noise 1 --out "$W/badsynth"
+  tc config run_refuses_unknown_field full 2 'unknown_nested\.json:4:' run "$D/unknown_nested.json" --out "$W/badrun2"
+tc config synth_refuses_bad_config full 2 'dup_top\.json:3:' synth "$D/dup_top.json" --noise 1 --out "$W/badsynth"
 tc config compare_refuses_bad_config fast 2 'type_name\.json:2:' compare "$D/type_name.json" --measured "$MEAS" --json "$W/c.json"
 tc config snapshot_refuses_bad_config fast 2 'dotted_top\.json:3:' snapshot "$D/dotted_top.json" --out "$W/s.png"
-tc config diagnose_refuses_bad_config fast 2 'empty\.json:1:' diagnose "$D/empty.json" --measured "$MEAS" --json "$W/d.json"
-tc config calibrate_refuses_bad_config fast 2 'missing_brace\.json:[45]:' calibrate "$D/missing_brace.json" --measured "$MEAS" --json "$W/k.json"
+tc config diagnose_refuses_bad_config full 2 'empty\.json:1:' diagnose "$D/empty.json" --measured "$MEAS" --json "$W/d.json"
+tc config calibrate_refuses_bad_config full 2 'missing_brace\.json:[45]:' calibrate "$D/missing_brace.json" --measured "$MEAS" --json "$W/k.json"
 
 # ---------------------------------------------------------------------------------------------
 # 2. --set
 # ---------------------------------------------------------------------------------------------
-setc() { local name=$1 re=$2; shift 2; tc set "$name" fast 2 "$re" check "$T" "$@"; }
+setc() { local name=$1 re=$2; shift 2; tc set "$name" "$(tier_of "$name")" 2 "$re" check "$T" "$@"; }
 setc no_equals '--set material\.friction.*path\.to\.field=value' --set material.friction
 setc empty_path '--set =0\.3' --set =0.3
 setc empty_override '--set.*path\.to\.field=value' --set ''
@@ -703,19 +744,19 @@ setc below_text_leaf 'name\.x' --set name.x=1
 setc hex_value 'material\.friction.*number' --set material.friction=0x10
 setc seed_huge_int 'specimen\.seed.*range' --set specimen.seed=99999999999999999999999
 setc second_bad_of_two 'protocol\.final_axial_strain_pct' --set material.friction=0.3 --set protocol.final_axial_strain_pct=-5
-tc set over_scalar_section fast 2 'type_section_number\.json.*material' check "$D/type_section_number.json" --set material.friction=0.3
+tc set over_scalar_section full 2 'type_section_number\.json.*material' check "$D/type_section_number.json" --set material.friction=0.3
 CHECK='want loss "run left a folder for a refused --set" test ! -e "$W/setrun"' \
   tc set run_refuses_before_folder fast 2 'material\.frictoin' run "$T" --out "$W/setrun" --set material.frictoin=0.3
-tc set synth_bad_set fast 2 'bogus\.field' synth "$T" --noise 1 --out "$W/setsynth" --set bogus.field=1
+tc set synth_bad_set full 2 'bogus\.field' synth "$T" --noise 1 --out "$W/setsynth" --set bogus.field=1
 tc set compare_bad_set fast 2 'bogus\.field' compare "$T" --measured "$MEAS" --json "$W/c.json" --set bogus.field=1
-tc set snapshot_bad_set fast 2 'bogus\.field' snapshot "$T" --out "$W/s.png" --set bogus.field=1
+tc set snapshot_bad_set full 2 'bogus\.field' snapshot "$T" --out "$W/s.png" --set bogus.field=1
 tc set sweep_bad_set fast 2 'bogus\.field' sweep "$D/sweep_a.json" --out "$W/setsweep" --list --set bogus.field=1
-tc set calibrate_bad_set fast 2 'bogus\.field' calibrate "$T" --measured "$MEAS" --json "$W/k.json" --set bogus.field=1
+tc set calibrate_bad_set full 2 'bogus\.field' calibrate "$T" --measured "$MEAS" --json "$W/k.json" --set bogus.field=1
 
 # ---------------------------------------------------------------------------------------------
 # 3. Options
 # ---------------------------------------------------------------------------------------------
-opt() { local name=$1 re=$2; shift 2; tc options "$name" fast 2 "$re" "$@"; }
+opt() { local name=$1 re=$2; shift 2; tc options "$name" "$(tier_of "$name")" 2 "$re" "$@"; }
 opt run_cores_negative '--cores' run "$T" --out "$W/o1" --cores -1
 opt run_cores_huge '--cores' run "$T" --out "$W/o1" --cores 99999
 opt run_cores_text '--cores' run "$T" --out "$W/o1" --cores abc
@@ -731,7 +772,7 @@ opt run_unknown_option 'frobnicate' run "$T" --out "$W/o1" --frobnicate
 opt run_no_config 'config' run
 opt run_two_configs 'tiny_b\.json|Extras|extra' run "$T" "$D/tiny_b.json" --out "$W/o1"
 opt run_out_without_value '--out' run "$T" --out
-opt no_subcommand 'subcommand' 
+opt no_subcommand 'subcommand'
 opt unknown_subcommand 'frobnicate' frobnicate
 opt band_cutoff_zero '--cutoff' band "$STATE" --cutoff 0
 opt band_cutoff_huge '--cutoff' band "$STATE" --cutoff 1e9
@@ -750,25 +791,25 @@ opt diagnose_max_eval_negative '--max-evaluations' diagnose "$T" "${MO[@]}" --ma
 opt diagnose_max_eval_huge '--max-evaluations' diagnose "$T" "${MO[@]}" --max-evaluations 10001
 opt diagnose_max_eval_text '--max-evaluations' diagnose "$T" "${MO[@]}" --max-evaluations abc
 opt diagnose_effects_misspelt '--effects.*cohesionn' diagnose "$T" "${MO[@]}" --effects cohesionn
-TMO=10 opt diagnose_effects_empty '--effects' diagnose "$T" "${MO[@]}" --effects ''
-TMO=10 opt diagnose_params_unknown '--params|material\.frictoin' diagnose "$T" "${MO[@]}" --params material.frictoin
-TMO=10 opt diagnose_params_text_field 'boundary\.lateral' diagnose "$T" "${MO[@]}" --params boundary.lateral
-TMO=10 opt diagnose_params_empty '--params' diagnose "$T" "${MO[@]}" --params ''
-TMO=10 opt diagnose_params_twice '--params|twice|material\.friction' diagnose "$T" "${MO[@]}" --params mu,material.friction
+TMO=10 WORKS_IF_ACCEPTED=1 opt diagnose_effects_empty '--effects' diagnose "$T" "${MO[@]}" --effects ''
+TMO=10 WORKS_IF_ACCEPTED=1 opt diagnose_params_unknown '--params|material\.frictoin' diagnose "$T" "${MO[@]}" --params material.frictoin
+TMO=10 WORKS_IF_ACCEPTED=1 opt diagnose_params_text_field 'boundary\.lateral' diagnose "$T" "${MO[@]}" --params boundary.lateral
+TMO=10 WORKS_IF_ACCEPTED=1 opt diagnose_params_empty '--params' diagnose "$T" "${MO[@]}" --params ''
+TMO=10 WORKS_IF_ACCEPTED=1 opt diagnose_params_twice '--params|twice|material\.friction' diagnose "$T" "${MO[@]}" --params mu,material.friction
 opt diagnose_cores_negative '--cores' diagnose "$T" "${MO[@]}" --cores -1
-TMO=10 opt diagnose_cache_is_file '--cache.*good\.csv' diagnose "$T" "${MO[@]}" --cache "$MEAS"
+TMO=10 WORKS_IF_ACCEPTED=1 opt diagnose_cache_is_file '--cache.*good\.csv' diagnose "$T" "${MO[@]}" --cache "$MEAS"
 opt diagnose_no_json '--json' diagnose "$T" --measured "$MEAS"
 opt diagnose_no_measured '--measured' diagnose "$T" --json "$W/m.json"
 opt diagnose_measured_missing 'no-such\.csv' diagnose "$T" --measured "$D/no-such.csv" --json "$W/m.json"
 opt calibrate_hold_out_absent '--hold-out 999' calibrate "$T" "${MO[@]}" --hold-out 999
 opt calibrate_hold_out_all '--hold-out' calibrate "$T" "${MO[@]}" --hold-out 100
-TMO=10 opt calibrate_hold_out_nan '--hold-out' calibrate "$T" "${MO[@]}" --hold-out nan
+TMO=10 WORKS_IF_ACCEPTED=1 opt calibrate_hold_out_nan '--hold-out' calibrate "$T" "${MO[@]}" --hold-out nan
 opt calibrate_hold_out_text '--hold-out' calibrate "$T" "${MO[@]}" --hold-out abc
 opt calibrate_add_misspelt '--add.*cohesionn' calibrate "$T" "${MO[@]}" --add cohesionn
-TMO=10 opt calibrate_params_unknown '--params|material\.frictoin' calibrate "$T" "${MO[@]}" --params material.frictoin
+TMO=10 WORKS_IF_ACCEPTED=1 opt calibrate_params_unknown '--params|material\.frictoin' calibrate "$T" "${MO[@]}" --params material.frictoin
 opt calibrate_max_eval_zero '--max-evaluations' calibrate "$T" "${MO[@]}" --max-evaluations 0
 opt calibrate_max_eval_negative '--max-evaluations' calibrate "$T" "${MO[@]}" --max-evaluations -5
-TMO=10 opt calibrate_cache_is_file '--cache.*good\.csv' calibrate "$T" "${MO[@]}" --cache "$MEAS"
+TMO=10 WORKS_IF_ACCEPTED=1 opt calibrate_cache_is_file '--cache.*good\.csv' calibrate "$T" "${MO[@]}" --cache "$MEAS"
 SO=(--out "$W/snap.png")
 opt snapshot_size_zero '--size' snapshot "$STATE" "${SO[@]}" --size 0x0
 opt snapshot_size_huge '--size' snapshot "$STATE" "${SO[@]}" --size 99999x99999
@@ -835,7 +876,7 @@ opt sweep_report_file 'good\.csv' sweep-report "$MEAS"
 # ---------------------------------------------------------------------------------------------
 # csv NAME: a lab CSV from stdin; meas NAME REGEX: `measured` must refuse it, naming it.
 csv() { cat >"$D/$1.csv"; }
-meas() { tc measured "$1" fast 2 "$2" measured "$D/$1.csv"; }
+meas() { tc measured "$1" "$(tier_of "$1")" 2 "$2" measured "$D/$1.csv"; }
 ROWS=$'0,0,0\n0.5,60,0.05\n1,100,0.08\n1.5,130,0.09\n2,150,0.08\n2.5,160,0.05'
 printf '# sigma3_kPa: 100\n%s\n' "$ROWS" | csv no_header
 meas no_header 'no_header\.csv:2:.*eps_a_pct'
@@ -928,16 +969,16 @@ import sys
 with open(sys.argv[1], "w") as f:
     f.write("# sigma3_kPa: 100\neps_a_pct,q_kPa,eps_v_pct," + ",".join(f"c{i}" for i in range(200000)) + "\n")
 EOF
-TMO=20 meas wide_header 'wide_header\.csv'
+TMO=5 meas wide_header 'wide_header\.csv'
 python3 -c 'import sys; f=open(sys.argv[1],"w"); f.write("# sigma3_kPa: 100\neps_a_pct,q_kPa,eps_v_pct\n"); f.write("#" * (70 << 20) + "\n")' "$D/size_70M.csv"
 TMO=30 meas size_70M 'size_70M\.csv.*MiB'
-python3 -c 'import sys; open(sys.argv[1],"w").write("# sigma3_kPa: 100\neps_a_pct,q_kPa,eps_v_pct\n0,0," + "1" * (30 << 20) + "\n")' "$D/long_cell.csv"
+selected full && python3 -c 'import sys; open(sys.argv[1],"w").write("# sigma3_kPa: 100\neps_a_pct,q_kPa,eps_v_pct\n0,0," + "1" * (30 << 20) + "\n")' "$D/long_cell.csv"
 TMO=30 meas long_cell 'long_cell\.csv:3:'
 tc measured directory fast 2 'adir' measured "$D/adir"
-tc measured dev_null fast 2 '/dev/null' measured /dev/null
+tc measured dev_null full 2 '/dev/null' measured /dev/null
 TMO=10 tc measured fifo fast 2 'fifo' measured "$D/fifo"
 tc measured missing fast 2 'no-such\.csv' measured "$D/no-such.csv"
-tc measured second_file_bad fast 2 'unit_q_psi\.csv' measured "$MEAS" "$D/unit_q_psi.csv"
+tc measured second_file_bad full 2 'unit_q_psi\.csv' measured "$MEAS" "$D/unit_q_psi.csv"
 # Karlsruhe .dat
 KA=$D/ka/TMD17.dat
 kadat() {   # kadat DIR NAME: a copy of TMD17.dat (stdin: a sed script) with the tests table
@@ -950,46 +991,46 @@ tc measured dat_bad_header fast 2 'TMD17\.dat:1:' measured "$D/ka_header/TMD17.d
 mkdir -p "$D/ka_notable" && cp "$KA" "$D/ka_notable/"
 tc measured dat_missing_tests_csv fast 2 'tests\.csv' measured "$D/ka_notable/TMD17.dat"
 echo 's/^//' | kadat ka_norow TMDX
-tc measured dat_no_row 'fast' 2 'tests\.csv.*TMDX' measured "$D/ka_norow/TMDX.dat"
+tc measured dat_no_row fast 2 'tests\.csv.*TMDX' measured "$D/ka_norow/TMDX.dat"
 echo '10s/\t[^\t]*$//' | kadat ka_short TMD17
 tc measured dat_short_row fast 2 'TMD17\.dat:10:' measured "$D/ka_short/TMD17.dat"
 echo '12s/^[^\t]*/abc/' | kadat ka_text TMD17
 tc measured dat_text_cell fast 2 'TMD17\.dat:12:.*eps1' measured "$D/ka_text/TMD17.dat"
 echo '12s/^[^\t]*/nan/' | kadat ka_nan TMD17
-tc measured dat_nan_cell fast 2 'TMD17\.dat:12:.*eps1' measured "$D/ka_nan/TMD17.dat"
+tc measured dat_nan_cell full 2 'TMD17\.dat:12:.*eps1' measured "$D/ka_nan/TMD17.dat"
 echo '12s/^[^\t]*/-5/' | kadat ka_unload TMD17
 tc measured dat_unloading fast 2 'TMD17\.dat:12:.*eps_a' measured "$D/ka_unload/TMD17.dat"
 echo 's/^//' | kadat ka_tworows TMD17
 grep '^TMD17,' "$D/ka/tests.csv" >>"$D/ka_tworows/tests.csv"
-tc measured dat_two_table_rows fast 2 'tests\.csv:[0-9]+:.*TMD17' measured "$D/ka_tworows/TMD17.dat"
+tc measured dat_two_table_rows full 2 'tests\.csv:[0-9]+:.*TMD17' measured "$D/ka_tworows/TMD17.dat"
 echo 's/^//' | kadat ka_badsigma TMD17
 sed -i 's/^TMD17,[^,]*,/TMD17,abc,/' "$D/ka_badsigma/tests.csv"
 tc measured dat_table_text_sigma fast 2 'tests\.csv:[0-9]+:.*sigma_r0_kPa' measured "$D/ka_badsigma/TMD17.dat"
 echo 's/^//' | kadat ka_negsigma TMD17
 sed -i 's/^TMD17,[^,]*,/TMD17,-100,/' "$D/ka_negsigma/tests.csv"
-tc measured dat_table_negative_sigma fast 2 'tests\.csv:[0-9]+:.*sigma_r0_kPa' measured "$D/ka_negsigma/TMD17.dat"
+tc measured dat_table_negative_sigma full 2 'tests\.csv:[0-9]+:.*sigma_r0_kPa' measured "$D/ka_negsigma/TMD17.dat"
 echo 's/^//' | kadat ka_e0zero TMD17
 sed -i 's/^\(TMD17,[^,]*,[^,]*,\)[^,]*/\10/' "$D/ka_e0zero/tests.csv"
-tc measured dat_table_e0_zero fast 2 'tests\.csv:[0-9]+:.*e0' measured "$D/ka_e0zero/TMD17.dat"
+tc measured dat_table_e0_zero full 2 'tests\.csv:[0-9]+:.*e0' measured "$D/ka_e0zero/TMD17.dat"
 echo 's/^//' | kadat ka_emptytable TMD17
 : >"$D/ka_emptytable/tests.csv"
-tc measured dat_table_empty fast 2 'tests\.csv.*TMD17' measured "$D/ka_emptytable/TMD17.dat"
+tc measured dat_table_empty full 2 'tests\.csv.*TMD17' measured "$D/ka_emptytable/TMD17.dat"
 mkdir -p "$D/ka_tabledir/tests.csv" && cp "$KA" "$D/ka_tabledir/"
-tc measured dat_table_directory fast 2 'tests\.csv' measured "$D/ka_tabledir/TMD17.dat"
+tc measured dat_table_directory full 2 'tests\.csv' measured "$D/ka_tabledir/TMD17.dat"
 mkdir -p "$D/ka_empty" && : >"$D/ka_empty/TMD17.dat" && cp "$D/ka/tests.csv" "$D/ka_empty/"
 tc measured dat_empty fast 2 'TMD17\.dat:1:' measured "$D/ka_empty/TMD17.dat"
 echo '4,$d' | kadat ka_headeronly TMD17
 tc measured dat_header_only fast 2 'TMD17\.dat.*rows' measured "$D/ka_headeronly/TMD17.dat"
 echo '6,$d' | kadat ka_tworows_data TMD17
-tc measured dat_two_data_rows fast 2 'TMD17\.dat.*rows' measured "$D/ka_tworows_data/TMD17.dat"
+tc measured dat_two_data_rows full 2 'TMD17\.dat.*rows' measured "$D/ka_tworows_data/TMD17.dat"
 # The measured set of compare, refused before any simulation.
 tc measured compare_bad_csv fast 2 'unit_q_psi\.csv:2:' compare "$T" --measured "$D/unit_q_psi.csv" --json "$W/c.json"
 # Rows too coarse for the model's strain range (0.5 %): a clear refusal, not an internal error.
-TMO=30 tc measured compare_coarse_rows fast 2 'coarse\.csv' compare "$T" --measured "$D/coarse.csv" --json "$W/c.json"
+TMO=30 tc measured compare_coarse_rows full 2 'coarse\.csv' compare "$T" --measured "$D/coarse.csv" --json "$W/c.json"
 tc measured compare_same_pressure_twice fast 2 'sigma3|100 kPa|twice|same' compare "$T" --measured "$MEAS" "$MEAS" --json "$W/c.json"
-tc measured compare_measured_directory fast 2 'adir' compare "$T" --measured "$D/adir" --json "$W/c.json"
+tc measured compare_measured_directory full 2 'adir' compare "$T" --measured "$D/adir" --json "$W/c.json"
 tc measured diagnose_bad_dat fast 2 'TMD17\.dat:10:' diagnose "$T" --measured "$D/ka_short/TMD17.dat" --json "$W/d.json"
-tc measured calibrate_bad_csv fast 2 'cell_text\.csv:5:' calibrate "$T" --measured "$D/cell_text.csv" --json "$W/k.json"
+tc measured calibrate_bad_csv full 2 'cell_text\.csv:5:' calibrate "$T" --measured "$D/cell_text.csv" --json "$W/k.json"
 
 # ---------------------------------------------------------------------------------------------
 # 5. State files (band, snapshot)
@@ -997,17 +1038,17 @@ tc measured calibrate_bad_csv fast 2 'cell_text\.csv:5:' calibrate "$T" --measur
 vtp() { local name=$1; shift; python3 "$HERE/mkvtp.py" "$D/$name.vtp" "$@"; }
 # stc NAME REGEX: band and snapshot must both refuse state NAME.vtp
 stc() {
-  tc state "band_$1" fast 2 "$2" band "$D/$1.vtp"
-  tc state "snapshot_$1" fast 2 "$2" snapshot "$D/$1.vtp" --out "$W/st.png" --size 64x48
+  tc state "band_$1" "$(tier_of "$1")" 2 "$2" band "$D/$1.vtp"
+  tc state "snapshot_$1" "$(tier_of "$1")" 2 "$2" snapshot "$D/$1.vtp" --out "$W/st.png" --size 64x48
 }
 vtp zero_spheres --n 0
 stc zero_spheres 'zero_spheres\.vtp.*spheres'
 vtp one_sphere --n 1
 tc state band_one_sphere fast 2 'one_sphere\.vtp.*1 spheres?' band "$D/one_sphere.vtp"
 vtp two_spheres --n 2
-tc state band_two_spheres fast 2 'two_spheres\.vtp.*2 spheres' band "$D/two_spheres.vtp"
+tc state band_two_spheres full 2 'two_spheres\.vtp.*2 spheres' band "$D/two_spheres.vtp"
 vtp spheres_49 --n 49
-tc state band_49_spheres fast 2 'spheres_49\.vtp.*49' band "$D/spheres_49.vtp"
+tc state band_49_spheres full 2 'spheres_49\.vtp.*49' band "$D/spheres_49.vtp"
 vtp nan_position --bad 3:x=nan
 stc nan_position 'nan_position\.vtp.*sphere 3'
 vtp inf_position --bad 5:z=inf
@@ -1017,9 +1058,9 @@ stc zero_radius 'zero_radius\.vtp.*sphere 7.*radius'
 vtp negative_radius --bad 7:radius=-0.002
 stc negative_radius 'negative_radius\.vtp.*sphere 7.*radius'
 vtp nan_radius --bad 0:radius=nan
-tc state band_nan_radius fast 2 'nan_radius\.vtp.*sphere 0' band "$D/nan_radius.vtp"
+tc state band_nan_radius full 2 'nan_radius\.vtp.*sphere 0' band "$D/nan_radius.vtp"
 vtp nan_displacement --bad 9:dx=nan
-tc state band_nan_displacement fast 2 'nan_displacement\.vtp.*sphere 9' band "$D/nan_displacement.vtp"
+tc state band_nan_displacement full 2 'nan_displacement\.vtp.*sphere 9' band "$D/nan_displacement.vtp"
 vtp text_position --bad 3:x=abc
 stc text_position 'text_position\.vtp'
 vtp no_radius --drop radius
@@ -1027,33 +1068,33 @@ stc no_radius "no_radius\\.vtp.*radius"
 vtp no_displacement --drop displacement
 tc state band_no_displacement fast 2 'no_displacement\.vtp.*displacement' band "$D/no_displacement.vtp"
 vtp no_velocity --drop velocity
-tc state band_no_velocity fast 2 'no_velocity\.vtp.*velocity' band "$D/no_velocity.vtp"
+tc state band_no_velocity full 2 'no_velocity\.vtp.*velocity' band "$D/no_velocity.vtp"
 vtp no_position --drop position
 stc no_position 'no_position\.vtp'
 vtp displacement_2d --components displacement=2
-tc state band_displacement_2_components fast 2 'displacement_2d\.vtp.*displacement' band "$D/displacement_2d.vtp"
+tc state band_displacement_2_components full 2 'displacement_2d\.vtp.*displacement' band "$D/displacement_2d.vtp"
 vtp no_field_data --no-field-data
 stc no_field_data 'no_field_data\.vtp.*platen_z'
 vtp platens_inverted --platens 0.08 0.0
 stc platens_inverted 'platens_inverted\.vtp.*platen'
 vtp platens_nan --platens nan 0.08
-tc state band_platens_nan fast 2 'platens_nan\.vtp.*platen' band "$D/platens_nan.vtp"
+tc state band_platens_nan full 2 'platens_nan\.vtp.*platen' band "$D/platens_nan.vtp"
 vtp segment_zero --segment-radius 0
 stc segment_zero 'segment_zero\.vtp.*segment_radius'
 vtp segments_5000 --segments 5000
-tc state band_5000_segments fast 2 'segments_5000\.vtp.*segment' band "$D/segments_5000.vtp"
+tc state band_5000_segments full 2 'segments_5000\.vtp.*segment' band "$D/segments_5000.vtp"
 vtp declared_1e12 --n 10 --declare-points 1000000000000
 stc declared_1e12 'declared_1e12\.vtp'
 vtp declared_more --n 100 --declare-points 1000
 stc declared_more 'declared_more\.vtp'
 vtp declared_negative --n 100 --declare-points -5
-tc state band_declared_negative fast 2 'declared_negative\.vtp' band "$D/declared_negative.vtp"
+tc state band_declared_negative full 2 'declared_negative\.vtp' band "$D/declared_negative.vtp"
 printf 'this is not XML\n' >"$D/not_xml.vtp"
 stc not_xml 'not_xml\.vtp'
 head -c $(($(stat -c %s "$STATE") / 2)) "$STATE" >"$D/truncated.vtp"
 stc truncated 'truncated\.vtp'
 head -c 300 "$STATE" >"$D/truncated_header.vtp"
-tc state band_truncated_in_header fast 2 'truncated_header\.vtp' band "$D/truncated_header.vtp"
+tc state band_truncated_in_header full 2 'truncated_header\.vtp' band "$D/truncated_header.vtp"
 : >"$D/empty.vtp"
 stc empty 'empty\.vtp'
 cp "$D/garbage.json" "$D/garbage.vtp"
@@ -1086,7 +1127,7 @@ printf '<?xml version="1.0"?>\n<VTKFile type="PolyData" version="0.1"><PolyData>
 stc withmem_particles 'withmem_membrane\.vtp'
 vtp ref_100 --n 100
 tc state band_reference_other_count fast 2 'ref_100\.vtp.*100' band "$STATE" --reference "$D/ref_100.vtp"
-tc state band_reference_damaged fast 2 'nan_position\.vtp.*sphere 3' band "$STATE" --reference "$D/nan_position.vtp"
+tc state band_reference_damaged full 2 'nan_position\.vtp.*sphere 3' band "$STATE" --reference "$D/nan_position.vtp"
 
 # ---------------------------------------------------------------------------------------------
 # 6. Sweep files (refused by `sweep --list`, which writes nothing, and by `sweep`)
@@ -1095,7 +1136,7 @@ mkdir -p "$D/sw"
 cp "$T" "$D/sw/tiny.json"
 swp() { printf '%s' "$2" >"$D/sw/$1.json"; }
 # swc NAME REGEX [TIER]: sweep --list must refuse it (exit 2), naming the file
-swc() { tc sweep "$1" "${3:-fast}" 2 "$2" sweep "$D/sw/$1.json" --out "$W/sw_$1" --list; }
+swc() { tc sweep "$1" "$(tier_of "$1")" 2 "$2" sweep "$D/sw/$1.json" --out "$W/sw_$1" --list; }
 swp unknown_key '{
   "base": "tiny.json",
   "varry": [{"param": "material.friction", "values": [0.3]}]
@@ -1126,7 +1167,7 @@ swp base_dev_zero '{
   "base": "/dev/zero"
 }'
 swc base_dev_zero '/dev/zero'
-TMO=10 swp base_fifo "{
+swp base_fifo "{
   \"base\": \"$D/fifo\"
 }"
 TMO=10 swc base_fifo 'fifo'
@@ -1209,7 +1250,7 @@ swp two_huge_axes '{
 }'
 TMO=20 swc two_huge_axes 'two_huge_axes\.json.*(cases|split)'
 TMO=20 tc sweep two_huge_axes_run fast 2 'two_huge_axes\.json.*(cases|split)' sweep "$D/sw/two_huge_axes.json" --out "$W/sw_huge_run"
-python3 - "$D/sw/two_huge_value_lists.json" <<'EOF'
+selected full && python3 - "$D/sw/two_huge_value_lists.json" <<'EOF'
 import json, sys
 v = [round(0.1 + 0.4 * i / 99999, 9) for i in range(100000)]
 g = [1e8 + i for i in range(100000)]
@@ -1440,7 +1481,7 @@ if [ "$HAVE_TMPFS" = 1 ]; then
   sc_df_run() {
     diskfull 100k 0 bash -c '"$CLI" run "$0" --out "$M/r" --quiet' "$T"
     want_rc 1
-    want_err 'r/|No space|space|write'
+    want_err 'r/test_100kPa.*No space left'
     want loss "the folder neither says INCOMPLETE nor holds whole files" folder_sane "$C/after/r"
     want loss "temporary files were left behind" bash -c '! ls "$0"/after/r/*.tmp-* >/dev/null 2>&1' "$C"
   }
@@ -1448,21 +1489,21 @@ if [ "$HAVE_TMPFS" = 1 ]; then
   sc_df_run_full_at_start() {
     diskfull 64k 9999 bash -c '"$CLI" run "$0" --out "$M/r" --quiet' "$T"
     want_rc 1
-    want_err 'r|No space|space|write'
+    want_err 'r/INCOMPLETE.*No space left'
     want loss "the folder neither says INCOMPLETE nor holds whole files" folder_sane "$C/after/r"
   }
   sc output disk_full_run_at_start full sc_df_run_full_at_start
   sc_df_synth() {
     diskfull 16k 9999 bash -c '"$CLI" synth "$0" --noise 1 --out "$M/s"' "$T"
     want_rc 1
-    want_err 's/|No space|space|write'
+    want_err 's/.*No space left'
     want loss "a torn measurement CSV was left" bash -c 'for f in "$0"/after/s/*.csv; do [ -e "$f" ] || continue; "$1" measured "$f" >/dev/null 2>&1 || exit 1; done' "$C" "$CLI"
   }
   sc output disk_full_synth full sc_df_synth
   sc_df_compare() {
     diskfull 16k 9999 bash -c '"$CLI" compare "$0" --measured "$1" --json "$M/c.json"' "$T" "$MEAS"
     want_rc 1
-    want_err 'c\.json'
+    want_err 'c\.json.*No space left'
     want loss "a torn c.json was left" bash -c '[ ! -e "$0/after/c.json" ] || python3 -c "import json,sys; json.load(open(sys.argv[1]))" "$0/after/c.json"' "$C"
   }
   sc output disk_full_compare full sc_df_compare
@@ -1471,21 +1512,21 @@ if [ "$HAVE_TMPFS" = 1 ]; then
     mkdir -p "$C/seed" && cp "$C/b.json" "$C/seed/b.json"
     SEED_DIR=$C/seed diskfull 16k 9999 bash -c '"$CLI" bench --sizes 100 --threads 1 --steps 10 --kernel shearing --rolling blocked --json "$M/seed/b.json"'
     want_rc 1
-    want_err 'b\.json'
+    want_err 'b\.json.*No space left'
     want loss "the earlier b.json was changed" cmp -s "$C/b.json" "$C/after/seed/b.json"
   }
   sc output disk_full_bench full sc_df_bench
   sc_df_sweep() {
     diskfull 48k 0 bash -c 'cp "$0" "$1" "$M/" && "$CLI" sweep "$M/sweep_a.json" --out "$M/sw" --quiet --no-plots' "$D/sweep_a.json" "$T"
     want_rc 1
-    want_err 'sw|No space|space|write'
+    want_err 'sw/.*No space left'
     want loss "a stored case does not verify" bash -c 'cd "$0/after/sw" 2>/dev/null || exit 0; for r in cases/*/result.json; do [ -e "$r" ] || continue; python3 -c "import json,sys; json.load(open(sys.argv[1]))" "$r" || exit 1; done' "$C"
   }
   sc output disk_full_sweep full sc_df_sweep
   sc_df_snapshot() {
     diskfull 16k 9999 bash -c '"$CLI" snapshot "$0" --out "$M/s.png" --size 640x480' "$STATE"
     want_rc 1
-    want_err 's\.png'
+    want_err 's\.png.*(No space left|write)'
     want loss "a torn s.png was left" bash -c '[ ! -e "$0/after/s.png" ]' "$C"
   }
   sc output disk_full_snapshot full sc_df_snapshot
@@ -1567,7 +1608,7 @@ sc_synth_newline() {
     done
   fi
 }
-sc protect synth_name_with_newline fast sc_synth_newline
+sc protect synth_name_with_newline full sc_synth_newline
 
 # ---------------------------------------------------------------------------------------------
 # 9. Interruptions
@@ -1679,9 +1720,13 @@ interrupt_synth() {
   EXPECT_KILL=1 bg_wait 20
   want loss "the killed synth left a folder that neither says INCOMPLETE nor is empty" \
     bash -c '[ -e "$0/INCOMPLETE" ] || [ -z "$(ls -A "$0" 2>/dev/null)" ]' "$dir"
-  cli 20 synth "$D/slow.json" --noise 1 --out "$dir"
-  want_rc 2
-  want_err '--force'
+  if [ -n "$(ls -A "$dir" 2>/dev/null)" ]; then   # something was left: a second synth must not take it over
+    snapshot_dir "$dir" x
+    cli 20 synth "$D/slow.json" --noise 1 --out "$dir"
+    want_rc 2
+    want_err '--force'
+    want loss "the refused synth changed the folder" same_dir "$dir" x
+  fi
 }
 sc interrupt synth_KILL full interrupt_synth
 interrupt_compare() {   # compare killed while it simulates: the earlier JSON stays
@@ -1789,17 +1834,27 @@ if [ "$NFAILED" -gt 0 ]; then
     base=$(basename "$c")
     kinds=$(cut -d'|' -f1 "$c/problems" | sort -u | paste -sd, -)
     echo "--- ${base#*-} [$kinds]"
-    while IFS='|' read -r kind call msg; do
-      echo "    $kind: $msg"
+    # per call: its problems, then the command, its exit code and the head of its stderr
+    for call in $(cut -d'|' -f2 "$c/problems" | uniq); do
+      grep "^[^|]*|$call|" "$c/problems" | while IFS='|' read -r kind _ msg; do echo "    $kind: $msg"; done
       if [ "$call" != 0 ] && [ -e "$c/cmd.$call" ]; then
-        echo "    command: $(cat "$c/cmd.$call")"
-        echo "    exit code: $(cat "$c/rc.$call" 2>/dev/null)"
+        echo "      command: $(cat "$c/cmd.$call")"
+        echo "      exit code: $(cat "$c/rc.$call" 2>/dev/null)"
         if [ -s "$c/err.$call" ]; then
-          sed 's/\x1b\[[0-9;]*m//g' "$c/err.$call" | grep -v '^[[:space:]]*$' | head -3 | cut -c1-300 | sed 's/^/    stderr: /'
+          sed 's/\x1b\[[0-9;]*m//g' "$c/err.$call" | grep -v '^[[:space:]]*$' | head -3 | cut -c1-300 | sed 's/^/      stderr: /'
         fi
       fi
-    done <"$c/problems"
+    done
   done
+fi
+if [ "$(md5sum <"$CLI" 2>/dev/null)" != "$CLI_SUM" ]; then
+  echo
+  echo "WARNING: $CLI changed while the corpus ran (a rebuild?): the results mix two builds; run it again."
+fi
+if [ "$NFAILED" -gt 0 ]; then
+  echo
+  echo "failed cases by kind of defect (a case may show several):"
+  for c in "${FAILED[@]}"; do cut -d'|' -f1 "$c/problems" | sort -u; done | sort | uniq -c | sort -rn | sed 's/^/  /'
 fi
 echo
 echo "$NCASES cases: $PASSED passed, $NFAILED failed ($MODE, $(($(date +%s) - START)) s; details in $L)"
