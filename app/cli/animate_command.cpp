@@ -11,9 +11,11 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "triaxlab/io/files.h"
 #include "commands.h"
 #include "triaxlab/config.h"
 
@@ -74,6 +76,10 @@ int animateCommand(const AnimateOptions& o) {
     if (frames == 0)
         throw ConfigError("frames", o.framesDir + " holds no frame_*.png (write them with triaxlab-cli run --snapshot-every N; "
                                                   "they go to OUT/frames_<sigma3>kPa/)");
+    io::checkOutputFile(o.out, "--out");
+    static const std::set<std::string> containers{".mp4", ".mkv", ".webm", ".gif", ".mov", ".avi"};
+    if (!containers.count(fs::path(o.out).extension().string()))
+        throw ConfigError::located("--out", "--out " + o.out + ": not a video file name (.mp4, .mkv, .webm, .gif, .mov, .avi)");
     const std::string ffmpeg = findOnPath("ffmpeg");
     if (ffmpeg.empty())
         throw std::runtime_error("ffmpeg is not on PATH: install it to make animations "

@@ -80,6 +80,7 @@ long peakResidentBytes() {
 }  // namespace
 
 int benchCommand(const BenchOptions& options) {
+    if (!options.json.empty()) io::checkOutputFile(options.json, "--json");
     nlohmann::json runs = nlohmann::json::array();
     std::printf("%10s %14s %9s %8s %14s %9s %6s %6s %6s %6s %8s %7s\n", "particles", "kernel", "rolling", "threads",
                 "p-steps/s", "contacts", "nbr%", "force%", "integ%", "walls%", "B/part", "steps");

@@ -1,6 +1,8 @@
 // triaxlab-cli: the headless lab. Parses arguments, runs the command, maps errors to exit
 // codes (0 ok, 1 a run failed, 2 bad input).
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 
 #include "commands.h"
@@ -17,11 +19,20 @@ int main(int argc, char** argv) {
     const CLI::Validator configFile(
         [](std::string& s) {
             const std::string path = triaxlab::io::resolveConfigArgument(s);
-            if (path.empty()) return "no such file, and no preset of that name (presets: " + triaxlab::io::presetNames() + ")";
+            if (path.empty()) return "'" + s + "': no such file, and no preset of that name (presets: " + triaxlab::io::presetNames() + ")";
             s = path;
             return std::string();
         },
         "FILE|PRESET");
+    // CLI::Range lets NaN through (every comparison with it is false): numbers must be finite.
+    const CLI::Validator finite(
+        [](std::string& s) {
+            char* end = nullptr;
+            const double v = std::strtod(s.c_str(), &end);
+            return std::isfinite(v) && end && *end == '\0' ? std::string() : "'" + s + "' is not a finite number";
+        },
+        "FINITE");
+    const std::vector<std::string> colorFields{"radius", "displacement", "rotation", "velocity", "contact_force", "shear_strain", "d2min"};
     app.set_version_flag("--version", std::string("triaxlab-cli ") + triaxlab::version() + " (commit " + triaxlab::commit() + ")");
 
     RunOptions run;
@@ -39,7 +50,7 @@ int main(int argc, char** argv) {
     runCmd->add_flag("--quiet", run.quiet, "No progress bars");
     runCmd->add_option("--snapshot-every", run.snapshotEvery, "Write a PNG frame every N steps (headless rendering)")
         ->check(CLI::NonNegativeNumber);
-    runCmd->add_option("--color-by", run.colorBy, "Colour field of the frames")->capture_default_str();
+    runCmd->add_option("--color-by", run.colorBy, "Colour field of the frames")->capture_default_str()->check(CLI::IsMember(colorFields));
     runCmd->add_flag("--band-plane", run.bandPlane, "Draw the fitted shear band plane on the frames");
     runCmd->add_option("--vtk-every", run.vtkEvery,
                        "Write the particles every N steps as a VTK series (test_<s3>kPa.pvd, opens in ParaView)")
@@ -66,38 +77,41 @@ int main(int argc, char** argv) {
     auto* snapCmd = app.add_subcommand("snapshot", "Render the 3D scene to PNG, headless (OSMesa, no display)");
     snapCmd->add_option("input", snap.input, "Config (.json) or state (*_particles.vtp of a run)")->required()->check(CLI::ExistingFile);
     snapCmd->add_option("--out", snap.out, "PNG file")->capture_default_str();
-    snapCmd->add_option("--color-by", snap.colorBy, "radius, displacement, rotation, velocity, contact_force, shear_strain, d2min")->capture_default_str();
+    snapCmd->add_option("--color-by", snap.colorBy, "radius, displacement, rotation, velocity, contact_force, shear_strain, d2min")
+        ->capture_default_str()->check(CLI::IsMember(colorFields));
     snapCmd->add_option("--view", snap.view, "front, top, iso")->capture_default_str();
     snapCmd->add_option("--size", snap.size, "WIDTHxHEIGHT")->capture_default_str();
     snapCmd->add_option("--set", snap.overrides, "Override a config field (config input)");
-    snapCmd->add_option("--strain", snap.strain_pct, "Config input: consolidate and shear to this axial strain first [%]");
+    snapCmd->add_option("--strain", snap.strain_pct, "Config input: consolidate and shear to this axial strain first [%]")
+        ->check(finite)->check(CLI::Range(0.0, 50.0));
     snapCmd->add_flag("--half-cut", snap.halfCut, "Remove the front half to see inside");
-    snapCmd->add_option("--cut-angle", snap.cutAngle_deg, "Orientation of the cut plane about the axis [deg]");
+    snapCmd->add_option("--cut-angle", snap.cutAngle_deg, "Orientation of the cut plane about the axis [deg]")
+        ->check(finite)->check(CLI::Range(-360.0, 360.0));
     snapCmd->add_flag("--force-chains", snap.forceChains, "Draw contact force chains");
-    snapCmd->add_option("--exaggerate", snap.exaggeration, "Exaggeration of the wall bulging [-]");
+    snapCmd->add_option("--exaggerate", snap.exaggeration, "Exaggeration of the wall bulging [-]")->check(finite)->check(CLI::Range(0.0, 1000.0));
     snapCmd->add_flag("--band-plane", snap.bandPlane, "Draw the fitted shear band plane when the band is localised");
 
     AnimateOptions animate;
     auto* animateCmd = app.add_subcommand("animate", "Encode the PNG frames of run --snapshot-every into a video (ffmpeg)");
     animateCmd->add_option("frames", animate.framesDir, "Folder of frame_*.png (OUT/frames_<s3>kPa)")->required()->check(CLI::ExistingDirectory);
     animateCmd->add_option("--out", animate.out, "Video file (.mp4, .mkv, .webm, .gif ...)")->capture_default_str();
-    animateCmd->add_option("--fps", animate.fps, "Frames per second")->capture_default_str()->check(CLI::Range(0.1, 240.0));
+    animateCmd->add_option("--fps", animate.fps, "Frames per second")->capture_default_str()->check(finite)->check(CLI::Range(0.1, 240.0));
 
     BandCommandOptions band;
     auto* bandCmd = app.add_subcommand("band", "Shear band of a saved state: localisation index, inclination, thickness");
     bandCmd->add_option("state", band.state, "State (*_particles.vtp of a run)")->required()->check(CLI::ExistingFile);
     bandCmd->add_option("--reference", band.reference, "Reference state (default: the start of shearing)")->check(CLI::ExistingFile);
     bandCmd->add_option("--cutoff", band.cutoffDiameters, "Local strain neighbourhood [mean diameters]")->capture_default_str()
-        ->check(CLI::Range(0.5, 20.0));
+        ->check(finite)->check(CLI::Range(0.5, 20.0));
     bandCmd->add_option("--smooth", band.smoothDiameters, "Coarse-graining radius [mean diameters]")->capture_default_str()
-        ->check(CLI::Range(0.5, 50.0));
+        ->check(finite)->check(CLI::Range(0.5, 50.0));
     bandCmd->add_option("--margin", band.marginDiameters, "Boundary layer left out [mean diameters]")->capture_default_str()
-        ->check(CLI::Range(0.0, 20.0));
+        ->check(finite)->check(CLI::Range(0.0, 20.0));
 
     SynthOptions synth;
     auto* synthCmd = app.add_subcommand("synth", "Write a synthetic measurement set (lab CSV) from a simulation, with noise");
     synthCmd->add_option("config", synth.config, "JSON configuration, or a preset's name")->required()->transform(configFile);
-    synthCmd->add_option("--noise", synth.noise_pct, "Noise, % of each curve's largest value")->required()->check(CLI::Range(0.0, 100.0));
+    synthCmd->add_option("--noise", synth.noise_pct, "Noise, % of each curve's largest value")->required()->check(finite)->check(CLI::Range(0.0, 100.0));
     synthCmd->add_option("--out", synth.outDir, "Output folder (empty or new; see --force)")->capture_default_str();
     synthCmd->add_flag("--force", synth.force, "Replace the files of an earlier set or run in --out (other files stay)");
     synthCmd->add_option("--set", synth.overrides, "Override a field: path.to.field=value (repeatable)");
@@ -166,6 +180,15 @@ int main(int argc, char** argv) {
 
     auto* paramsCmd = app.add_subcommand("params", "List every configuration field with unit, range and default");
 
+    // An unknown word where the subcommand goes (CLI11 would only say one is required).
+    if (argc > 1 && argv[1][0] != '-') {
+        bool known = false;
+        for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->check_name(argv[1]);
+        if (!known) {
+            std::cerr << "error: '" << argv[1] << "' is not a command of triaxlab-cli (see triaxlab-cli --help)\n";
+            return 2;
+        }
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

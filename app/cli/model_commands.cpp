@@ -33,6 +33,7 @@ io::ModelRequest modelRequest(const ModelOptions& o) {
     io::ModelRequest r;
     r.measured = readSet(o.measured);
     io::checkOutputFile(o.json, "--json");
+    io::checkOutputFolder(o.cache, "--cache");
     const SimulationConfig c = io::loadConfig(o.config, o.overrides);
     r.config = o.fullSpecimen ? c : io::calibrationSpecimen(c);
     r.params = o.params;

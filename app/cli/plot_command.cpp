@@ -8,6 +8,7 @@
 #include <regex>
 #include <string>
 
+#include "triaxlab/io/files.h"
 #include "commands.h"
 #include "offscreen_app.h"
 #include "run_plots.h"
@@ -40,7 +41,7 @@ int plotCommand(const PlotOptions& options) {
     }
     if (!anyRows) throw ConfigError("", options.runDir + ": the test CSVs hold no data rows");
     const std::string outDir = options.outDir.empty() ? options.runDir + "/plots" : options.outDir;
-    if (!QDir().mkpath(QString::fromStdString(outDir))) throw std::runtime_error(outDir + ": cannot create the folder");
+    io::checkOutputFolder(outDir, "--out");
 
     const auto app = offscreenApplication();
     const std::vector<plots::NamedChart> charts = plots::runCharts(tests);

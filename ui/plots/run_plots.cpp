@@ -251,8 +251,12 @@ std::vector<RunTest> readRunTests(const std::string& runDir) {
         const std::string file = entry.path().filename().string();
         if (!entry.is_regular_file() || !std::regex_match(file, match, name)) continue;
         RunTest t;
-        t.sigma3_kPa = std::stod(match[1].str());
-        if (match[4].matched) t.seed = std::stoll(match[4].str());
+        try {
+            t.sigma3_kPa = std::stod(match[1].str());
+            if (match[4].matched) t.seed = std::stoll(match[4].str());
+        } catch (const std::exception&) {   // a seed of twenty digits
+            throw ConfigError("", entry.path().string() + ": the file name's pressure or seed is out of range");
+        }
         t.file = entry.path().string();
         try {
             t.rows = io::readMeasurementsCsv(t.file);

@@ -21,7 +21,8 @@ int snapshotCommand(const SnapshotOptions& o) {
     const auto view = render::cameraViewFromName(o.view);
     if (!view) throw ConfigError("--view", "'" + o.view + "' is not one of front, top, iso");
     int width = 0, height = 0;
-    if (std::sscanf(o.size.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 || width > 8192 || height > 8192)
+    int used = 0;
+    if (std::sscanf(o.size.c_str(), "%dx%d%n", &width, &height, &used) != 2 || used != static_cast<int>(o.size.size()) || width < 16 || height < 16 || width > 8192 || height > 8192)
         throw ConfigError("--size", "'" + o.size + "' is not WIDTHxHEIGHT (16..8192)");
     io::checkOutputFile(o.out, "--out");
     std::shared_ptr<const Snapshot> snapshot;

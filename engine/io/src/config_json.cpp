@@ -93,13 +93,15 @@ struct Binder {
                 ref.push_back(v[k].get<double>());
             }
         } else if constexpr (std::is_integral_v<T>) {
-            if (!v.is_number()) throw ConfigError(f.path, "must be a whole number, got " + v.dump());
+            if (!v.is_number())
+                throw ConfigError(f.path, "must be a whole number, got " + v.dump() + (v.is_string() && !std::isfinite(std::strtod(v.get<std::string>().c_str(), nullptr)) ? " (not a finite number)" : ""));
             const double d = v.get<double>();
             if (d != std::floor(d)) throw ConfigError(f.path, "must be a whole number, got " + v.dump());
             checkRange(f, d);
             ref = static_cast<T>(d);
         } else {
-            if (!v.is_number()) throw ConfigError(f.path, "must be a number, got " + v.dump());
+            if (!v.is_number())
+                throw ConfigError(f.path, "must be a number, got " + v.dump() + (v.is_string() && !std::isfinite(std::strtod(v.get<std::string>().c_str(), nullptr)) ? " (not a finite number)" : ""));
             checkRange(f, v.get<double>());
             ref = v.get<double>();
         }
@@ -145,6 +147,13 @@ void checkStructure(const std::string& text, const std::string& source) {
             while (j < text.size() && text[j] != '"') j += text[j] == '\\' ? 2 : 1;
             if (j >= text.size()) return;   // unterminated: the parser says where
             lastString.assign(text, i + 1, j - i - 1);
+            if (lastString.find('\\') != std::string::npos) {   // "materi\u0061l" is "material"
+                try {
+                    lastString = json::parse("\"" + lastString + "\"").get<std::string>();
+                } catch (const json::exception&) {
+                    // a bad escape: the parser reports it
+                }
+            }
             haveString = true;
             i = j;
             continue;
@@ -164,7 +173,42 @@ void checkStructure(const std::string& text, const std::string& source) {
     }
 }
 
+// The dotted path of the key whose value is at `pos` ("specimen.seed"), by the same walk over
+// strings, brackets and colons.
+std::string pathAt(const std::string& text, std::size_t pos) {
+    std::vector<std::string> keys;   // one per open object or array ("" for an array)
+    std::string last;
+    for (std::size_t i = 0; i < pos && i < text.size(); ++i) {
+        const char c = text[i];
+        if (c == '"') {
+            std::size_t j = i + 1;
+            while (j < text.size() && text[j] != '"') j += text[j] == '\\' ? 2 : 1;
+            last.assign(text, i + 1, std::min(j, text.size()) - i - 1);
+            i = j;
+        } else if (c == ':' && !keys.empty()) {
+            keys.back() = last;
+        } else if (c == '{' || c == '[') {
+            keys.emplace_back();
+        } else if ((c == '}' || c == ']') && !keys.empty()) {
+            keys.pop_back();
+        } else if (c == ',' && !keys.empty()) {
+            keys.back().clear();
+        }
+    }
+    std::string path;
+    for (const std::string& k : keys)
+        if (!k.empty()) path += (path.empty() ? "" : ".") + k;
+    return path;
+}
+
 }  // namespace
+
+std::string jsonMessage(const std::exception& e) {
+    std::string what = e.what();
+    if (what.rfind("[json.exception.", 0) == 0)
+        if (const auto close = what.find("] "); close != std::string::npos) what.erase(0, close + 2);
+    return what;
+}
 
 json parseJsonDocument(const std::string& text, const std::string& source) {
     checkStructure(text, source);
@@ -173,15 +217,26 @@ json parseJsonDocument(const std::string& text, const std::string& source) {
     } catch (const json::parse_error& e) {
         const std::size_t upto = std::min<std::size_t>(e.byte, text.size());
         const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n');
-        throw ConfigError("", source + ":" + std::to_string(line) + ": not valid JSON: " + e.what());
+        throw ConfigError("", source + ":" + std::to_string(line) + ": not valid JSON: " + jsonMessage(e));
+    } catch (const json::exception& e) {   // e.g. a number too large for a double: 1e999
+        std::string where = source;
+        const std::string what = e.what();
+        if (const auto a = what.find('\''), b = what.rfind('\''); a != std::string::npos && b > a + 1) {
+            const std::size_t at = text.find(what.substr(a + 1, b - a - 1));
+            if (at != std::string::npos) {
+                where += ":" + std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+                if (const std::string field = pathAt(text, at); !field.empty()) where += ": " + field;
+            }
+        }
+        throw ConfigError("", where + ": not valid JSON: " + jsonMessage(e));
     }
 }
 
 json parseOverrideValue(const std::string& text) {
     try {
         return json::parse(text);
-    } catch (const json::parse_error&) {
-        return json(text);   // plain text, e.g. --set boundary.lateral=segmented
+    } catch (const json::exception&) {
+        return json(text);   // plain text, e.g. --set boundary.lateral=segmented (or 1e999: refused as not a number)
     }
 }
 

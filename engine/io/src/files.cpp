@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string reason() { return errno != 0 ? std::strerror(errno) : "unknown reason"; }
+std::string reason() { return errno != 0 ? std::strerror(errno) : "No space left on the device, or an I/O error"; }
 
 // What a path is when it is not a regular file, for the refusal.
 const char* kindOf(const fs::file_status& s) {

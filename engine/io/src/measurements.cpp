@@ -92,7 +92,8 @@ double bounded(const std::string& path, int line, const std::string& column, dou
     return v;
 }
 
-constexpr std::size_t kMaxRows = 1000000;   // a test with more rows is refused, not read for minutes
+constexpr std::size_t kMaxRows = 1000000;
+constexpr std::size_t kMaxColumns = 1000;   // a test with more rows is refused, not read for minutes
 
 // Opens a measurement file and names the test after it.
 MeasuredTest openMeasurement(const std::string& path, std::ifstream& in) {
@@ -299,11 +300,18 @@ MeasuredTest readMeasuredCsv(const std::string& path) {
             delimiter = detectDelimiter(s);
             header = splitCells(s, delimiter);
             headerLine = number_;
-            for (std::size_t a = 0; a < header.size(); ++a)
-                for (std::size_t b = a + 1; b < header.size(); ++b)
-                    if (header[a] == header[b])
-                        fail(path, number_, "column '" + header[a] + "' appears twice (columns " + std::to_string(a + 1) + " and " +
-                                                std::to_string(b + 1) + ")");
+            if (header.size() > kMaxColumns) fail(path, number_, std::to_string(header.size()) + " columns, more than " + std::to_string(kMaxColumns));
+            if (std::all_of(header.begin(), header.end(), [](const std::string& h) {
+                    char* end = nullptr;
+                    std::strtod(h.c_str(), &end);
+                    return !h.empty() && end && *end == '\0';
+                }))
+                fail(path, number_, "the first line after the '#' lines holds numbers, not column names: a header such as eps_a_pct,q_kPa,eps_v_pct is missing");
+            std::map<std::string, std::size_t> seen;
+            for (std::size_t k = 0; k < header.size(); ++k)
+                if (const auto [it, fresh] = seen.emplace(header[k], k); !fresh)
+                    fail(path, number_, "column '" + header[k] + "' appears twice (columns " + std::to_string(it->second + 1) + " and " +
+                                            std::to_string(k + 1) + ")");
             // Each column's quantity, from "# column ROLE: HEADER [unit]" or from its name.
             std::set<std::string> found;   // roles of "# column" lines that matched a header
             for (std::size_t k = 0; k < header.size(); ++k) {

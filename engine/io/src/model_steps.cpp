@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 
 #include "triaxlab/io/series_runner.h"
 
@@ -20,6 +21,11 @@ Comparison compareToMeasurements(SimulationConfig config, const std::vector<Meas
         const auto& t = result.tests[i];
         if (t.stage != Stage::Finished) throw std::runtime_error("the model failed at " + std::to_string(t.sigma3 / 1e3) + " kPa: " + t.failure);
         c.model.push_back(curveOf(t.measurements));
+        if (c.model.back().axialStrain.size() < 3 || measured[i].axialStrain.size() < 3 ||
+            std::min(c.model.back().axialStrain.back(), measured[i].axialStrain.back()) <= measured[i].axialStrain[2])
+            throw ConfigError("", measured[i].source + ": the model's curve at " + std::to_string(std::lround(measured[i].sigma3_kPa)) +
+                                      " kPa ends at " + std::to_string(100 * c.model.back().axialStrain.back()) +
+                                      " % axial strain, before the third measured point: raise protocol.final_axial_strain_pct");
         c.tests.push_back(compareTest(c.model.back(), measured[i]));
     }
     return c;
@@ -27,11 +33,13 @@ Comparison compareToMeasurements(SimulationConfig config, const std::vector<Meas
 
 std::vector<FreeParameter> freeParametersNamed(const std::vector<std::string>& names) {
     std::vector<FreeParameter> free;
+    std::set<std::string> paths;
     for (const std::string& n : names) {
         std::string path = n;
         if (n == "G") path = "material.shear_modulus_Pa";
         else if (n == "mu") path = "material.friction";
         else if (const EffectInfo* e = findEffect(n)) path = e->strengthPath;
+        if (!paths.insert(path).second) throw ConfigError::located(path, "--params " + n + ": " + path + " is a free parameter twice");
         free.push_back(freeParameter(path));
     }
     return free;

@@ -104,7 +104,8 @@ std::string SweepCase::label() const {
     return s.empty() ? "base" : s;
 }
 
-SweepSpec loadSweep(const std::string& path, const std::vector<std::string>& overrides) {
+namespace {
+SweepSpec readSweep(const std::string& path, const std::vector<std::string>& overrides) {
     const std::string text = readInputFile(path, "sweep file");
     const json doc = parseJsonDocument(text, path);
     auto at = [&](const std::string& key, int occurrence = 0) {
@@ -119,6 +120,27 @@ SweepSpec loadSweep(const std::string& path, const std::vector<std::string>& ove
     for (const auto& [k, v] : doc.items())
         if (!keys.count(k) && k.rfind("_comment", 0) != 0)
             throw ConfigError(k, at(k) + ": unknown key (expected name, description, base, set, confining_kPa, vary, sample, outputs, relations, curves)");
+    // The type of each key before its value is read, so that a wrong one is named with its line.
+    auto expect = [&](const json& node, const std::string& key, bool ok, const char* what) {
+        if (node.contains(key) && !ok) throw ConfigError::located(key, at(key) + ": must be " + what + ", got " + node[key].dump());
+    };
+    auto listOf = [](const json& v, auto is) { return v.is_array() && std::all_of(v.begin(), v.end(), is); };
+    expect(doc, "name", doc.value("name", json("")).is_string(), "text");
+    expect(doc, "description", doc.value("description", json("")).is_string(), "text");
+    expect(doc, "base", doc.value("base", json("")).is_string(), "the path of a config file");
+    expect(doc, "outputs", listOf(doc.value("outputs", json::array()), [](const json& e) { return e.is_string(); }), "a list of quantity names");
+    for (const char* list : {"relations", "curves"})
+        expect(doc, list, listOf(doc.value(list, json::array()), [](const json& e) { return e.is_object(); }), "a list of objects");
+    if (doc.contains("sample") && doc["sample"].is_object()) {
+        const json& s = doc["sample"];
+        expect(s, "method", s.value("method", json("")).is_string(), "\"lhs\" or \"sobol\"");
+        expect(s, "seed", s.value("seed", json(0)).is_number_integer(), "a whole number");
+        expect(s, "params", s.value("params", json::array()).is_array(), "a list");
+        if (s.contains("params"))
+            for (const json& p : s["params"])
+                if (p.is_object() && p.contains("integer") && !p["integer"].is_boolean())
+                    throw ConfigError::located("integer", at("integer") + ": must be true or false, got " + p["integer"].dump());
+    }
 
     SweepSpec spec;
     spec.source = path;
@@ -184,6 +206,8 @@ SweepSpec loadSweep(const std::string& path, const std::vector<std::string>& ove
         if (!s.is_object()) throw ConfigError("sample", where + ": expected {\"method\": \"lhs\"|\"sobol\", \"count\": N, \"params\": [...]}");
         spec.sample.method = s.value("method", "");
         if (spec.sample.method != "lhs" && spec.sample.method != "sobol") throw ConfigError("sample.method", where + ": method must be \"lhs\" or \"sobol\"");
+        if (s.contains("count") && !s["count"].is_number_integer())
+            throw ConfigError("sample.count", where + ": count must be a whole number, got " + s["count"].dump());
         spec.sample.count = s.value("count", 0);
         if (spec.sample.count < 1 || spec.sample.count > 100000) throw ConfigError("sample.count", where + ": count must be 1..100000");
         spec.sample.seed = s.value("seed", std::int64_t{1});
@@ -245,6 +269,15 @@ SweepSpec loadSweep(const std::string& path, const std::vector<std::string>& ove
     // Build every case now, so a value that breaks the config is reported before any run.
     (void)expandSweep(spec);
     return spec;
+}
+}  // namespace
+
+SweepSpec loadSweep(const std::string& path, const std::vector<std::string>& overrides) {
+    try {
+        return readSweep(path, overrides);
+    } catch (const nlohmann::json::exception& e) {   // a value of the wrong type: "count": "10"
+        throw ConfigError("", path + ": a value has the wrong type: " + jsonMessage(e));
+    }
 }
 
 std::vector<std::vector<double>> latinHypercube(int count, int dims, std::int64_t seed) {

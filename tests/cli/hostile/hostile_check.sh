@@ -42,7 +42,7 @@ CLI_SUM=$(md5sum <"$CLI")
 # ---------------------------------------------------------------------------------------------
 NCASES=0
 declare -A CAT_N CAT_P
-declare -a CAT_ORDER FAILED
+declare -a CAT_ORDER=() FAILED=()
 SKIPPED=0
 
 selected() { [ "$MODE" = full ] || [ "$1" = fast ]; }

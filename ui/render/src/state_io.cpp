@@ -9,6 +9,9 @@
 #include <vtkXMLPolyDataReader.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <filesystem>
 #include <stdexcept>
 
@@ -42,8 +45,29 @@ void checkState(const std::string& path, const Snapshot& s) {
 
 }  // namespace
 
+namespace {
+// A declared size the file cannot hold (NumberOfPoints="1000000000000" in a small file) is
+// refused before VTK allocates it: every point takes at least 6 bytes of text.
+void checkDeclaredSize(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::string head(8192, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    const std::uintmax_t bytes = std::filesystem::file_size(path);
+    for (const char* key : {"NumberOfPoints=\"", "NumberOfVerts=\"", "NumberOfPolys=\"", "NumberOfTuples=\""})
+        for (std::size_t at = head.find(key); at != std::string::npos; at = head.find(key, at + 1)) {
+            const double declared = std::strtod(head.c_str() + at + std::strlen(key), nullptr);
+            if (!(declared >= 0) || declared * 6 > double(bytes))
+                throw ConfigError("", path + ": declares " + std::string(key, std::strlen(key) - 2) + " " +
+                                          head.substr(at + std::strlen(key), head.find('"', at + std::strlen(key)) - at - std::strlen(key)) +
+                                          ", more than its " + std::to_string(bytes) + " bytes can hold (a damaged file?)");
+        }
+}
+}  // namespace
+
 Snapshot readSnapshotVtp(const std::string& path) {
     io::checkInputFile(path, "state file", 1ull << 34);
+    checkDeclaredSize(path);
     vtkNew<vtkXMLPolyDataReader> reader;
     if (!reader->CanReadFile(path.c_str())) throw ConfigError("", path + ": not a VTK PolyData (.vtp) file");
     reader->SetFileName(path.c_str());
@@ -103,8 +127,9 @@ Snapshot readSnapshotVtp(const std::string& path) {
 
 Membrane readMembraneVtp(const std::string& path) {
     io::checkInputFile(path, "membrane state file", 1ull << 34);
+    checkDeclaredSize(path);
     vtkNew<vtkXMLPolyDataReader> reader;
-    if (!reader->CanReadFile(path.c_str())) throw std::runtime_error(path + ": not a VTK PolyData (.vtp) file");
+    if (!reader->CanReadFile(path.c_str())) throw ConfigError("", path + ": not a VTK PolyData (.vtp) file");
     reader->SetFileName(path.c_str());
     reader->Update();
     vtkPolyData* poly = reader->GetOutput();
@@ -112,7 +137,7 @@ Membrane readMembraneVtp(const std::string& path) {
     vtkDataArray* grid = fd ? fd->GetArray("membrane_grid") : nullptr;
     vtkDataArray* nodeRadius = fd ? fd->GetArray("node_radius") : nullptr;
     if (!grid || grid->GetNumberOfTuples() != 2 || !nodeRadius || nodeRadius->GetNumberOfTuples() != 1)
-        throw std::runtime_error(path + ": field data 'membrane_grid' / 'node_radius' missing (write it with triaxlab-cli run)");
+        throw ConfigError("", path + ": field data 'membrane_grid' / 'node_radius' missing (write it with triaxlab-cli run)");
     Membrane m;
     const double rings = grid->GetTuple1(0), columns = grid->GetTuple1(1);
     if (!(rings >= 2 && rings <= 1e5 && columns >= 3 && columns <= 1e5) || !(std::isfinite(nodeRadius->GetTuple1(0)) && nodeRadius->GetTuple1(0) > 0))
@@ -122,7 +147,7 @@ Membrane readMembraneVtp(const std::string& path) {
     m.nodeRadius = nodeRadius->GetTuple1(0);
     const vtkIdType n = poly->GetNumberOfPoints();
     if (n != static_cast<vtkIdType>(m.rings) * m.columns)
-        throw std::runtime_error(path + ": " + std::to_string(n) + " nodes, not rings x columns");
+        throw ConfigError("", path + ": " + std::to_string(n) + " nodes, not rings x columns");
     for (vtkIdType i = 0; i < n; ++i) {
         double x[3];
         poly->GetPoint(i, x);

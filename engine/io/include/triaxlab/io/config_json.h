@@ -29,6 +29,8 @@ inline constexpr std::uintmax_t kMaxConfigBytes = 16ull << 20;
 /// A JSON document; a syntax error, a key given twice in one object or nesting deeper than
 /// kMaxJsonDepth throws ConfigError "SOURCE:LINE: ...".
 nlohmann::json parseJsonDocument(const std::string& text, const std::string& source);
+/// A JSON library error's message without the library's "[json.exception...]" prefix.
+std::string jsonMessage(const std::exception& e);
 /// The JSON pointer of a dotted field path ("material.friction" -> /material/friction).
 nlohmann::json::json_pointer fieldPointer(const std::string& dotted);
 /// The value of a `--set path=value`: JSON when it parses, else plain text ("segmented").
