@@ -157,8 +157,8 @@ int main(int argc, char** argv) {
     auto* sweepCmd = app.add_subcommand("sweep", "Run a parameter study (sweep file), resumable; under mpirun the cases go over the ranks");
     sweepCmd->add_option("sweep", sweep.sweep, "Sweep file (see resources/sweeps)")->required()->check(CLI::ExistingFile);
     sweepCmd->add_option("--out", sweep.outDir, "Output folder (new or empty; see --resume and --force)")->capture_default_str();
-    sweepCmd->add_flag("--resume", sweep.resume, "Go on with the same sweep in --out: cases already stored are not run again");
-    sweepCmd->add_flag("--force", sweep.force, "Replace the sweep stored in --out (its cases are deleted)");
+    auto* resumeFlag = sweepCmd->add_flag("--resume", sweep.resume, "Go on with the same sweep in --out: cases already stored are not run again");
+    sweepCmd->add_flag("--force", sweep.force, "Replace the sweep stored in --out (its cases are deleted)")->excludes(resumeFlag);
     sweepCmd->add_option("--set", sweep.overrides, "Override a field of every case: path.to.field=value (repeatable)");
     sweepCmd->add_option("--cores", sweep.cores, "Cores to use (0 = all); under MPI: threads per rank (0 = 1)")->check(CLI::Range(0, 1024));
     sweepCmd->add_flag("--quiet", sweep.quiet, "No progress lines");

@@ -228,7 +228,8 @@ int sweepCommand(const SweepOptions& options) {
         std::cout << "case,config_hash,stored,label\n";
         for (const io::SweepCase& c : cases) {
             const json stored = io::storedSweepCase(options.outDir, c.hash);
-            std::cout << c.index << "," << c.hash << "," << (stored.is_null() ? "no" : stored.value("ok", false) ? "ok" : "failed")
+            std::cout << c.index << "," << c.hash << ","
+                      << (stored.is_null() ? "no" : !io::storedByThisEngine(stored) ? "other-engine" : stored.value("ok", false) ? "ok" : "failed")
                       << ",\"" << c.label() << "\"\n";
         }
         return 0;
@@ -239,7 +240,7 @@ int sweepCommand(const SweepOptions& options) {
     int skipped = 0;
     for (const io::SweepCase& c : cases) {
         const json stored = io::storedSweepCase(options.outDir, c.hash);
-        if (!stored.is_null() && (stored.value("ok", false) || !options.retryFailed)) {
+        if (io::storedByThisEngine(stored) && (stored.value("ok", false) || !options.retryFailed)) {
             ++skipped;
             continue;
         }

@@ -5,7 +5,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 #include <mutex>
 #include <optional>
 
@@ -71,6 +74,41 @@ py::dict arraysOf(const std::vector<Measurement>& rows) {
     return d;
 }
 
+// Runs `work` on a thread of its own while this thread, with the GIL released between looks,
+// watches for Ctrl-C (PyErr_CheckSignals) and for a raising progress callback: either sets
+// `cancel`, which the engine asks between chunks of steps; a signal is raised once the work
+// has stopped, the work's own exception otherwise.
+template <class Work>
+void interruptible(Work&& work, std::atomic<bool>& cancel) {
+    std::atomic<bool> done{false};
+    std::exception_ptr error;
+    std::thread worker([&] {
+        try {
+            work();
+        } catch (...) {
+            error = std::current_exception();
+        }
+        done = true;
+    });
+    bool interrupted = false;
+    while (!done) {
+        {
+            py::gil_scoped_release free;
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+        if (!interrupted && PyErr_CheckSignals() != 0) {
+            interrupted = true;   // the KeyboardInterrupt stays set until we return
+            cancel = true;
+        }
+    }
+    {
+        py::gil_scoped_release free;
+        worker.join();
+    }
+    if (interrupted) throw py::error_already_set();
+    if (error) std::rethrow_exception(error);
+}
+
 struct Run {
     py::object summary;   ///< summary.json as a dict
     py::list curves;      ///< per test of summary["tests"], a dict of numpy arrays
@@ -83,6 +121,7 @@ struct Progress {
     py::object callback;
     std::mutex mutex;
     std::optional<std::string> error;
+    std::atomic<bool>* cancel = nullptr;   ///< set when the callback raises: the work stops
     void operator()(const std::string& what, double fraction) {
         std::lock_guard lock(mutex);
         if (callback.is_none() || error) return;
@@ -91,6 +130,7 @@ struct Progress {
             callback(what, fraction);
         } catch (py::error_already_set& e) {
             error = e.what();
+            if (cancel) *cancel = true;
         }
     }
     void raiseIfFailed() const {
@@ -102,6 +142,7 @@ Run run(const py::object& config, const py::object& overrides, const py::object&
         const py::object& progress) {
     const SimulationConfig c = configOf(config, overrides);
     if (seeds < 1 || seeds > 64) throw ConfigError("", "seeds: " + std::to_string(seeds) + " is outside 1..64");
+    if (cores < 0 || cores > 1024) throw ConfigError("", "cores: " + std::to_string(cores) + " is outside 0..1024");
     io::SeriesOptions options;
     options.cores = cores;
     options.seeds = seeds;
@@ -109,7 +150,9 @@ Run run(const py::object& config, const py::object& overrides, const py::object&
         options.outDir = py::str(outDir);
         io::prepareOutputFolder(options.outDir, force, "out_dir");
     }
-    Progress report{progress, {}, {}};
+    std::atomic<bool> cancel{false};
+    Progress report{progress, {}, {}, &cancel};
+    options.stop = [&cancel] { return cancel.load(); };
     options.progress = [&report, &c, seeds](int test, Stage stage, double fraction, const Measurement*) {
         const std::size_t per = c.protocol.confining_kPa.size();
         const std::string what = test < 0 ? std::string("generation")
@@ -119,9 +162,11 @@ Run run(const py::object& config, const py::object& overrides, const py::object&
         report(what, fraction);
     };
     io::SeriesResult result;
-    {
-        py::gil_scoped_release free;
-        result = io::runSeries(c, options);
+    try {
+        interruptible([&] { result = io::runSeries(c, options); }, cancel);
+    } catch (const std::exception&) {
+        report.raiseIfFailed();   // the callback's error, which stopped the work
+        throw;
     }
     report.raiseIfFailed();
     Run r;
@@ -191,10 +236,8 @@ py::object compare(const py::object& config, const std::vector<std::string>& fil
     const SimulationConfig c = configOf(config, overrides);
     const auto set = readSet(files);
     io::Comparison result;
-    {
-        py::gil_scoped_release free;
-        result = io::compareToMeasurements(c, set, cores);
-    }
+    std::atomic<bool> cancel{false};
+    interruptible([&] { result = io::compareToMeasurements(c, set, cores); }, cancel);
     return fromJson(result.json());
 }
 
@@ -211,19 +254,23 @@ io::ModelRequest request(const py::object& config, const std::vector<std::string
     if (maxEvaluations < 1) throw ConfigError("", "max_evaluations: must be at least 1");
     r.maxEvaluations = maxEvaluations;
     r.log = [&report](const std::string& line) { report(line, -1); };
+    r.stop = [cancel = report.cancel] { return cancel && cancel->load(); };
     return r;
 }
 
 py::object diagnose(const py::object& config, const std::vector<std::string>& files, const py::object& overrides,
                     const std::vector<std::string>& params, const std::vector<std::string>& effects, const std::string& cache, int cores,
                     int maxEvaluations, bool fullSpecimen, const py::object& progress) {
-    Progress report{progress, {}, {}};
+    std::atomic<bool> cancel{false};
+    Progress report{progress, {}, {}, &cancel};
     io::ModelRequest r = request(config, files, overrides, params, cache, cores, maxEvaluations, fullSpecimen, report);
     r.effects = effects;
     nlohmann::json result;
-    {
-        py::gil_scoped_release free;
-        result = io::diagnoseMeasurements(r);
+    try {
+        interruptible([&] { result = io::diagnoseMeasurements(r); }, cancel);
+    } catch (const std::exception&) {
+        report.raiseIfFailed();   // the callback's error, which stopped the work
+        throw;
     }
     report.raiseIfFailed();
     return fromJson(result);
@@ -232,14 +279,17 @@ py::object diagnose(const py::object& config, const std::vector<std::string>& fi
 py::object calibrate(const py::object& config, const std::vector<std::string>& files, const py::object& overrides,
                      const std::vector<std::string>& params, const std::string& add, const std::vector<double>& holdOut,
                      const std::string& cache, int cores, int maxEvaluations, bool fullSpecimen, const py::object& progress) {
-    Progress report{progress, {}, {}};
+    std::atomic<bool> cancel{false};
+    Progress report{progress, {}, {}, &cancel};
     io::ModelRequest r = request(config, files, overrides, params, cache, cores, maxEvaluations, fullSpecimen, report);
     r.add = add;
     r.holdOut = holdOut;
     nlohmann::json result;
-    {
-        py::gil_scoped_release free;
-        result = io::calibrateToMeasurements(r);
+    try {
+        interruptible([&] { result = io::calibrateToMeasurements(r); }, cancel);
+    } catch (const std::exception&) {
+        report.raiseIfFailed();   // the callback's error, which stopped the work
+        throw;
     }
     report.raiseIfFailed();
     return fromJson(result);

@@ -1,7 +1,7 @@
 # run --vtk-every writes the particles as a time series ParaView opens: a .pvd whose entries
 # exist, in time order, each a binary PolyData with the spheres' ids; the last is the final state.
 file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${CLI} run ${PRESET} --out ${OUT} --quiet --vtk-every 2000 --set grain_size.upscaling=14
+execute_process(COMMAND ${CLI} run ${PRESET} --out ${OUT} --quiet --vtk-every 400 --set grain_size.upscaling=14
                 --set protocol.confining_kPa=[100] --set protocol.final_axial_strain_pct=1
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
@@ -33,9 +33,8 @@ file(READ ${OUT}/${f} last LIMIT 4000)
 if(NOT last MATCHES "header_type=\"UInt64\"" OR NOT last MATCHES "Name=\"id\" NumberOfComponents=\"1\" format=\"binary\"")
   message(FATAL_ERROR "the states are not binary with ids: ${last}")
 endif()
-file(SIZE ${OUT}/${f} bytes_last)
-file(SIZE ${OUT}/test_100kPa_particles.vtp bytes_final)
-if(NOT bytes_last EQUAL bytes_final)
-  message(FATAL_ERROR "the last state of the series (${bytes_last} bytes) is not the final state (${bytes_final} bytes)")
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/${f} ${OUT}/test_100kPa_particles.vtp RESULT_VARIABLE differ)
+if(NOT differ EQUAL 0)
+  message(FATAL_ERROR "the last state of the series (${f}) is not the final state")
 endif()
 message(STATUS "${n} states in the series, the last the final state")

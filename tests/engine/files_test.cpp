@@ -131,6 +131,16 @@ TEST(OutputFolder, AnotherRunIsReplacedOnlyWhenAskedAndASweepNever) {
     EXPECT_EQ(io::inspectFolder(run.string()).kind, io::FolderKind::Other);
     EXPECT_NE(errorOf([&] { io::prepareOutputFolder(run.string(), false); }).find("1 other entry (notes.txt)"), std::string::npos);
 
+    // A folder of the user's own files: --force writes beside them and removes none, not even
+    // names that look like a run's (plots/, test_notes.txt, config.json without a summary).
+    const fs::path mine = dir / "mine";
+    fs::create_directories(mine / "plots");
+    for (const char* f : {"plots/fig1.png", "test_notes.txt", "config.json", "results.csv", "cases.csv"}) io::writeFileAtomically(mine / f, "x");
+    EXPECT_EQ(io::inspectFolder(mine.string()).kind, io::FolderKind::Other) << "results.csv and cases.csv alone are not a sweep";
+    io::prepareOutputFolder(mine.string(), true);
+    for (const char* f : {"plots/fig1.png", "test_notes.txt", "config.json", "results.csv", "cases.csv"})
+        EXPECT_TRUE(fs::exists(mine / f)) << f << " was removed";
+
     const fs::path sweep = dir / "sweep";
     fs::create_directories(sweep / "cases");
     io::writeFileAtomically(sweep / "sweep.json", "{}");

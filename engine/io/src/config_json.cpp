@@ -322,20 +322,12 @@ std::string configHash(const SimulationConfig& config) {
     const json defaults = toJson(SimulationConfig{}), actual = toJson(config);
     json changed = json::object();
     changed["simulation_revision"] = kSimulationRevision;
-    // The engine that computes it: a cache or a sweep resumed after a change of the code
-    // runs again instead of serving the old engine's result.
-    changed["engine"] = std::string(version()) + " " + commit();
     SimulationConfig walk;
     visitFields(walk, [&](const FieldSpec& f, auto&) {
         const json::json_pointer p = fieldPointer(f.path);
         if (actual[p] != defaults[p]) changed[f.path] = actual[p];
     });
-    const std::string text = changed.dump();
-    std::uint64_t h = 1469598103934665603ull;
-    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-    std::ostringstream s;
-    s << std::hex << std::setw(16) << std::setfill('0') << h;
-    return s.str();
+    return digest(changed.dump());
 }
 
 std::string describeFields() {

@@ -181,7 +181,7 @@ Evaluation ModelEvaluator::evaluateOne(const std::vector<std::string>& requested
         c.values.emplace_back(o.substr(0, eq), o.substr(eq + 1));
     }
     json stored = storedSweepCase(m_cacheDir, c.hash);
-    if (stored.is_null()) {
+    if (!storedByThisEngine(stored)) {   // none, damaged, or another engine's: simulate
         if (onSimulation) onSimulation(c.label(), m_simulations);
         const json packed = runSweepCase(c, (fs::path(m_cacheDir) / ".work").string(), m_cores);
         storeSweepCase(m_cacheDir, packed);

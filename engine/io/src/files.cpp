@@ -135,15 +135,6 @@ void checkOutputFolder(const std::string& dir, const char* option) {
     tryWritingInto(dir, what);
 }
 
-int removeStaleTemporaries(const fs::path& dir) {
-    int removed = 0;
-    std::error_code ec;
-    for (const auto& entry : fs::directory_iterator(dir, ec))
-        if (entry.is_regular_file(ec) && entry.path().filename().string().find(".tmp-") != std::string::npos)
-            removed += fs::remove(entry.path(), ec) ? 1 : 0;
-    return removed;
-}
-
 std::string digest(std::string_view text) {
     std::uint64_t h = 1469598103934665603ull;
     for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;

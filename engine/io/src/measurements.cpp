@@ -41,9 +41,12 @@ double number(const std::string& path, int line, const std::string& column, cons
 }
 
 // Compression positive: a drained compression test has mostly positive q and eps_a that grows.
+void checkRows(const MeasuredTest& t) {
+    if (t.axialStrain.size() < 3) fail(t.source, 0, "needs at least 3 data rows of growing axial strain, found " + std::to_string(t.axialStrain.size()));
+}
+
 void checkSigns(const MeasuredTest& t, int firstDataLine) {
-    const auto n = t.axialStrain.size();
-    if (n < 3) fail(t.source, 0, "needs at least 3 data rows, found " + std::to_string(n));
+    checkRows(t);
     const double qMax = *std::max_element(t.deviatoricStress.begin(), t.deviatoricStress.end());
     const double qMin = *std::min_element(t.deviatoricStress.begin(), t.deviatoricStress.end());
     if (qMax <= 0 || -qMin > qMax)
@@ -372,13 +375,16 @@ MeasuredTest readMeasuredCsv(const std::string& path) {
         t.axialStrain.push_back(sign * value(ea, -100, 100, "%") / 100.0);
         t.deviatoricStress.push_back(sign * 1e3 * value(q, -1e6, 1e6, "kPa"));
         t.volumetricStrain.push_back(sign * value(ev, -100, 100, "%") / 100.0);
-        if (s3 >= 0) sigma3Column.push_back(value(s3, 1e-3, 1e5, "kPa"));
+        if (s3 >= 0) sigma3Column.push_back(sign * value(s3, -1e5, 1e5, "kPa"));
         if (e >= 0) voidColumn.push_back(value(e, 0.01, 5.0, ""));
     }
     if (header.empty()) fail(path, 0, "no header line (eps_a_pct, q_kPa, eps_v_pct, ...)");
     if (!sigma3Column.empty()) {
         // A drained test at constant confining stress: the column's mean, if it is constant.
         const auto [lo, hi] = std::minmax_element(sigma3Column.begin(), sigma3Column.end());
+        if (!(*lo > 0))
+            fail(path, headerLine, "column '" + header[s3] + "': a confining stress of " + std::to_string(*lo) +
+                                       " kPa (compression is positive here; add '# convention: compression negative' when the file has it negative)");
         double mean = 0;
         for (double v : sigma3Column) mean += v;
         mean /= double(sigma3Column.size());
@@ -395,6 +401,7 @@ MeasuredTest readMeasuredCsv(const std::string& path) {
     if (!haveSigma3) fail(path, 1, "no '# sigma3_kPa: value' line and no sigma3 column");
     checkSigns(t, firstData);
     keepMonotone(t, firstData);
+    checkRows(t);   // jitter dropped: what is left must still make a curve
     return t;
 }
 
@@ -449,6 +456,7 @@ MeasuredTest readKarlsruheDat(const std::string& path, const std::string& testsC
     if (!found) fail(testsCsv, 0, "no row for test " + t.name);
     checkSigns(t, firstData);
     keepMonotone(t, firstData);
+    checkRows(t);   // jitter dropped: what is left must still make a curve
     return t;
 }
 

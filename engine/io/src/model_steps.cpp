@@ -22,7 +22,7 @@ Comparison compareToMeasurements(SimulationConfig config, const std::vector<Meas
         if (t.stage != Stage::Finished) throw std::runtime_error("the model failed at " + std::to_string(t.sigma3 / 1e3) + " kPa: " + t.failure);
         c.model.push_back(curveOf(t.measurements));
         if (c.model.back().axialStrain.size() < 3 || measured[i].axialStrain.size() < 3 ||
-            std::min(c.model.back().axialStrain.back(), measured[i].axialStrain.back()) <= measured[i].axialStrain[2])
+            c.model.back().axialStrain.back() <= measured[i].axialStrain[2])
             throw ConfigError("", measured[i].source + ": the model's curve at " + std::to_string(std::lround(measured[i].sigma3_kPa)) +
                                       " kPa ends at " + std::to_string(100 * c.model.back().axialStrain.back()) +
                                       " % axial strain, before the third measured point: raise protocol.final_axial_strain_pct");
@@ -67,6 +67,7 @@ json diagnoseMeasurements(const ModelRequest& r, Diagnosis* out) {
     reportSimulations(model, r);
     DiagnoseOptions options;
     options.calibration.maxEvaluations = r.maxEvaluations;
+    options.calibration.stopRequested = r.stop;
     options.effects = r.effects;
     const Diagnosis d = diagnose(model, free, options, r.log);
     json result = d.json();
@@ -104,6 +105,7 @@ json calibrateToMeasurements(const ModelRequest& r) {
     const Evaluation given = model.evaluate({});   // the model as given (no added effect)
     CalibrationOptions options;
     options.maxEvaluations = r.maxEvaluations;
+    options.stopRequested = r.stop;
     const Calibration cal = calibrate(model, free, fixed, options, [log = r.log](int it, double e, double best) {
         char line[96];
         std::snprintf(line, sizeof line, "  iteration %d: error %.4f (best %.4f)", it, e, best);

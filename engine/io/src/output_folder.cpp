@@ -6,7 +6,9 @@
 #include <ctime>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <set>
+#include <vector>
 
 #include "triaxlab/config.h"
 #include "triaxlab/io/files.h"
@@ -17,14 +19,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool isRunFile(const std::string& name) {
-    static const std::set<std::string> files{"summary.json", "config.json", kIncompleteMarker, "plots"};
-    return files.count(name) || name.starts_with("test_") || name.starts_with("frames_") || name.find(".tmp-") != std::string::npos;
+// The files a run or a measurement set writes, by their exact names: test_<s3>kPa[_seed<k>]
+// with the lab's suffixes, frames_<s3>kPa/ of --snapshot-every, and this program's temporary
+// files (name.tmp-<pid>-<n>). A user's test_notes.txt or plots/ is none of them.
+bool isTestFile(const std::string& name) {
+    static const std::regex test(R"(test_-?[0-9]+kPa(_seed[0-9]+)?(\.csv|\.pvd|_particles\.vtp|_walls\.vtp|_membrane\.vtp|_series|_frames))");
+    static const std::regex frames(R"(frames_-?[0-9]+kPa)");
+    return std::regex_match(name, test) || std::regex_match(name, frames);
 }
 
-bool isSweepFile(const std::string& name) {
-    static const std::set<std::string> files{"sweep.json", "base.json", "cases", "cases.csv", "results.csv", "relations.json"};
-    return files.count(name) > 0;
+bool isOurTemporary(const std::string& name) {
+    static const std::regex temporary(R"(.+\.tmp-[0-9]+-[0-9]+(\.png)?)");
+    return std::regex_match(name, temporary);
 }
 
 // "a run of 'NAME' (100, 200, 400 kPa)", from the folder's summary.json.
@@ -51,7 +57,7 @@ FolderContents inspectFolder(const std::string& dir) {
     if (!fs::exists(dir, ec)) return {FolderKind::Missing, "nothing"};
     if (!fs::is_directory(dir, ec)) return {FolderKind::Other, "not a folder"};
     int entries = 0, testFiles = 0;
-    bool summary = false, incomplete = false, sweep = false;
+    bool summary = false, incomplete = false, sweep = false, cases = false;
     std::string example;
     for (const auto& e : fs::directory_iterator(dir, ec)) {
         const std::string name = e.path().filename().string();
@@ -60,12 +66,14 @@ FolderContents inspectFolder(const std::string& dir) {
         if (example.empty()) example = name;
         summary |= name == "summary.json";
         incomplete |= name == kIncompleteMarker;
-        sweep |= isSweepFile(name);
-        testFiles += name.starts_with("test_");
+        sweep |= name == "sweep.json";
+        cases |= name == "cases" && e.is_directory(ec);
+        testFiles += isTestFile(name);
     }
     if (ec) return {FolderKind::Other, "a folder that cannot be read (" + ec.message() + ")"};
     if (entries == 0) return {FolderKind::Empty, "nothing"};
-    if (sweep) return {FolderKind::Sweep, "a sweep (sweep.json, cases/)"};
+    // A sweep writes sweep.json first; a folder named cases/ alone could be anyone's.
+    if (sweep) return {FolderKind::Sweep, std::string("a sweep (sweep.json") + (cases ? ", cases/" : "") + ")"};
     if (incomplete) return {FolderKind::IncompleteRun, "an incomplete run (see its INCOMPLETE file)"};
     if (summary) return {FolderKind::Run, describeRun(fs::path(dir) / "summary.json")};
     if (testFiles > 0) return {FolderKind::MeasurementSet, std::to_string(testFiles) + " test files (a measurement set or part of a run)"};
@@ -81,12 +89,21 @@ void prepareOutputFolder(const std::string& dir, bool replace, const char* optio
         if (!replace)
             throw ConfigError("", where + ": the folder already holds " + found.description + "; choose another folder, or add --force to " +
                                       (found.kind == FolderKind::Other ? "write into it (its files stay)" : "replace the earlier results"));
+        // The earlier run's own files only: its summary, config, marker and plots when it is a
+        // run, its test files by their exact names; nothing of a folder of other files.
+        const bool run = found.kind == FolderKind::Run || found.kind == FolderKind::IncompleteRun;
         std::error_code ec;
-        for (const auto& e : fs::directory_iterator(dir, ec))
-            if (isRunFile(e.path().filename().string())) {
-                fs::remove_all(e.path(), ec);
-                if (ec) throw ConfigError("", where + ": cannot remove the earlier " + e.path().filename().string() + ": " + ec.message());
-            }
+        std::vector<fs::path> earlier;
+        for (const auto& e : fs::directory_iterator(dir, ec)) {
+            const std::string name = e.path().filename().string();
+            const bool own = isTestFile(name) || isOurTemporary(name) ||
+                             (run && (name == "summary.json" || name == "config.json" || name == kIncompleteMarker || name == "plots"));
+            if (own && found.kind != FolderKind::Other) earlier.push_back(e.path());
+        }
+        for (const fs::path& p : earlier) {
+            fs::remove_all(p, ec);
+            if (ec) throw ConfigError("", where + ": cannot remove the earlier " + p.filename().string() + ": " + ec.message());
+        }
     }
     checkOutputFolder(dir, option);
 }

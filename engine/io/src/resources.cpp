@@ -16,20 +16,22 @@ namespace fs = std::filesystem;
 std::string resourceDir() {
     std::error_code ec;
     if (const char* env = std::getenv("TRIAXLAB_RESOURCES"); env && *env) return env;
-    // Installed: the program (/proc/self/exe) or the module holding this code (dladdr) is
-    // <prefix>/bin/triaxlab-cli or <prefix>/lib/python3.X/site-packages/triaxlab*.so; its
-    // resources are <prefix>/share/triaxlab.
+    // Installed: the module holding this code (dladdr; the program itself for the CLI and the
+    // GUI) is <prefix>/lib*/python3.X/site-packages/triaxlab*.so or <prefix>/bin/<program>;
+    // its resources are <prefix>/share/triaxlab.
     std::vector<fs::path> places;
-    if (const fs::path exe = fs::read_symlink("/proc/self/exe", ec); !ec) places.push_back(exe);
     Dl_info info{};
     if (dladdr(reinterpret_cast<void*>(&resourceDir), &info) != 0 && info.dli_fname && *info.dli_fname)
         places.push_back(fs::weakly_canonical(fs::path(info.dli_fname), ec));
+    if (const fs::path exe = fs::read_symlink("/proc/self/exe", ec); !ec) places.push_back(exe);
     for (const fs::path& place : places) {
-        fs::path dir = place.parent_path();
-        for (int up = 0; up < 4 && dir.has_parent_path() && dir != dir.parent_path(); ++up, dir = dir.parent_path()) {
-            const fs::path installed = dir.parent_path() / "share" / "triaxlab";
-            if (fs::is_directory(installed / "presets", ec)) return installed.string();
-        }
+        const fs::path dir = place.parent_path();
+        fs::path prefix;
+        if (dir.filename() == "bin") prefix = dir.parent_path();
+        else if (dir.filename() == "site-packages" || dir.filename() == "dist-packages") prefix = dir.parent_path().parent_path().parent_path();
+        else continue;
+        const fs::path installed = prefix / "share" / "triaxlab";
+        if (fs::is_directory(installed / "presets", ec)) return installed.string();
     }
     const fs::path source = TRIAXLAB_SOURCE_RESOURCES;
     if (!source.empty() && fs::is_directory(source / "presets", ec)) return source.string();

@@ -119,6 +119,7 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
             TriaxialTest& p = prototypes[k].emplace(c);
             p.world().setThreads(config.output.threads > 0 ? config.output.threads : std::max(1, cores / workers));
             while (p.stage() == Stage::Generation) {
+                if (options.stop && options.stop()) throw std::runtime_error("stopped during the generation");
                 p.advance(kChunk, true);
                 if (k == 0) report(-1, p.stage(), p.stageProgress(), nullptr);
             }
@@ -171,7 +172,8 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
             states.emplace_back(snapshot->time, seriesName + name);
         };
         if (series) std::filesystem::create_directories(options.outDir + "/" + seriesName);
-        while (test.stage() != Stage::Finished && test.stage() != Stage::Failed) {
+        bool stopped = false;
+        while (test.stage() != Stage::Finished && test.stage() != Stage::Failed && !(stopped = options.stop && options.stop())) {
             // Cores freed by finished tests go to the ones still running (results do not
             // depend on the thread count).
             if (config.output.threads == 0) test.world().setThreads(std::max(1, cores / std::max(1, running.load())));
@@ -182,15 +184,15 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
                 options.frame(index, *test.snapshot(), frame++);
                 nextFrame += options.frameEvery;
             }
-            if (series && test.world().stepCount() >= nextState && test.stage() != Stage::Finished) {
+            if (series && test.world().stepCount() >= nextState && test.stage() == Stage::Shearing) {
                 writeState();
                 nextState += options.vtkEvery;
             }
             const Measurement* latest = test.measurements().empty() ? nullptr : &test.measurements().back();
             report(job, test.stage(), test.stageProgress(), latest);
         }
-        r.stage = test.stage();
-        r.failure = test.failure();
+        r.stage = stopped ? Stage::Failed : test.stage();
+        r.failure = stopped ? "stopped before the end" : test.failure();
         r.measurements = test.measurements();
         r.porosityAtShearing = test.porosityAtShearing();
         r.targetPorosity = test.targetPorosity();

@@ -14,6 +14,7 @@
 
 #include "triaxlab/io/config_json.h"
 #include "triaxlab/io/files.h"
+#include "triaxlab/version.h"
 #include "triaxlab/io/series_runner.h"
 
 namespace triaxlab::io {
@@ -384,9 +385,14 @@ std::vector<SweepCase> expandSweep(const SweepSpec& spec) {
     return cases;
 }
 
+std::string engineIdentity() { return std::string(version()) + " " + commit(); }
+
+bool storedByThisEngine(const json& stored) { return stored.is_object() && stored.value("engine", "") == engineIdentity(); }
+
 json runSweepCase(const SweepCase& sweepCase, const std::string& workDir, int cores) {
     json packed;
     packed["hash"] = sweepCase.hash;
+    packed["engine"] = engineIdentity();
     packed["index"] = sweepCase.index;
     packed["label"] = sweepCase.label();
     const auto t0 = std::chrono::steady_clock::now();

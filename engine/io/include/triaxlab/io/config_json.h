@@ -18,9 +18,10 @@ SimulationConfig loadConfig(const std::string& path, const std::vector<std::stri
 SimulationConfig parseConfig(const std::string& text, const std::string& source,
                              const std::vector<std::string>& overrides = {});
 nlohmann::json toJson(const SimulationConfig& config);
-/// 16 hex digits identifying the configuration and the engine that simulates it: FNV-1a of
-/// the canonical JSON of the fields that differ from their defaults (so adding a field with a
-/// neutral default keeps hashes), the simulation revision, the version and the git commit.
+/// 16 hex digits identifying the configuration: FNV-1a of the canonical JSON of the fields
+/// that differ from their defaults (so adding a field with a neutral default keeps hashes) and
+/// the simulation revision. The engine that computed a stored result is recorded beside it
+/// (sweep.h: engineIdentity) and checked where a result is reused.
 std::string configHash(const SimulationConfig& config);
 /// Deepest nesting of objects and arrays a document may have.
 inline constexpr std::size_t kMaxJsonDepth = 64;

@@ -55,10 +55,6 @@ void checkOutputFile(const std::string& path, const char* option);
 /// checkOutputFile does. ConfigError naming `option` when it cannot be.
 void checkOutputFolder(const std::string& dir, const char* option);
 
-/// Removes a temporary file left by an interrupted atomic write (a "*.tmp-*" beside its
-/// target); returns how many were removed from `dir` (not recursive).
-int removeStaleTemporaries(const std::filesystem::path& dir);
-
 /// A 64-bit FNV-1a digest of `text`, as 16 hex digits (the integrity check of stored results).
 std::string digest(std::string_view text);
 

@@ -26,6 +26,7 @@ struct ModelRequest {
     int cores = 0;
     int maxEvaluations = 30;
     std::function<void(const std::string&)> log;    ///< progress lines (simulations, iterations)
+    std::function<bool()> stop;                     ///< true: end after the current simulation, with the best so far
 };
 
 /// The model run at the measured tests' confining stresses (and e0, when every test gives

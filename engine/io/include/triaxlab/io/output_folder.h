@@ -29,8 +29,9 @@ FolderContents inspectFolder(const std::string& dir);
 /// Makes `dir` ready for a run's or a measurement set's files before any work starts: creates
 /// it, checks that it takes files, refuses (ConfigError naming `option`) a folder that is not
 /// empty unless `replace`, and a sweep folder always. With `replace`, the earlier run's files
-/// (summary.json, config.json, test_*, frames_*, plots/, INCOMPLETE) are removed first; other
-/// files stay.
+/// are removed first: test_<s3>kPa[_seed<k>].csv / .pvd / _particles.vtp / _walls.vtp /
+/// _membrane.vtp / _series/ / _frames/, frames_<s3>kPa/ and, in a run's folder, summary.json,
+/// config.json, plots/ and INCOMPLETE; a folder of other files gets the run beside them.
 void prepareOutputFolder(const std::string& dir, bool replace, const char* option = "--out");
 
 /// The INCOMPLETE marker: written when a run starts writing into `dir`, removed by

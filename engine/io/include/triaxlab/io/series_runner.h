@@ -71,6 +71,9 @@ struct SeriesOptions {
     /// Steps between particle states written as a VTK series (0 = the final state only):
     /// <stem>_series/state_NNNNNN.vtp and <stem>.pvd, which ParaView opens as one time series.
     std::int64_t vtkEvery = 0;
+    /// Asked between chunks of steps: true stops every test (Failed, "stopped") and the run
+    /// returns what it has (the Python module's Ctrl-C).
+    std::function<bool()> stop;
 };
 
 SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& options);

@@ -103,8 +103,15 @@ nlohmann::json runSweepCase(const SweepCase& sweepCase, const std::string& workD
 /// so a folder without result.json is an unfinished case.
 void storeSweepCase(const std::string& sweepDir, const nlohmann::json& packed);
 
-/// The stored result.json of a case ({ok, error, wall_s, ...}), or null when it has none.
+/// The stored result.json of a case ({ok, error, engine, wall_s, ...}), or null when it has
+/// none or one of its files does not match the digest it was stored with.
 nlohmann::json storedSweepCase(const std::string& sweepDir, const std::string& hash);
+
+/// "VERSION COMMIT" of this program, stored with every case it computes.
+std::string engineIdentity();
+/// Whether a stored case was computed by this engine: only then is it reused in place of a
+/// simulation (a sweep resumed, the diagnosis cache); reports show any stored case.
+bool storedByThisEngine(const nlohmann::json& stored);
 
 /// results.csv: one row per case and confining stress: case, hash, every varied field,
 /// sigma3_kPa, status, failure, then the derived quantities of summary.json (the outputs, or
