@@ -207,8 +207,8 @@ SweepSpec readSweep(const std::string& path, const std::vector<std::string>& ove
         if (!s.is_object()) throw ConfigError("sample", where + ": expected {\"method\": \"lhs\"|\"sobol\", \"count\": N, \"params\": [...]}");
         spec.sample.method = s.value("method", "");
         if (spec.sample.method != "lhs" && spec.sample.method != "sobol") throw ConfigError("sample.method", where + ": method must be \"lhs\" or \"sobol\"");
-        if (s.contains("count") && !s["count"].is_number_integer())
-            throw ConfigError("sample.count", where + ": count must be a whole number, got " + s["count"].dump());
+        if (s.contains("count") && (!s["count"].is_number_integer() || s["count"].get<double>() < 1 || s["count"].get<double>() > 100000))
+            throw ConfigError("sample.count", where + ": count must be a whole number 1..100000, got " + s["count"].dump());
         spec.sample.count = s.value("count", 0);
         if (spec.sample.count < 1 || spec.sample.count > 100000) throw ConfigError("sample.count", where + ": count must be 1..100000");
         spec.sample.seed = s.value("seed", std::int64_t{1});
