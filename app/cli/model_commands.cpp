@@ -19,19 +19,11 @@ using nlohmann::json;
 
 namespace {
 
-std::vector<io::MeasuredTest> readSet(const std::vector<std::string>& files) {
-    try {
-        return io::readMeasurementSet(files);
-    } catch (const std::runtime_error& e) {
-        throw ConfigError("", e.what());
-    }
-}
-
 // The request of both commands: the config with --set, then, unless --full-specimen, the
 // preset's calibration specimen (fewer, larger grains, same physics).
 io::ModelRequest modelRequest(const ModelOptions& o) {
     io::ModelRequest r;
-    r.measured = readSet(o.measured);
+    r.measured = io::readMeasurementSet(o.measured);
     io::checkOutputFile(o.json, "--json");
     io::checkOutputFolder(o.cache, "--cache");
     const SimulationConfig c = io::loadConfig(o.config, o.overrides);

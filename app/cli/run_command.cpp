@@ -102,12 +102,7 @@ int runCommand(const RunOptions& options) {
 }
 
 int compareCommand(const CompareOptions& o) {
-    std::vector<io::MeasuredTest> set;
-    try {
-        set = io::readMeasurementSet(o.measured);
-    } catch (const std::runtime_error& e) {
-        throw ConfigError("", e.what());
-    }
+    const std::vector<io::MeasuredTest> set = io::readMeasurementSet(o.measured);
     const SimulationConfig config = io::loadConfig(o.config, o.overrides);
     io::checkOutputFile(o.json, "--json");
     if (!o.plot.empty()) io::checkOutputFile(o.plot, "--plot");
@@ -157,12 +152,7 @@ int synthCommand(const SynthOptions& o) {
 }
 
 int measuredCommand(const std::vector<std::string>& files) {
-    std::vector<io::MeasuredTest> set;
-    try {
-        set = io::readMeasurementSet(files);
-    } catch (const std::runtime_error& e) {
-        throw ConfigError("", e.what());   // bad input: exit code 2
-    }
+    const std::vector<io::MeasuredTest> set = io::readMeasurementSet(files);
     std::printf("%-10s %9s %6s %8s %10s %8s %9s %8s %9s %9s %10s %10s\n", "test", "sigma3kPa", "e0", "points", "q_peakkPa",
                 "eps_pk%", "E50MPa", "nu", "psi_deg", "phi_deg", "q_reskPa", "eps_v_end%");
     for (const auto& t : set) {

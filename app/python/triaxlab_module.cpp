@@ -74,41 +74,6 @@ py::dict arraysOf(const std::vector<Measurement>& rows) {
     return d;
 }
 
-// Runs `work` on a thread of its own while this thread, with the GIL released between looks,
-// watches for Ctrl-C (PyErr_CheckSignals) and for a raising progress callback: either sets
-// `cancel`, which the engine asks between chunks of steps; a signal is raised once the work
-// has stopped, the work's own exception otherwise.
-template <class Work>
-void interruptible(Work&& work, std::atomic<bool>& cancel) {
-    std::atomic<bool> done{false};
-    std::exception_ptr error;
-    std::thread worker([&] {
-        try {
-            work();
-        } catch (...) {
-            error = std::current_exception();
-        }
-        done = true;
-    });
-    bool interrupted = false;
-    while (!done) {
-        {
-            py::gil_scoped_release free;
-            std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        }
-        if (!interrupted && PyErr_CheckSignals() != 0) {
-            interrupted = true;   // the KeyboardInterrupt stays set until we return
-            cancel = true;
-        }
-    }
-    {
-        py::gil_scoped_release free;
-        worker.join();
-    }
-    if (interrupted) throw py::error_already_set();
-    if (error) std::rethrow_exception(error);
-}
-
 struct Run {
     py::object summary;   ///< summary.json as a dict
     py::list curves;      ///< per test of summary["tests"], a dict of numpy arrays
@@ -138,6 +103,42 @@ struct Progress {
     }
 };
 
+// Runs `work` on a thread of its own while this thread, with the GIL released between looks,
+// watches for Ctrl-C (PyErr_CheckSignals) and for a raising progress callback: either sets
+// `cancel`, which the engine asks between chunks of steps. Once the work has stopped, a
+// signal is raised, else the callback's error, else the work's own exception.
+template <class Work>
+void interruptible(Work&& work, std::atomic<bool>& cancel, const Progress* report = nullptr) {
+    std::atomic<bool> done{false};
+    std::exception_ptr error;
+    std::thread worker([&] {
+        try {
+            work();
+        } catch (...) {
+            error = std::current_exception();
+        }
+        done = true;
+    });
+    bool interrupted = false;
+    while (!done) {
+        {
+            py::gil_scoped_release free;
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+        if (!interrupted && PyErr_CheckSignals() != 0) {
+            interrupted = true;   // the KeyboardInterrupt stays set until we return
+            cancel = true;
+        }
+    }
+    {
+        py::gil_scoped_release free;
+        worker.join();
+    }
+    if (interrupted) throw py::error_already_set();
+    if (report) report->raiseIfFailed();
+    if (error) std::rethrow_exception(error);
+}
+
 Run run(const py::object& config, const py::object& overrides, const py::object& outDir, int seeds, int cores, bool force,
         const py::object& progress) {
     const SimulationConfig c = configOf(config, overrides);
@@ -162,13 +163,7 @@ Run run(const py::object& config, const py::object& overrides, const py::object&
         report(what, fraction);
     };
     io::SeriesResult result;
-    try {
-        interruptible([&] { result = io::runSeries(c, options); }, cancel);
-    } catch (const std::exception&) {
-        report.raiseIfFailed();   // the callback's error, which stopped the work
-        throw;
-    }
-    report.raiseIfFailed();
+    interruptible([&] { result = io::runSeries(c, options); }, cancel, &report);
     Run r;
     r.summary = fromJson(io::summaryJson(c, result));
     for (const io::TestResult& t : result.tests) r.curves.append(arraysOf(t.measurements));
@@ -196,19 +191,9 @@ Run readRun(const std::string& folder) {
     return r;
 }
 
-std::vector<io::MeasuredTest> readSet(const std::vector<std::string>& files) {
-    try {
-        return io::readMeasurementSet(files);
-    } catch (const ConfigError&) {
-        throw;
-    } catch (const std::runtime_error& e) {
-        throw ConfigError("", e.what());
-    }
-}
-
 py::list measured(const std::vector<std::string>& files) {
     py::list out;
-    for (const io::MeasuredTest& t : readSet(files)) {
+    for (const io::MeasuredTest& t : io::readMeasurementSet(files)) {
         py::dict d;
         d["name"] = t.name;
         d["source"] = t.source;
@@ -234,7 +219,7 @@ py::list measured(const std::vector<std::string>& files) {
 
 py::object compare(const py::object& config, const std::vector<std::string>& files, const py::object& overrides, int cores) {
     const SimulationConfig c = configOf(config, overrides);
-    const auto set = readSet(files);
+    const auto set = io::readMeasurementSet(files);
     io::Comparison result;
     std::atomic<bool> cancel{false};
     interruptible([&] { result = io::compareToMeasurements(c, set, cores); }, cancel);
@@ -247,7 +232,7 @@ io::ModelRequest request(const py::object& config, const std::vector<std::string
     io::ModelRequest r;
     const SimulationConfig c = configOf(config, overrides);
     r.config = fullSpecimen ? c : io::calibrationSpecimen(c);
-    r.measured = readSet(files);
+    r.measured = io::readMeasurementSet(files);
     r.params = params;
     r.cache = cache;
     r.cores = cores;
@@ -266,13 +251,7 @@ py::object diagnose(const py::object& config, const std::vector<std::string>& fi
     io::ModelRequest r = request(config, files, overrides, params, cache, cores, maxEvaluations, fullSpecimen, report);
     r.effects = effects;
     nlohmann::json result;
-    try {
-        interruptible([&] { result = io::diagnoseMeasurements(r); }, cancel);
-    } catch (const std::exception&) {
-        report.raiseIfFailed();   // the callback's error, which stopped the work
-        throw;
-    }
-    report.raiseIfFailed();
+    interruptible([&] { result = io::diagnoseMeasurements(r); }, cancel, &report);
     return fromJson(result);
 }
 
@@ -285,13 +264,7 @@ py::object calibrate(const py::object& config, const std::vector<std::string>& f
     r.add = add;
     r.holdOut = holdOut;
     nlohmann::json result;
-    try {
-        interruptible([&] { result = io::calibrateToMeasurements(r); }, cancel);
-    } catch (const std::exception&) {
-        report.raiseIfFailed();   // the callback's error, which stopped the work
-        throw;
-    }
-    report.raiseIfFailed();
+    interruptible([&] { result = io::calibrateToMeasurements(r); }, cancel, &report);
     return fromJson(result);
 }
 

@@ -1,25 +1,28 @@
 #pragma once
-// A PNG written whole or not at all: saved beside its target under a temporary name, then
-// renamed over it (an earlier plot survives a failed save; a reader never sees half a file).
+// A PNG written whole or not at all: encoded in memory, then written by io::AtomicFile (an
+// earlier plot survives a failed save; a reader never sees half a file).
+#include <QBuffer>
 #include <QImage>
 #include <QString>
-#include <filesystem>
-#include <system_error>
-#include <unistd.h>
+#include <exception>
+#include <string_view>
+
+#include "triaxlab/io/files.h"
 
 namespace triaxlab::plots {
 
 inline bool saveImageAtomically(const QImage& image, const QString& path) {
     if (image.isNull() || path.isEmpty()) return false;
-    const QString temporary = path + ".tmp-" + QString::number(::getpid()) + ".png";
-    std::error_code ec;
-    if (!image.save(temporary, "PNG")) {
-        std::filesystem::remove(temporary.toStdString(), ec);
+    QByteArray bytes;
+    QBuffer buffer(&bytes);
+    buffer.open(QIODevice::WriteOnly);
+    if (!image.save(&buffer, "PNG")) return false;
+    try {
+        io::writeFileAtomically(path.toStdString(), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
+    } catch (const std::exception&) {
         return false;
     }
-    std::filesystem::rename(temporary.toStdString(), path.toStdString(), ec);
-    if (ec) std::filesystem::remove(temporary.toStdString(), ec);
-    return !ec;
+    return true;
 }
 
 }  // namespace triaxlab::plots

@@ -6,8 +6,9 @@
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
-#include <filesystem>
-#include <unistd.h>
+#include <vtkUnsignedCharArray.h>
+
+#include "triaxlab/io/files.h"
 #include <vtkRenderer.h>
 #include <vtkWindowToImageFilter.h>
 
@@ -88,22 +89,15 @@ void OffscreenRenderer::render(const Snapshot& snapshot, const render::SceneOpti
     grab->ReadFrontBufferOff();
     grab->SetInputBufferTypeToRGB();
     grab->Update();
-    // Written beside the target and renamed over it: an earlier PNG survives a failed write.
-    const std::string temporary = pngPath + ".tmp-" + std::to_string(::getpid()) + ".png";
+    // Encoded in memory, then written whole or not at all (io::AtomicFile).
     vtkNew<vtkPNGWriter> writer;
-    writer->SetFileName(temporary.c_str());
+    writer->WriteToMemoryOn();
     writer->SetInputConnection(grab->GetOutputPort());
     writer->Write();
-    std::error_code ec;
-    if (writer->GetErrorCode() != 0) {
-        std::filesystem::remove(temporary, ec);
-        throw std::runtime_error(pngPath + ": cannot write the PNG");
-    }
-    std::filesystem::rename(temporary, pngPath, ec);
-    if (ec) {
-        std::filesystem::remove(temporary, ec);
-        throw std::runtime_error(pngPath + ": cannot put the PNG in place: " + ec.message());
-    }
+    vtkUnsignedCharArray* png = writer->GetResult();
+    if (writer->GetErrorCode() != 0 || !png) throw std::runtime_error(pngPath + ": cannot encode the PNG");
+    io::writeFileAtomically(pngPath, std::string_view(reinterpret_cast<const char*>(png->GetPointer(0)),
+                                                      static_cast<std::size_t>(png->GetNumberOfValues())));
 }
 
 }  // namespace triaxlab::cli

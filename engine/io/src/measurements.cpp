@@ -23,8 +23,9 @@ std::string trim(const std::string& s) {
     return s.substr(a, b - a + 1);
 }
 
+// A measurement file that cannot be read is bad input, for every caller (exit code 2).
 [[noreturn]] void fail(const std::string& path, int line, const std::string& message) {
-    throw std::runtime_error(path + (line > 0 ? ":" + std::to_string(line) : "") + ": " + message);
+    throw ConfigError("", path + (line > 0 ? ":" + std::to_string(line) : "") + ": " + message);
 }
 
 double number(const std::string& path, int line, const std::string& column, const std::string& cell) {
@@ -100,11 +101,7 @@ constexpr std::size_t kMaxColumns = 1000;   // a test with more rows is refused,
 
 // Opens a measurement file and names the test after it.
 MeasuredTest openMeasurement(const std::string& path, std::ifstream& in) {
-    try {
-        checkInputFile(path, "measurement file", 64ull << 20);
-    } catch (const std::exception& e) {
-        throw std::runtime_error(e.what());
-    }
+    checkInputFile(path, "measurement file", 64ull << 20);
     in.open(path);
     if (!in) fail(path, 0, "cannot open the measurement file");
     MeasuredTest t;

@@ -44,7 +44,8 @@ MeasuredTest readKarlsruheDat(const std::string& path, const std::string& testsC
 /// for specimen.porosity, since it does not match these tests. Returns true when e0 was taken.
 bool takeMeasuredState(SimulationConfig& config, const std::vector<MeasuredTest>& set);
 
-/// Reads each file by its kind (.dat: Karlsruhe, otherwise the lab's CSV).
+/// Reads each file by its kind (.dat: Karlsruhe, otherwise the lab's CSV). The readers throw
+/// ConfigError (bad input) naming the file, the line and the column.
 std::vector<MeasuredTest> readMeasurementSet(const std::vector<std::string>& paths);
 
 /// Writes the lab's CSV format (used by `synth` and to convert other formats).
