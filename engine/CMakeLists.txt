@@ -38,6 +38,7 @@ add_library(triaxlab_io
   io/src/compare.cpp
   io/src/measurements.cpp
   io/src/series_runner.cpp
+  io/src/specimen_file.cpp
   io/src/sweep.cpp
   io/src/diagnose.cpp
 )

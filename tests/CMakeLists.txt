@@ -21,6 +21,7 @@ add_executable(triaxlab_tests
   engine/triaxial_trends_test.cpp
   engine/effects_trends_test.cpp
   engine/files_test.cpp
+  engine/specimen_test.cpp
 )
 target_link_libraries(triaxlab_tests PRIVATE triaxlab_io GTest::gtest GTest::gtest_main triaxlab_warnings)
 target_compile_definitions(triaxlab_tests PRIVATE TRIAXLAB_DATA="${PROJECT_SOURCE_DIR}/resources/data"
@@ -63,6 +64,9 @@ endif()
 add_test(NAME cli_run_writes_a_vtk_series
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_vtk_series -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/vtk_series_check.cmake)
+add_test(NAME cli_run_saves_and_shears_specimens
+  COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_specimens -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/specimen_check.cmake)
 if(TRIAXLAB_BUILD_PYTHON)
   add_test(NAME python_module_runs_reads_and_compares
     COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py ${CMAKE_CURRENT_BINARY_DIR}/python

@@ -21,6 +21,8 @@ struct RunOptions {
     std::string colorBy = "displacement";
     bool bandPlane = false;           ///< draw the fitted shear band plane on the frames
     std::int64_t vtkEvery = 0;        ///< steps between VTK states of the series (0 = final only)
+    bool saveSpecimens = false;       ///< write each test's consolidated specimen (<stem>.specimen)
+    std::vector<std::string> fromSpecimens;   ///< shear these specimen files instead of preparing
 };
 int runCommand(const RunOptions& options);
 

@@ -37,7 +37,10 @@ int main(int argc, char** argv) {
 
     RunOptions run;
     auto* runCmd = app.add_subcommand("run", "Run the series of a config (all confining stresses)");
-    runCmd->add_option("config", run.config, "JSON configuration, or a preset's name (hai-duong-paper, ...)")->required()->transform(configFile);
+    runCmd->add_option("config", run.config,
+                       "JSON configuration, or a preset's name (hai-duong-paper, ...); with --from-specimen it may be left "
+                       "out (the specimens' own)")
+        ->transform(configFile);
     runCmd->add_option("--out", run.outDir, "Output folder (empty or new; see --force)")->capture_default_str();
     runCmd->add_flag("--force", run.force, "Replace the results of an earlier run in --out (other files stay)");
     runCmd->add_option("--set", run.overrides, "Override a field: path.to.field=value (repeatable)");
@@ -55,6 +58,13 @@ int main(int argc, char** argv) {
     runCmd->add_option("--vtk-every", run.vtkEvery,
                        "Write the particles every N steps as a VTK series (test_<s3>kPa.pvd, opens in ParaView)")
         ->check(CLI::NonNegativeNumber);
+    runCmd->add_flag("--save-specimens", run.saveSpecimens,
+                     "Save each consolidated specimen with its contacts (test_<s3>kPa.specimen) to shear it again");
+    auto* fromSpecimen = runCmd->add_option("--from-specimen", run.fromSpecimens,
+                                            "Shear these saved specimens (.specimen files) instead of preparing new ones: "
+                                            "one test each (repeatable)");
+    runCmd->get_option("--seeds")->excludes(fromSpecimen);
+    runCmd->get_option("--save-specimens")->excludes(fromSpecimen);
 
     BenchOptions bench;
     auto* benchCmd = app.add_subcommand("bench", "Time the step loop on dense packings");

@@ -17,12 +17,34 @@
 #include "triaxlab/io/files.h"
 #include "triaxlab/io/output_folder.h"
 #include "triaxlab/io/series_runner.h"
+#include "triaxlab/io/specimen_file.h"
 
 namespace triaxlab::cli {
 
 int runCommand(const RunOptions& options) {
-    const SimulationConfig config = io::loadConfig(options.config, options.overrides);
-    // Before any work: the folder is new, empty or replaced on request, and takes files.
+    // Saved specimens first (each checked whole), then the config they are sheared under.
+    std::vector<Specimen> specimens;
+    for (const std::string& path : options.fromSpecimens) specimens.push_back(io::readSpecimen(path));
+    if (options.config.empty() && specimens.empty())
+        throw ConfigError("config", "run needs a config (a JSON file or a preset's name) or --from-specimen FILE");
+    SimulationConfig config;
+    if (!options.config.empty()) {
+        const SimulationConfig given = io::loadConfig(options.config, options.overrides);
+        config = specimens.empty() ? given : io::configForSpecimens(&given, specimens, options.fromSpecimens);
+    } else {
+        // The specimens' own config, with the overrides (which may only touch shearing).
+        const SimulationConfig own = io::parseConfig(io::toJson(specimens.front().config).dump(2), options.fromSpecimens.front(),
+                                                     options.overrides);
+        config = io::configForSpecimens(&own, specimens, options.fromSpecimens);
+    }
+    // Before any work: the folder is new, empty or replaced on request, and takes files. A
+    // specimen is never in it (--force would remove it with the run it came from).
+    for (const std::string& path : options.fromSpecimens) {
+        std::error_code ec;
+        if (!options.outDir.empty() && std::filesystem::equivalent(std::filesystem::path(path).parent_path().empty() ? "." : std::filesystem::path(path).parent_path(), options.outDir, ec))
+            throw ConfigError("--out", path + " is in the output folder " + options.outDir +
+                                           ": write the run from it to another folder (--out), the specimen stays where it is");
+    }
     io::prepareOutputFolder(options.outDir, options.force);
     std::vector<std::string> labels;
     for (int k = 0; k < options.seeds; ++k)
@@ -35,6 +57,9 @@ int runCommand(const RunOptions& options) {
     series.cores = options.cores;
     series.seeds = options.seeds;
     series.vtkEvery = options.vtkEvery;
+    series.saveSpecimens = options.saveSpecimens;
+    series.specimens = std::move(specimens);
+    series.specimenPaths = options.fromSpecimens;
     series.progress = [&](int test, Stage stage, double fraction, const Measurement* latest) {
         progress.update(test, stage, fraction, latest);
     };
@@ -97,7 +122,9 @@ int runCommand(const RunOptions& options) {
                     result.envelope.phi_deg, result.envelope.c_kPa, result.envelope.r2);
     if (seeded && !options.outDir.empty())
         std::printf("mean and sd over the %d packings: seed_stats and envelope_stats in summary.json\n", result.seeds);
-    if (!options.outDir.empty()) std::printf("results in %s/ (summary.json, test_*.csv, *_particles.vtp)\n", options.outDir.c_str());
+    if (!options.outDir.empty())
+        std::printf("results in %s/ (summary.json, test_*.csv, *_particles.vtp%s)\n", options.outDir.c_str(),
+                    options.saveSpecimens ? ", test_*.specimen" : "");
     return failures == 0 ? 0 : 1;
 }
 

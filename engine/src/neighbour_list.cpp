@@ -7,6 +7,17 @@ namespace triaxlab {
 
 void NeighbourList::clearHistory() { std::fill(m_history.begin(), m_history.end(), PairHistory{}); }
 
+void NeighbourList::assign(std::size_t spheres, const std::vector<std::int32_t>& first, const std::vector<std::int32_t>& second,
+                           const std::vector<PairHistory>& history) {
+    m_start.assign(spheres + 1, 0);
+    for (std::int32_t i : first) ++m_start[static_cast<std::size_t>(i) + 1];
+    for (std::size_t i = 0; i < spheres; ++i) m_start[i + 1] += m_start[i];
+    m_second = second;
+    m_history = history;
+    m_runStart.assign(1, 0);   // no slabs until the next build
+    m_runs.clear();
+}
+
 void NeighbourList::build(const ParticleStore& p, double skin, int threads) {
     const std::int64_t n = static_cast<std::int64_t>(p.size());
     ++m_builds;

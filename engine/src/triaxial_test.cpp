@@ -91,7 +91,45 @@ TriaxialTest::TriaxialTest(const TriaxialTest& o)
       m_lastLoose(o.m_lastLoose), m_preparationFriction(o.m_preparationFriction),
       m_preparationRests(o.m_preparationRests), m_preparationNote(o.m_preparationNote), m_maxInertial(o.m_maxInertial),
       m_platenSpeed(o.m_platenSpeed), m_ownModel(o.m_ownModel), m_nextBand(o.m_nextBand), m_band(o.m_band),
-      m_bandStates(o.m_bandStates), m_referencePosition(o.m_referencePosition), m_measurements(o.m_measurements) {}
+      m_bandStates(o.m_bandStates), m_referencePosition(o.m_referencePosition), m_measurements(o.m_measurements),
+      m_generationSteps(o.m_generationSteps), m_keepSpecimen(o.m_keepSpecimen), m_fromSpecimen(o.m_fromSpecimen),
+      m_specimen(o.m_specimen) {}
+
+TriaxialTest::TriaxialTest(const SimulationConfig& config, const Specimen& specimen)
+    : m_config(config), m_world(config), m_initialWorld(config) {
+    validate(config);
+    const double radius = 0.5e-3 * config.specimen.diameter_mm;
+    const double height = 1e-3 * config.specimen.height_mm;
+    m_distribution = buildDistribution(config.grainSize, (1.0 - meanTargetPorosity(config)) * std::numbers::pi * radius * radius * height);
+    m_world.setThreads(config.output.threads > 0 ? config.output.threads : 1);
+    m_fromSpecimen = true;
+    m_specimen = specimen;
+    m_keepSpecimen = true;
+    startFromSpecimen();
+}
+
+void TriaxialTest::startFromSpecimen() {
+    const Specimen& s = *m_specimen;
+    m_failure.clear();
+    m_measurements.clear();
+    m_confining = s.confining;
+    m_targetPorosity = s.targetPorosity;
+    m_preparationFriction = s.preparationFriction;
+    m_preparationRests = s.preparationRests;
+    m_preparationNote = s.preparationNote;
+    m_generationSteps = s.generationSteps;
+    m_consolidationSteps = s.consolidationSteps;
+    m_consolidatedChecks = 0;
+    m_servo.restart();
+    m_maxInertial = 0;
+    m_preparation = Preparation::Settling;
+    m_lastLoose.reset();
+    m_ownModel = true;
+    m_snapshot.reset();
+    m_stage = Stage::Consolidation;
+    m_world.restart(s.world);
+    beginShearing();
+}
 
 TriaxialTest TriaxialTest::withConfiningStress(double confining, std::optional<double> porosity) const {
     TriaxialTest copy(*this);
@@ -111,8 +149,14 @@ TriaxialTest TriaxialTest::withConfiningStress(double confining, std::optional<d
 }
 
 void TriaxialTest::reset() {
+    if (m_fromSpecimen) {
+        startFromSpecimen();
+        return;
+    }
     m_world = m_initialWorld;
     m_stage = Stage::Generation;
+    m_specimen.reset();
+    m_generationSteps = 0;
     m_ownModel = !preparedWithOtherModel(m_config);
     m_failure.clear();
     m_measurements.clear();
@@ -170,6 +214,7 @@ void TriaxialTest::stepGeneration() {
 
 void TriaxialTest::beginConsolidation() {
     m_stage = Stage::Consolidation;
+    m_generationSteps = m_world.stepCount();
     m_preparation = Preparation::Compaction;
     m_world.setRadiiChanging(false);
     m_stageSteps = 0;
@@ -352,7 +397,28 @@ void TriaxialTest::attachMembrane() {
     m_world.attachMembrane(m_confining, modulus, spacing, m_config.boundary.wallStiffness);
 }
 
+Specimen TriaxialTest::consolidatedSpecimen() const {
+    Specimen s;
+    s.config = m_config;
+    s.confining = m_confining;
+    s.targetPorosity = m_targetPorosity;
+    s.preparationFriction = m_preparationFriction;
+    s.preparationRests = m_preparationRests;
+    s.preparationNote = m_preparationNote;
+    s.generationSteps = m_generationSteps;
+    s.consolidationSteps = m_consolidationSteps;
+    s.world = m_world.state();
+    return s;
+}
+
 void TriaxialTest::beginShearing() {
+    // The start of shearing is a restart point: the test goes on from what a specimen file
+    // keeps (World::restart), so a test sheared from a saved specimen is this test.
+    if (!m_fromSpecimen) {
+        Specimen s = consolidatedSpecimen();
+        m_world.restart(s.world);
+        if (m_keepSpecimen) m_specimen = std::move(s);
+    }
     m_stage = Stage::Shearing;
     m_stageSteps = 0;
     // Friction and rolling law are the config's since the specimen settled under them

@@ -119,6 +119,94 @@ void World::restoreState(const World& saved) {
     m_pairForceStep = -1;
 }
 
+WorldState World::state() const {
+    WorldState s;
+    s.particles = m_particles;
+    s.walls = m_walls;
+    s.settings = m_settings;
+    s.timeStep = m_dt;
+    s.time = m_time;
+    s.skin = m_skin;
+    s.bridgeVolume = m_bridgeVolume;
+    s.stepCount = m_stepCount;
+    s.particleContacts = m_particleContacts;
+    // The contacts that carry force or history; pairs merely within the skin are found again.
+    const auto& start = m_neighbours.start();
+    const auto& second = m_neighbours.second();
+    const auto& history = m_neighbours.history();
+    const auto& p = m_particles;
+    for (std::size_t i = 0; i + 1 < start.size(); ++i)
+        for (std::int64_t k = start[i]; k < start[i + 1]; ++k) {
+            const std::int32_t j = second[k];
+            const double reach = p.radius[i] + p.radius[j];
+            const PairHistory& h = history[k];
+            const bool clear = h.shear.isZero(0) && h.rolling.isZero(0) && h.maxOverlap == 0 && h.bridgeVolume == 0;
+            if (clear && (p.position[j] - p.position[i]).squaredNorm() >= reach * reach) continue;
+            s.pairFirst.push_back(static_cast<std::int32_t>(i));
+            s.pairSecond.push_back(j);
+            s.pairHistory.push_back(h);
+        }
+    const std::size_t n = p.size();
+    const bool haveWalls = m_wallForce.size() == n;
+    s.platenShearBottom = m_platenShearBottom.size() == n ? m_platenShearBottom : std::vector<Vec3>(n, Vec3::Zero());
+    s.platenShearTop = m_platenShearTop.size() == n ? m_platenShearTop : std::vector<Vec3>(n, Vec3::Zero());
+    s.wallForce = haveWalls ? m_wallForce : std::vector<double>(n, 0.0);
+    s.bottomForce = haveWalls ? m_bottomF : std::vector<double>(n, 0.0);
+    s.topForce = haveWalls ? m_topF : std::vector<double>(n, 0.0);
+    s.lateralForce = haveWalls ? m_lateralF : std::vector<double>(n * kSegmentSlots, 0.0);
+    s.lateralArm = haveWalls ? m_lateralArm : std::vector<double>(n * kSegmentSlots, 0.0);
+    s.lateralNormal = haveWalls ? m_lateralNormal : std::vector<Vec3>(n * kSegmentSlots, Vec3::Zero());
+    s.lateralSegment = haveWalls ? m_segmentOf : std::vector<std::int32_t>(n * kSegmentSlots, -1);
+    s.membraneContacts = m_membraneCoupling.contacts();
+    return s;
+}
+
+void World::restart(const WorldState& s) {
+    const std::size_t n = s.particles.size();
+    m_particles = s.particles;
+    m_walls = s.walls;
+    m_settings = s.settings;
+    m_dt = s.timeStep;
+    m_time = s.time;
+    m_skin = s.skin;
+    m_bridgeVolume = s.bridgeVolume;
+    m_stepCount = s.stepCount;
+    m_particleContacts = s.particleContacts;
+    m_neighbours.assign(n, s.pairFirst, s.pairSecond, s.pairHistory);
+    m_platenShearBottom = s.platenShearBottom;
+    m_platenShearTop = s.platenShearTop;
+    m_wallForce = s.wallForce;
+    m_bottomF = s.bottomForce;
+    m_topF = s.topForce;
+    m_bottomK.assign(n, 0.0);
+    m_topK.assign(n, 0.0);
+    m_lateralF = s.lateralForce;
+    m_lateralK.assign(n * kSegmentSlots, 0.0);
+    m_lateralArm = s.lateralArm;
+    m_lateralNormal = s.lateralNormal;
+    m_segmentOf = s.lateralSegment;
+    m_membraneCoupling.restoreContacts(s.membraneContacts);
+    // Every sphere counts as a wall candidate until the next build finds them (which first
+    // clears the outputs of the candidates it replaces).
+    m_nearWall.assign(n, 1);
+    m_wallCandidates.resize(n);
+    for (std::size_t i = 0; i < n; ++i) m_wallCandidates[i] = static_cast<std::int32_t>(i);
+    m_positionAtBuild.clear();
+    m_radiusAtBuild.clear();
+    m_radiusOfWallAtBuild.clear();
+    m_bottomAtBuild = m_topAtBuild = 0;
+    m_maxDisplacement2 = 0;
+    m_needRebuild = true;
+    m_dropHistory = false;
+    m_radiiChanging = false;
+    m_rebuiltThisStep = false;
+    m_recordNext = false;
+    m_pairForce.clear();
+    m_pairForceStep = -1;
+    m_slabContacts.clear();
+    m_instability = Instability{};
+}
+
 void World::step() {
     auto t0 = Clock::now();
     updateNeighbours();

@@ -7,6 +7,7 @@
 // or stacked rings, it lets the specimen's side move wherever a shear band pushes it.
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "triaxlab/particles.h"
@@ -69,6 +70,11 @@ public:
     void computeForces(Membrane& membrane, const ParticleStore& particles, double skin, bool spheresMoved,
                        std::vector<Vec3>& sphereForce, std::vector<double>& sphereWallForce);
     const std::vector<MembraneContact>& contacts() const { return m_contacts; }
+    /// The contacts of a restarted world's last step; the candidates are found again.
+    void restoreContacts(std::vector<MembraneContact> contacts) {
+        m_contacts = std::move(contacts);
+        m_valid = false;
+    }
     /// Sum of the radial (outward) parts of the grains' forces on the membrane [N], the
     /// contact stiffness sum [N/m] and the number of contacts, for the lateral stress.
     double radialForce() const { return m_radialForce; }

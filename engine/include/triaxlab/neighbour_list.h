@@ -44,6 +44,10 @@ public:
     const std::vector<std::int32_t>& second() const { return m_second; }      ///< j of each pair
     std::vector<PairHistory>& history() { return m_history; }
     const std::vector<PairHistory>& history() const { return m_history; }
+    /// The pairs (first[k], second[k]), ascending by first, with their history, as the list
+    /// of `spheres` spheres until the next build (which keeps that history); no schedule.
+    void assign(std::size_t spheres, const std::vector<std::int32_t>& first, const std::vector<std::int32_t>& second,
+                const std::vector<PairHistory>& history);
     /// Forgets all history (e.g. after the radii changed).
     void clearHistory();
     std::int64_t builds() const { return m_builds; }

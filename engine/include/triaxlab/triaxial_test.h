@@ -94,10 +94,41 @@ struct ServoProgress {
     }
 };
 
+/// A consolidated specimen at the start of shearing: the world's restart state (WorldState)
+/// with how the test got there. A test started from it (TriaxialTest(config, specimen)) shears
+/// exactly as the test that made it would have: the start of shearing is a restart point of
+/// every test, so both run on from the same state, bit for bit.
+struct Specimen {
+    SimulationConfig config;             ///< the config it was prepared with
+    double confining = 0;                ///< sigma_3 of its consolidation [Pa]
+    double targetPorosity = 0;           ///< what the preparation aimed at [-]
+    double preparationFriction = 0;      ///< friction at which consolidation came to rest [-]
+    int preparationRests = 0;
+    std::string preparationNote;
+    std::int64_t generationSteps = 0;    ///< steps of the generation (before consolidation)
+    std::int64_t consolidationSteps = 0;
+    WorldState world;
+};
+
 class TriaxialTest {
 public:
     /// Builds the distribution and places the spheres; throws ConfigError/runtime_error.
     explicit TriaxialTest(const SimulationConfig& config);
+
+    /// A test that starts shearing `specimen` under `config`, whose fields must agree with the
+    /// specimen's config but for those that act from the start of shearing
+    /// (io/specimen_file.h checks that); reset() returns to the specimen.
+    TriaxialTest(const SimulationConfig& config, const Specimen& specimen);
+
+    /// Keep the specimen at the start of shearing (specimen()).
+    void keepSpecimen(bool keep) { m_keepSpecimen = keep; }
+    /// The consolidated specimen, once shearing began with keepSpecimen(true) (or the one the
+    /// test started from).
+    const std::optional<Specimen>& specimen() const { return m_specimen; }
+    /// True for a test started from a saved specimen.
+    bool fromSpecimen() const { return m_fromSpecimen; }
+    /// Steps of the generation, before consolidation began.
+    std::int64_t generationSteps() const { return m_generationSteps; }
 
     /// Copy of a test (normally just generated) that will consolidate to `confining` [Pa], to
     /// the target porosity of that confining stress in the config (targetPorosity()), or to
@@ -157,6 +188,9 @@ private:
     void attachMembrane();
     void evaluateBand(double eps);
     void beginShearing();
+    /// The state at the end of consolidation, as a Specimen.
+    Specimen consolidatedSpecimen() const;
+    void startFromSpecimen();
     void stepGeneration();
     void stepConsolidation();
     /// Why consolidation failed, naming the wall that is off (-1: the platens) and what to change.
@@ -202,6 +236,10 @@ private:
     std::vector<std::pair<double, std::vector<Vec3>>> m_bandStates;   ///< (eps_a, positions) of recent evaluations
     std::vector<Vec3> m_referencePosition;
     std::vector<Measurement> m_measurements;
+    std::int64_t m_generationSteps = 0;
+    bool m_keepSpecimen = false;
+    bool m_fromSpecimen = false;
+    std::optional<Specimen> m_specimen;
     std::atomic<bool> m_stopRequested{false};
     mutable std::shared_ptr<const Snapshot> m_snapshot;
 

@@ -45,6 +45,33 @@ struct Instability {
     std::string message;
 };
 
+/// What a restart point keeps of a world: everything a step reads that the world cannot
+/// derive again. The spheres, the walls (with their servo state and the forces they measured),
+/// the step's settings and clock, every contact that touches or keeps history, with that
+/// history (pair order of the list), the platens' tangential springs, and the walls' contact
+/// forces of the last step, which the first measurement after a restart reads. The pair list,
+/// its schedule and the wall candidates are built again at the next step (World::restart).
+struct WorldState {
+    ParticleStore particles;
+    WallSystem walls;
+    StepSettings settings;
+    double timeStep = 0, time = 0, skin = 0;
+    double bridgeVolume = 0;                 ///< volume of a bridge formed from now on [m^3]
+    std::int64_t stepCount = 0;
+    std::int64_t particleContacts = 0;       ///< touching pairs at the last step
+    std::vector<std::int32_t> pairFirst, pairSecond;   ///< i < j, ascending by i
+    std::vector<PairHistory> pairHistory;
+    std::vector<Vec3> platenShearBottom, platenShearTop;   ///< per sphere [N]
+    // The walls' contacts of the last step, per sphere (lateral: kWallSlots per sphere).
+    std::vector<double> wallForce, bottomForce, topForce;
+    std::vector<double> lateralForce, lateralArm;
+    std::vector<Vec3> lateralNormal;
+    std::vector<std::int32_t> lateralSegment;   ///< -1 = no contact in the slot
+    std::vector<MembraneContact> membraneContacts;
+    /// Lateral contact slots per sphere.
+    static constexpr int kWallSlots = 3;
+};
+
 class World {
 public:
     explicit World(const SimulationConfig& config);
@@ -68,6 +95,14 @@ public:
     /// keeping this world's clock, step count, profile and threads: a stage that tries a step
     /// and takes it back (PreparationSearch) does not turn time back.
     void restoreState(const World& saved);
+
+    /// The state to restart from (WorldState).
+    WorldState state() const;
+    /// Continues from `state` as a world restarted there: the next step rebuilds the pair list
+    /// keeping the contacts' history. The contact laws stay this world's (setContactModel).
+    /// state() of a restarted world gives `state` back, so a test that restarts from its own
+    /// state and one restarted from a file of it run alike, bit for bit.
+    void restart(const WorldState& state);
 
     /// Advances by one time step.
     void step();
@@ -187,7 +222,7 @@ private:
     std::vector<double> m_wallForce;
     std::vector<double> m_bottomF, m_topF, m_bottomK, m_topK;
     // Up to kSegmentSlots lateral contacts per sphere (a sphere spans at most a few bands).
-    static constexpr int kSegmentSlots = 3;
+    static constexpr int kSegmentSlots = WorldState::kWallSlots;
     std::vector<double> m_lateralF, m_lateralK, m_lateralArm;
     std::vector<Vec3> m_lateralNormal;
     std::vector<std::int32_t> m_segmentOf;

@@ -135,12 +135,16 @@ void checkOutputFolder(const std::string& dir, const char* option) {
     tryWritingInto(dir, what);
 }
 
-std::string digest(std::string_view text) {
-    std::uint64_t h = 1469598103934665603ull;
-    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+std::string Digest::hex() const {
     std::ostringstream s;
-    s << std::hex << std::setw(16) << std::setfill('0') << h;
+    s << std::hex << std::setw(16) << std::setfill('0') << m_h;
     return s.str();
+}
+
+std::string digest(std::string_view text) {
+    Digest d;
+    d.add(text.data(), text.size());
+    return d.hex();
 }
 
 }  // namespace triaxlab::io

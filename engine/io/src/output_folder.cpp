@@ -23,7 +23,7 @@ namespace {
 // with the lab's suffixes, frames_<s3>kPa/ of --snapshot-every, and this program's temporary
 // files (name.tmp-<pid>-<n>). A user's test_notes.txt or plots/ is none of them.
 bool isTestFile(const std::string& name) {
-    static const std::regex test(R"(test_-?[0-9]+kPa(_seed[0-9]+)?(\.csv|\.pvd|_particles\.vtp|_walls\.vtp|_membrane\.vtp|_series|_frames))");
+    static const std::regex test(R"(test_-?[0-9]+kPa(_seed[0-9]+)?(\.csv|\.pvd|_particles\.vtp|\.specimen|_walls\.vtp|_membrane\.vtp|_series|_frames))");
     static const std::regex frames(R"(frames_-?[0-9]+kPa)");
     return std::regex_match(name, test) || std::regex_match(name, frames);
 }

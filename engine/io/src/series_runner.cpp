@@ -22,6 +22,7 @@
 #include "triaxlab/io/files.h"
 #include "triaxlab/io/output_folder.h"
 #include "triaxlab/io/measurements.h"
+#include "triaxlab/io/specimen_file.h"
 #include "triaxlab/io/writers.h"
 
 namespace triaxlab::io {
@@ -108,10 +109,14 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
     }
 
     // One generation per packing serves every confining stress: the specimens start
-    // identical, as the paper's three tests started from one preparation procedure.
+    // identical, as the paper's three tests started from one preparation procedure. Tests
+    // sheared from saved specimens need none.
     const auto t0 = Clock::now();
-    std::vector<std::optional<TriaxialTest>> prototypes(seeds);
-    {
+    const bool fromSpecimens = !options.specimens.empty();
+    if (fromSpecimens && (seeds != 1 || options.specimens.size() != config.protocol.confining_kPa.size()))
+        throw std::invalid_argument("runSeries: one packing and one confining stress per specimen (configForSpecimens)");
+    std::vector<std::optional<TriaxialTest>> prototypes(fromSpecimens ? 0 : seeds);
+    if (!fromSpecimens) {
         const int workers = std::min(seeds, cores);
         pool(seeds, workers, [&](int k) {
             SimulationConfig c = config;
@@ -125,11 +130,16 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
             }
         });
     }
-    const TriaxialTest& first = *prototypes.front();
     result.generationSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    result.generationSteps = first.world().stepCount();
-    result.particles = static_cast<std::int64_t>(first.world().particles().size());
-    result.d50 = first.distribution().d50;
+    if (fromSpecimens) {
+        result.particles = static_cast<std::int64_t>(options.specimens.front().world.particles.size());
+        result.d50 = TriaxialTest(config, options.specimens.front()).distribution().d50;
+    } else {
+        const TriaxialTest& first = *prototypes.front();
+        result.generationSteps = first.world().stepCount();
+        result.particles = static_cast<std::int64_t>(first.world().particles().size());
+        result.d50 = first.distribution().d50;
+    }
 
     const auto& pressures = config.protocol.confining_kPa;
     const int perSeed = static_cast<int>(pressures.size());
@@ -146,17 +156,29 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
     auto runOne = [&](int job) {
         const auto start = Clock::now();
         const int seed = job / perSeed, index = job % perSeed;
-        const TriaxialTest& prototype = *prototypes[seed];
         TestResult& r = result.tests[job];
         r.sigma3 = 1e3 * pressures[index];
-        r.seed = prototype.config().specimen.seed;
-        if (prototype.stage() == Stage::Failed) {
-            r.stage = Stage::Failed;
-            r.failure = prototype.failure();
-            return;
+        std::optional<TriaxialTest> made;
+        if (fromSpecimens) {
+            const Specimen& specimen = options.specimens[index];
+            r.seed = specimen.config.specimen.seed;
+            r.specimenFile = index < int(options.specimenPaths.size()) ? options.specimenPaths[index] : "";
+            r.specimenSteps = specimen.world.stepCount - specimen.generationSteps;
+            made.emplace(config, specimen);
+        } else {
+            const TriaxialTest& prototype = *prototypes[seed];
+            r.seed = prototype.config().specimen.seed;
+            if (prototype.stage() == Stage::Failed) {
+                r.stage = Stage::Failed;
+                r.failure = prototype.failure();
+                return;
+            }
+            made.emplace(prototype.withConfiningStress(1e3 * pressures[index], targetPorosity(config, index)));
         }
-        TriaxialTest test = prototype.withConfiningStress(1e3 * pressures[index], targetPorosity(config, index));
+        TriaxialTest& test = *made;
         test.world().setThreads(threadsPerTest);
+        const bool saveSpecimen = options.saveSpecimens && !options.outDir.empty() && !fromSpecimens;
+        test.keepSpecimen(saveSpecimen);
         std::int64_t frame = 0, nextFrame = test.world().stepCount();
         const bool frames = options.frameEvery > 0 && options.frame && seed == 0;
         // The VTK series: a state every vtkEvery steps, indexed by a .pvd at the end.
@@ -180,6 +202,11 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
             std::int64_t chunk = options.frameEvery > 0 ? std::min(kChunk, options.frameEvery) : kChunk;
             if (series) chunk = std::min(chunk, options.vtkEvery);
             test.advance(chunk);
+            if (saveSpecimen && r.specimenFile.empty() && test.specimen()) {
+                // Saved at once: an interrupted run keeps the specimens it reached.
+                r.specimenFile = testStem(r, seeds) + kSpecimenExtension;
+                writeSpecimen(options.outDir + "/" + r.specimenFile, *test.specimen());
+            }
             if (frames && test.world().stepCount() >= nextFrame) {
                 options.frame(index, *test.snapshot(), frame++);
                 nextFrame += options.frameEvery;
@@ -202,7 +229,7 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
         r.maxInertialNumber = test.maxInertialNumber();
         r.quasiStatic = test.quasiStatic();
         r.particles = static_cast<std::int64_t>(test.world().particles().size());
-        r.steps = test.world().stepCount() - result.generationSteps;
+        r.steps = test.world().stepCount() - test.generationSteps();
         r.consolidationSteps = test.consolidationSteps();
         r.timeStep = test.world().timeStep();
         r.profile = test.world().profile();
@@ -306,9 +333,11 @@ void addSeedStatistics(nlohmann::json& s, const SeriesResult& result, const nloh
 nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& result) {
     using nlohmann::json;
     json tests = json::array();
-    std::int64_t steps = result.generationSteps;
+    std::int64_t steps = result.generationSteps;   // run now (a specimen's earlier steps are not)
+    json fromSpecimens = json::array();
     for (const TestResult& r : result.tests) {
-        steps += r.steps;
+        steps += r.steps - r.specimenSteps;
+        if (r.specimenSteps > 0) fromSpecimens.push_back(r.specimenFile);
         json t;
         t["sigma3_kPa"] = r.sigma3 / 1e3;
         t["seed"] = r.seed;
@@ -373,6 +402,7 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
             t["band_roscoe_deg"] = theory.roscoe_deg;
             t["band_arthur_deg"] = theory.arthur_deg;
         }
+        if (!r.specimenFile.empty()) t["specimen_file"] = r.specimenFile;
         t["steps"] = r.steps;
         t["consolidation_steps"] = r.consolidationSteps;
         t["time_step_s"] = r.timeStep;
@@ -397,6 +427,7 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
     s["envelope"] = envelopeJson(result.envelope);
     s["envelope_c0"] = envelopeJson(fitFailureEnvelope(all, true));
     s["seeds"] = result.seeds;
+    if (!fromSpecimens.empty()) s["from_specimens"] = fromSpecimens;
     if (result.seeds > 1) addSeedStatistics(s, result, tests);
     json circles = json::array();
     for (const TestResult& r : result.tests) {

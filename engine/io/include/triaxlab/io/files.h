@@ -57,5 +57,16 @@ void checkOutputFolder(const std::string& dir, const char* option);
 
 /// A 64-bit FNV-1a digest of `text`, as 16 hex digits (the integrity check of stored results).
 std::string digest(std::string_view text);
+/// The same digest taken piece by piece: add() the bytes in order, then hex().
+class Digest {
+public:
+    void add(const void* data, std::size_t bytes) {
+        const auto* b = static_cast<const unsigned char*>(data);
+        for (std::size_t i = 0; i < bytes; ++i) m_h = (m_h ^ b[i]) * 1099511628211ull;
+    }
+    std::string hex() const;
+private:
+    std::uint64_t m_h = 1469598103934665603ull;
+};
 
 }  // namespace triaxlab::io

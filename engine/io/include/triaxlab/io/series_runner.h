@@ -33,6 +33,11 @@ struct TestResult {
     double wallSeconds = 0;
     double timeStep = 0;                 ///< [s]
     StepProfile profile;
+    /// The specimen file it was sheared from, or saved to (empty: neither).
+    std::string specimenFile;
+    /// Steps of its specimen's consolidation, done before this run and counted in `steps` (0
+    /// unless sheared from a file).
+    std::int64_t specimenSteps = 0;
 };
 
 struct SeriesResult {
@@ -71,6 +76,14 @@ struct SeriesOptions {
     /// Steps between particle states written as a VTK series (0 = the final state only):
     /// <stem>_series/state_NNNNNN.vtp and <stem>.pvd, which ParaView opens as one time series.
     std::int64_t vtkEvery = 0;
+    /// Write each test's consolidated specimen, at the start of shearing, as <stem>.specimen
+    /// in outDir (specimen_file.h), for runs that shear it again.
+    bool saveSpecimens = false;
+    /// Shear these specimens instead of generating and consolidating: one test each, in this
+    /// order, under a config made by configForSpecimens (specimen_file.h); `specimenPaths`
+    /// names their files.
+    std::vector<Specimen> specimens;
+    std::vector<std::string> specimenPaths;
     /// Asked between chunks of steps: true stops every test (Failed, "stopped") and the run
     /// returns what it has (the Python module's Ctrl-C).
     std::function<bool()> stop;
