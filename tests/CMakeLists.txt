@@ -120,6 +120,12 @@ if(TRIAXLAB_BUILD_GUI)
   # Needs an X server: scripts/test.sh runs CTest under xvfb-run.
   add_test(NAME gui_runs_a_small_specimen COMMAND triaxlab_gui_tests)
   set_tests_properties(gui_runs_a_small_specimen PROPERTIES TIMEOUT 600)
+  add_executable(triaxlab_specimen_gui_tests ui/specimen_gui_test.cpp)
+  target_compile_definitions(triaxlab_specimen_gui_tests PRIVATE
+    TRIAXLAB_PRESET="${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json")
+  target_link_libraries(triaxlab_specimen_gui_tests PRIVATE triaxlab_gui Qt5::Test)
+  add_test(NAME gui_opens_shears_and_saves_a_specimen COMMAND triaxlab_specimen_gui_tests)
+  set_tests_properties(gui_opens_shears_and_saves_a_specimen PROPERTIES TIMEOUT 600)
   add_test(NAME gui_prints_its_version COMMAND triaxlab --version)
   set_tests_properties(gui_prints_its_version PROPERTIES TIMEOUT 60
     PASS_REGULAR_EXPRESSION "triaxlab ${PROJECT_VERSION} \\(commit ([0-9a-f]+(-modified)?|unknown)\\)")

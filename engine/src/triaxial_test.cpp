@@ -93,7 +93,7 @@ TriaxialTest::TriaxialTest(const TriaxialTest& o)
       m_platenSpeed(o.m_platenSpeed), m_ownModel(o.m_ownModel), m_nextBand(o.m_nextBand), m_band(o.m_band),
       m_bandStates(o.m_bandStates), m_referencePosition(o.m_referencePosition), m_measurements(o.m_measurements),
       m_generationSteps(o.m_generationSteps), m_keepSpecimen(o.m_keepSpecimen), m_fromSpecimen(o.m_fromSpecimen),
-      m_specimen(o.m_specimen) {}
+      m_specimen(o.m_specimen), m_lastStressError(o.m_lastStressError), m_lastUnbalanced(o.m_lastUnbalanced) {}
 
 TriaxialTest::TriaxialTest(const SimulationConfig& config, const Specimen& specimen)
     : m_config(config), m_world(config), m_initialWorld(config) {
@@ -157,6 +157,7 @@ void TriaxialTest::reset() {
     m_stage = Stage::Generation;
     m_specimen.reset();
     m_generationSteps = 0;
+    m_lastStressError = m_lastUnbalanced = 1;
     m_ownModel = !preparedWithOtherModel(m_config);
     m_failure.clear();
     m_measurements.clear();
@@ -263,6 +264,8 @@ void TriaxialTest::stepConsolidation() {
     const double unbalanced = unbalancedRatio();
     const auto& pr = m_config.protocol;
     const bool converged = worst < pr.stressTolerance && unbalanced < pr.unbalancedTolerance;
+    m_lastStressError = worst;
+    m_lastUnbalanced = unbalanced;
     m_consolidatedChecks = converged ? m_consolidatedChecks + 1 : 0;
     bool bearing = w.bottomContacts > 0 && w.topContacts > 0;   // the membrane's nodes always bear
     if (!w.membrane.active())
@@ -605,9 +608,19 @@ double TriaxialTest::stageProgress() const {
         case Stage::Consolidation: {
             // The rests of the preparation search (typically 3-8) fill the first three quarters,
             // the settling under the config's own model the last.
-            const double checks = double(m_consolidatedChecks) / kConvergedChecks;
-            if (m_preparation == Preparation::Settling) return 0.75 + 0.25 * checks;
-            return 0.75 * (1.0 - std::exp(-(m_preparationRests + checks) / 3.0));
+            // Within a rest, how far the worst wall stress error and the unbalanced force have
+            // come down from 1 towards their tolerances, on a log scale (both start near 1), so
+            // the bar moves from the first check on.
+            const auto& pr = m_config.protocol;
+            auto towards = [](double value, double tolerance) {
+                if (!(value > 0) || value <= tolerance) return 1.0;
+                return std::clamp(std::log(value) / std::log(tolerance), 0.0, 1.0);
+            };
+            const double approach = m_stageSteps < kCheckInterval ? 0.0
+                                    : 0.5 * (towards(m_lastStressError, pr.stressTolerance) + towards(m_lastUnbalanced, pr.unbalancedTolerance));
+            const double rest = std::max(double(m_consolidatedChecks) / kConvergedChecks, 0.9 * approach);
+            if (m_preparation == Preparation::Settling) return 0.75 + 0.25 * rest;
+            return 0.75 * (1.0 - std::exp(-(m_preparationRests + rest) / 3.0));
         }
         case Stage::Shearing: return std::min(1.0, axialStrain() / (m_config.protocol.finalAxialStrain_pct / 100.0));
         default: return 1.0;

@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <thread>
 
+#include "triaxlab/io/specimen_file.h"
+
 namespace triaxlab::gui {
 namespace {
 constexpr std::int64_t kChunkSteps = 200;   // between command checks; a few ms for 3,000 spheres
@@ -24,22 +26,73 @@ std::shared_ptr<const Publication> EngineController::latest() const {
 
 void EngineController::interrupt() { m_interrupt.store(true); }
 
+namespace {
+int engineThreads() {
+    // TRIAXLAB_ENGINE_THREADS overrides the core count (1 for a thread-sanitizer run: libgomp
+    // is not instrumented and its barriers look like races).
+    const char* env = std::getenv("TRIAXLAB_ENGINE_THREADS");
+    const int threads = env ? std::atoi(env) : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    return std::max(1, threads);
+}
+}  // namespace
+
 void EngineController::setConfig(const SimulationConfig& config) {
+    m_config = config;
+    m_haveConfig = true;
+    if (!m_specimens.empty()) {
+        try {
+            // Shearing-only changes (strain rate, platen friction, water...) keep the specimens.
+            m_config = io::configForSpecimens(&config, m_specimens, m_specimenPaths);
+        } catch (const std::exception& e) {
+            m_specimens.clear();
+            m_specimenPaths.clear();
+            reset();
+            m_message = std::string("a new specimen will be prepared: ") + e.what();
+            emit saved(QString::fromStdString(m_message));
+            publish();
+            return;
+        }
+    }
+    reset();
+}
+
+void EngineController::openSpecimens(const SimulationConfig& config, std::vector<Specimen> specimens, std::vector<std::string> paths) {
+    m_specimens = std::move(specimens);
+    m_specimenPaths = std::move(paths);
     m_config = config;
     m_haveConfig = true;
     reset();
 }
 
+void EngineController::saveSpecimen(const QString& path) {
+    const TriaxialTest* t = m_tests.empty() ? nullptr : m_tests[m_current].get();
+    if (!t || !t->specimen()) {
+        emit failed("no consolidated specimen yet: consolidate first (Run > Consolidate), then save it");
+        return;
+    }
+    try {
+        io::writeSpecimen(path.toStdString(), *t->specimen());
+        emit saved(QString("specimen at %1 kPa saved to %2").arg(t->confiningStress() / 1e3, 0, 'f', 0).arg(path));
+    } catch (const std::exception& e) {
+        emit failed(QString::fromStdString(e.what()));
+    }
+}
+
 bool EngineController::ensureTests() {
     if (!m_haveConfig) return false;
+    if (!m_specimens.empty()) {
+        if (m_tests.empty())
+            for (const Specimen& s : m_specimens) {
+                m_tests.push_back(std::make_unique<TriaxialTest>(m_config, s));
+                m_tests.back()->world().setThreads(engineThreads());
+            }
+        return true;
+    }
     if (!m_prototype) {
         try {
             m_prototype = std::make_unique<TriaxialTest>(m_config);
-            // TRIAXLAB_ENGINE_THREADS overrides the core count (1 for a thread-sanitizer run:
-            // libgomp is not instrumented and its barriers look like races).
-            const char* env = std::getenv("TRIAXLAB_ENGINE_THREADS");
-            const int threads = env ? std::atoi(env) : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-            m_prototype->world().setThreads(std::max(1, threads));
+            m_prototype->world().setThreads(engineThreads());
+            m_prototype->keepSpecimen(true);   // File > Save specimen, once consolidated
         } catch (const std::exception& e) {
             m_message = e.what();
             emit failed(QString::fromStdString(m_message));
@@ -149,8 +202,9 @@ void EngineController::tick() {
         }
     }
     const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (secs > 0 && steps > 0 && m_prototype)
-        m_rate = 0.7 * m_rate + 0.3 * double(steps) * double(m_prototype->world().particles().size()) / secs;
+    const TriaxialTest* shown = m_tests.empty() ? m_prototype.get() : m_tests[m_current].get();
+    if (secs > 0 && steps > 0 && shown)
+        m_rate = 0.7 * m_rate + 0.3 * double(steps) * double(shown->world().particles().size()) / secs;
     if (m_goal == Goal::None && m_timer) m_timer->stop();
     if (!m_message.empty() && m_goal == Goal::None) emit failed(QString::fromStdString(m_message));
     publish();

@@ -47,6 +47,10 @@ public:
     std::shared_ptr<const Publication> latest() const;
     /// Any thread: makes a running chunk return at once (used before quitting).
     void interrupt();
+    /// Engine thread: tests that shear these saved specimens under `config` (made by
+    /// io::configForSpecimens), one per specimen, instead of a new preparation. A later
+    /// setConfig keeps them when it changes only what acts from the start of shearing.
+    void openSpecimens(const SimulationConfig& config, std::vector<Specimen> specimens, std::vector<std::string> paths);
 
 public slots:
     void setConfig(const triaxlab::SimulationConfig& config);
@@ -59,9 +63,13 @@ public slots:
     void stepOnce();
     void reset();
     void shutdown();        ///< stop and release (engine thread)
+    /// Writes the current test's consolidated specimen (io/specimen_file.h) to `path`;
+    /// `saved` or `failed` says how it went.
+    void saveSpecimen(const QString& path);
 
 signals:
     void failed(QString message);
+    void saved(QString message);
 
 private:
     enum class Goal { None, EndOfGeneration, EndOfConsolidation, EndOfTest, EndOfSeries };
@@ -73,6 +81,8 @@ private:
     SimulationConfig m_config;
     bool m_haveConfig = false;
     std::unique_ptr<TriaxialTest> m_prototype;       // the generated specimen
+    std::vector<Specimen> m_specimens;               // saved specimens the tests shear (none: prepared here)
+    std::vector<std::string> m_specimenPaths;
     std::vector<std::unique_ptr<TriaxialTest>> m_tests;
     std::vector<std::vector<std::shared_ptr<const Snapshot>>> m_frames;
     void keepFrames();

@@ -37,6 +37,7 @@
 #include "plot_panel.h"
 #include "setup_panel.h"
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/specimen_file.h"
 #include "triaxlab/io/files.h"
 #include "triaxlab/io/output_folder.h"
 #include "triaxlab/io/resources.h"
@@ -61,6 +62,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(m_engine, &EngineController::failed, this, [this](const QString& message) {
         statusBar()->showMessage("stopped: " + message, 20000);
     });
+    connect(m_engine, &EngineController::saved, this, [this](const QString& message) { statusBar()->showMessage(message, 20000); });
     m_thread.start();
 
     m_setup = new SetupPanel;
@@ -236,6 +238,24 @@ void MainWindow::buildMenus() {
             QMessageBox::warning(this, "Cannot open the run", QString::fromStdString(e.what()));
         }
     });
+    file->addAction("Open s&pecimen...", this, [this] {
+        const QStringList paths = QFileDialog::getOpenFileNames(this, "Open consolidated specimens (one test each)", QString(),
+                                                                "Specimens (*.specimen)");
+        if (paths.isEmpty()) return;
+        try {
+            openSpecimens(paths);
+        } catch (const std::exception& e) {
+            QMessageBox::warning(this, "Cannot open the specimen", QString::fromStdString(e.what()));
+        }
+    });
+    file->addAction("Save speci&men...", this, [this] {
+        const auto p = m_last;
+        const int kPa = p && p->currentTest >= 0 && p->currentTest < int(p->confining_kPa.size())
+                            ? static_cast<int>(std::lround(p->confining_kPa[p->currentTest])) : 0;
+        const QString path = QFileDialog::getSaveFileName(this, "Save the consolidated specimen of the current test",
+                                                          QString("test_%1kPa.specimen").arg(kPa), "Specimens (*.specimen)");
+        if (!path.isEmpty()) QMetaObject::invokeMethod(m_engine, "saveSpecimen", Qt::QueuedConnection, Q_ARG(QString, path));
+    });
     file->addAction("Open s&weep results...", this, [this] {
         const QString dir = QFileDialog::getExistingDirectory(this, "Sweep folder (triaxlab-cli sweep --out)");
         if (!dir.isEmpty()) openSweep(dir);
@@ -287,6 +307,36 @@ void MainWindow::loadConfigFile(const QString& path) {
     } catch (const std::exception& e) {
         QMessageBox::warning(this, "Cannot open the config", QString::fromStdString(e.what()));
     }
+}
+
+void MainWindow::openSpecimens(const QStringList& paths) {
+    std::vector<Specimen> specimens;
+    std::vector<std::string> names;
+    for (const QString& path : paths) {
+        names.push_back(path.toStdString());
+        specimens.push_back(io::readSpecimen(names.back()));
+    }
+    const SimulationConfig config = io::configForSpecimens(nullptr, specimens, names);
+    m_openedFrames.clear();
+    m_openedCurves.clear();
+    m_replaying = false;
+    m_config = config;
+    m_setup->setConfig(config);
+    m_plots->clear();
+    m_shown.reset();
+    clearStrainReference();
+    QString state;
+    for (const Specimen& s : specimens)
+        state += QString("%1%2 kPa (porosity %3)").arg(state.isEmpty() ? "" : ", ").arg(s.confining / 1e3, 0, 'f', 0)
+                     .arg(io::specimenPorosity(s), 0, 'f', 4);
+    const auto spheres = static_cast<qlonglong>(specimens.front().world.particles.size());
+    EngineController* engine = m_engine;
+    QMetaObject::invokeMethod(engine, [engine, config, specimens = std::move(specimens), names = std::move(names)]() mutable {
+        engine->openSpecimens(config, std::move(specimens), std::move(names));
+    }, Qt::QueuedConnection);
+    setWindowTitle("triaxlab - " + QFileInfo(paths.front()).fileName() + (paths.size() > 1 ? QString(" and %1 more").arg(paths.size() - 1) : ""));
+    statusBar()->showMessage(QString("consolidated specimens at %1, %2 spheres: Shear or Run series shears them")
+                                 .arg(state).arg(spheres), 30000);
 }
 
 void MainWindow::applyConfig(const SimulationConfig& config) {

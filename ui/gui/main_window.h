@@ -45,6 +45,10 @@ public:
     /// Frames available for replay, and the replay slider (tests).
     int replayFrameCount() const { return static_cast<int>(allFrames().size()); }
     void replayFrame(int index) { showFrame(index); }
+    /// Tests that shear these saved specimens (.specimen files of run --save-specimens or
+    /// File > Save specimen), under their own config, shown in the set-up panel; throws
+    /// std::runtime_error (ConfigError) naming the file when one cannot be read.
+    void openSpecimens(const QStringList& paths);
     /// New specimen from this configuration (shown in the set-up panel too).
     void applyConfig(const SimulationConfig& config);
     EngineController* engine() { return m_engine; }

@@ -237,6 +237,7 @@ private:
     std::vector<Vec3> m_referencePosition;
     std::vector<Measurement> m_measurements;
     std::int64_t m_generationSteps = 0;
+    double m_lastStressError = 1, m_lastUnbalanced = 1;   ///< at the last consolidation check
     bool m_keepSpecimen = false;
     bool m_fromSpecimen = false;
     std::optional<Specimen> m_specimen;
