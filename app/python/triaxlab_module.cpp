@@ -20,6 +20,7 @@
 #include "triaxlab/io/output_folder.h"
 #include "triaxlab/io/resources.h"
 #include "triaxlab/io/series_runner.h"
+#include "triaxlab/io/specimen_file.h"
 #include "triaxlab/io/writers.h"
 #include "triaxlab/version.h"
 
@@ -140,13 +141,35 @@ void interruptible(Work&& work, std::atomic<bool>& cancel, const Progress* repor
 }
 
 Run run(const py::object& config, const py::object& overrides, const py::object& outDir, int seeds, int cores, bool force,
-        const py::object& progress) {
-    const SimulationConfig c = configOf(config, overrides);
+        const py::object& progress, bool saveSpecimens, const py::object& fromSpecimens) {
+    // Saved specimens (each read whole), then the config they are sheared under: the given
+    // one, or the specimens' own with the overrides.
+    std::vector<Specimen> specimens;
+    std::vector<std::string> paths;
+    if (!fromSpecimens.is_none())
+        for (const auto& path : fromSpecimens.cast<py::list>()) {
+            paths.push_back(py::str(path));
+            specimens.push_back(io::readSpecimen(paths.back()));
+        }
+    SimulationConfig c;
+    if (specimens.empty()) {
+        if (config.is_none()) throw ConfigError("config", "run() needs a config (a file, a preset's name or a dict) or from_specimens");
+        c = configOf(config, overrides);
+    } else {
+        if (seeds != 1) throw ConfigError("seeds", "from_specimens shears the given specimens: one test each, no seeds");
+        const SimulationConfig given = config.is_none() ? configOf(fromJson(io::toJson(specimens.front().config)), overrides)
+                                                        : configOf(config, overrides);
+        c = io::configForSpecimens(&given, specimens, paths);
+    }
+    if (saveSpecimens && outDir.is_none()) throw ConfigError("save_specimens", "needs out_dir: the specimens are written there");
     if (seeds < 1 || seeds > 64) throw ConfigError("", "seeds: " + std::to_string(seeds) + " is outside 1..64");
     if (cores < 0 || cores > 1024) throw ConfigError("", "cores: " + std::to_string(cores) + " is outside 0..1024");
     io::SeriesOptions options;
     options.cores = cores;
     options.seeds = seeds;
+    options.saveSpecimens = saveSpecimens && specimens.empty();
+    options.specimens = std::move(specimens);
+    options.specimenPaths = paths;
     if (!outDir.is_none()) {
         options.outDir = py::str(outDir);
         io::prepareOutputFolder(options.outDir, force, "out_dir");
@@ -292,11 +315,14 @@ PYBIND11_MODULE(triaxlab, m) {
                    (r.folder.empty() ? "" : " in " + r.folder) + ">";
         });
 
-    m.def("run", &run, py::arg("config"), py::arg("overrides") = py::none(), py::arg("out_dir") = py::none(), py::arg("seeds") = 1,
-          py::arg("cores") = 0, py::arg("force") = false, py::arg("progress") = py::none(),
+    m.def("run", &run, py::arg("config") = py::none(), py::arg("overrides") = py::none(), py::arg("out_dir") = py::none(), py::arg("seeds") = 1,
+          py::arg("cores") = 0, py::arg("force") = false, py::arg("progress") = py::none(), py::arg("save_specimens") = false,
+          py::arg("from_specimens") = py::none(),
           "Run the series of a config (a file, a preset's name or a dict) with overrides {'path.to.field': value}; "
           "writes the files of `triaxlab-cli run` into out_dir when given (new or empty, or force=True). "
-          "progress(what, fraction) is called as the tests advance.");
+          "progress(what, fraction) is called as the tests advance. save_specimens=True also writes each consolidated "
+          "specimen (test_<s3>kPa.specimen); from_specimens=[paths] shears saved specimens instead of preparing new ones "
+          "(config may then be left out: theirs).");
     m.def("read_run", &readRun, py::arg("folder"), "A run folder written by run() or `triaxlab-cli run`.");
     m.def("measured", &measured, py::arg("files"), "Laboratory tests: name, sigma3_kPa, e0, the curves and their features.");
     m.def("compare", &compare, py::arg("config"), py::arg("measured"), py::arg("overrides") = py::none(), py::arg("cores") = 0,

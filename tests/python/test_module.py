@@ -39,6 +39,17 @@ for a, b in zip(r.curves, back.curves):
     for key in ("eps_a_pct", "q_kPa", "eps_v_pct"):
         assert np.allclose(a[key], b[key], rtol=1e-6, atol=1e-9), key
 
+# A specimen saved by one run and sheared by another is the same test: its curves equal.
+r1 = triaxlab.run(tiny, overrides={"protocol.confining_kPa": [100]}, out_dir=f"{out}/saved", save_specimens=True)
+specimen = f"{out}/saved/test_100kPa.specimen"
+assert os.path.exists(specimen)
+r2 = triaxlab.run(from_specimens=[specimen], out_dir=f"{out}/again")
+assert r2.summary["from_specimens"] == [specimen], r2.summary.get("from_specimens")
+for key in ("eps_a_pct", "q_kPa", "eps_v_pct"):
+    assert np.array_equal(r1.curves[0][key], r2.curves[0][key]), key
+r3 = triaxlab.run(from_specimens=[specimen], overrides={"protocol.strain_rate_per_s": 2.0})
+assert not np.array_equal(r1.curves[0]["q_kPa"][:20], r3.curves[0]["q_kPa"][:20])
+
 def value_error(f, *args, **kw):
     try:
         f(*args, **kw)
@@ -52,6 +63,10 @@ e = value_error(triaxlab.run, tiny, overrides={"material.frictoin": 0.3})
 assert "material.frictoin" in e and "no such field" in e, e
 e = value_error(triaxlab.run, tiny, out_dir=f"{out}/run")
 assert "already holds a run of 'tiny'" in e and "force" in e, e
+e = value_error(triaxlab.run, from_specimens=[specimen], overrides={"material.friction": 0.6})
+assert "material.friction" in e and "test_100kPa.specimen" in e, e
+e = value_error(triaxlab.run, from_specimens=[f"{out}/no.specimen"])
+assert "no.specimen" in e, e
 e = value_error(triaxlab.run, "no-such-preset")
 assert "hai-duong-paper" in e, e
 

@@ -757,6 +757,23 @@ tc set calibrate_bad_set full 2 'bogus\.field' calibrate "$T" --measured "$MEAS"
 # 3. Options
 # ---------------------------------------------------------------------------------------------
 opt() { local name=$1 re=$2; shift 2; tc options "$name" "$(tier_of "$name")" 2 "$re" "$@"; }
+# Specimen files (run --from-specimen): anything that is not a whole specimen is refused, named.
+printf 'triaxlab-specimen 2\n{}\n' >"$D/future.specimen"
+printf 'triaxlab-specimen 1\n{"engine": 1, "engine": 2}\n' >"$D/twice.specimen"
+printf 'triaxlab-specimen 1\n{"confining_kPa": 100' >"$D/torn_header.specimen"
+printf 'triaxlab-specimen 1\n[1, 2, 3]\n' >"$D/array.specimen"
+: >"$D/empty.specimen"
+tc options specimen_missing fast 2 'no\.specimen' run --from-specimen "$D/no.specimen" --out "$W/s1"
+tc options specimen_is_a_config fast 2 'not a triaxlab specimen' run --from-specimen "$T" --out "$W/s1"
+tc options specimen_empty fast 2 'empty\.specimen.*not a triaxlab specimen' run --from-specimen "$D/empty.specimen" --out "$W/s1"
+tc options specimen_other_version fast 2 'another format version' run --from-specimen "$D/future.specimen" --out "$W/s1"
+tc options specimen_key_twice fast 2 'twice' run --from-specimen "$D/twice.specimen" --out "$W/s1"
+tc options specimen_torn_header fast 2 'ends inside the header' run --from-specimen "$D/torn_header.specimen" --out "$W/s1"
+tc options specimen_header_not_object fast 2 'not a JSON object' run --from-specimen "$D/array.specimen" --out "$W/s1"
+tc options specimen_folder fast 2 'a folder' run --from-specimen "$D" --out "$W/s1"
+tc options specimen_device fast 2 'a device' run --from-specimen /dev/zero --out "$W/s1"
+tc options specimen_with_seeds fast 2 'excludes|--seeds' run --from-specimen "$D/no.specimen" --seeds 2 --out "$W/s1"
+tc options run_neither_config_nor_specimen fast 2 'config.*--from-specimen' run --out "$W/s1"
 opt run_cores_negative '--cores' run "$T" --out "$W/o1" --cores -1
 opt run_cores_huge '--cores' run "$T" --out "$W/o1" --cores 99999
 opt run_cores_text '--cores' run "$T" --out "$W/o1" --cores abc
