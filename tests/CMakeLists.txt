@@ -129,6 +129,14 @@ if(TRIAXLAB_BUILD_GUI)
   add_test(NAME gui_prints_its_version COMMAND triaxlab --version)
   set_tests_properties(gui_prints_its_version PROPERTIES TIMEOUT 60
     PASS_REGULAR_EXPRESSION "triaxlab ${PROJECT_VERSION} \\(commit ([0-9a-f]+(-modified)?|unknown)\\)")
+  # The windows at their default sizes: no chart text cut, model and lab apart, round ticks,
+  # the set-up form in names and units and exact, a flat colour field that says so (issue 16).
+  add_executable(triaxlab_layout_gui_tests ui/layout_gui_test.cpp)
+  target_compile_definitions(triaxlab_layout_gui_tests PRIVATE
+    TRIAXLAB_PRESET="${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json" TRIAXLAB_OUT="${CMAKE_CURRENT_BINARY_DIR}")
+  target_link_libraries(triaxlab_layout_gui_tests PRIVATE triaxlab_gui Qt5::Test triaxlab_warnings)
+  add_test(NAME gui_layout_shows_whole_texts COMMAND triaxlab_layout_gui_tests)
+  set_tests_properties(gui_layout_shows_whole_texts PROPERTIES TIMEOUT 300)
 endif()
 if(TRIAXLAB_BUILD_RENDER)
   add_test(NAME run_snapshot_every_writes_frames

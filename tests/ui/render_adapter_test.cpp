@@ -23,6 +23,28 @@
 namespace triaxlab {
 namespace {
 
+// Before shearing the displacement field is zero up to rounding (1e-13 mm): the colour bar
+// says so over 0 .. 1 instead of spanning the noise; a sheared field keeps its range with round labels.
+TEST(SnapshotAdapter, ColourBarOfAStillZeroFieldSaysSo) {
+    using render::ColorField;
+    for (ColorField field : {ColorField::Displacement, ColorField::Rotation, ColorField::ShearStrain, ColorField::D2min}) {
+        const render::ColorScale flat = render::colorScale(field, {0.0, 1.2e-13, 4e-14});
+        EXPECT_EQ(flat.min, 0.0);
+        EXPECT_EQ(flat.max, 1.0);
+        EXPECT_NE(flat.title.find("from the start of shearing"), std::string::npos) << flat.title;
+        EXPECT_NE(render::colorScale(field, {0.0, 0.0}, true).title.find("from the reference"), std::string::npos);
+    }
+    const render::ColorScale sheared = render::colorScale(ColorField::Displacement, {0.117, 1.53, 2.93});
+    EXPECT_EQ(sheared.min, 0.117);
+    EXPECT_EQ(sheared.max, 2.93);
+    EXPECT_EQ(sheared.title, "displacement [mm]");
+    EXPECT_EQ(sheared.ticks, (std::vector<double>{0.5, 1.0, 1.5, 2.0, 2.5}));
+    EXPECT_EQ(sheared.labelFormat, "%.1f");
+    const render::ColorScale equal = render::colorScale(ColorField::Radius, {0.5, 0.5, 0.5 + 1e-15});
+    EXPECT_GT(equal.max - equal.min, 0.01);
+    EXPECT_FALSE(equal.ticks.empty());
+}
+
 TEST(SnapshotAdapter, SpheresCarryRadiusAndTheColourField) {
     TriaxialTest t(test::smallSpecimen());
     t.advance(50);

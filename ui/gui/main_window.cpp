@@ -86,6 +86,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     m_progress = new QProgressBar;
     m_progress->setRange(0, 1000);
     m_progress->setMaximumWidth(220);
+    m_progress->setMinimumWidth(170);   // "consolidation 100%" whole
     statusBar()->addPermanentWidget(m_status, 1);
     statusBar()->addPermanentWidget(m_progress);
     buildMenus();

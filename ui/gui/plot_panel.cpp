@@ -1,7 +1,10 @@
 #include "plot_panel.h"
 
 #include <QFile>
+#include <QGraphicsLayout>
+#include <QGraphicsScene>
 #include <QGridLayout>
+#include <QLabel>
 #include <QMenu>
 #include <QPainter>
 #include <QSvgGenerator>
@@ -16,7 +19,9 @@
 
 #include "triaxlab/analysis.h"
 #include "triaxlab/shear_band.h"
+#include "chart_style.h"
 #include "palette.h"
+#include "save_image.h"
 #include "triaxlab/io/measurements.h"
 
 using namespace QtCharts;
@@ -49,10 +54,12 @@ void fitAxes(QValueAxis* x, QValueAxis* y, const std::vector<QLineSeries*>& seri
         }
     if (x0 > x1) return;
     if (equal) { x0 = std::min(x0, 0.0); y0 = 0; y1 = std::max(y1, 0.5 * (x1 - x0)); }
-    const double px = 0.05 * std::max(1e-9, x1 - x0), py = 0.05 * std::max(1e-9, y1 - y0);
-    x->setRange(x0 - px, x1 + px);
-    y->setRange(y0 - py, y1 + py);
+    // Five intervals at most: a chart of the panel is about 250 px wide at the window's size.
+    plots::setNiceRange(x, x0, x1, 5);
+    plots::setNiceRange(y, y0, y1, 5);
 }
+
+QString colourHex(const QColor& c) { return c.name(QColor::HexRgb); }
 
 // The series the axes fit: the model's and the visible measured ones.
 std::vector<QLineSeries*> fittedSeries(const std::vector<QLineSeries*>& model, const std::vector<QLineSeries*>& measured) {
@@ -65,12 +72,20 @@ std::vector<QLineSeries*> fittedSeries(const std::vector<QLineSeries*>& model, c
 
 PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
     auto* grid = new QGridLayout(this);
+    grid->setSpacing(4);
+    // One legend for all plots above them, wrapping as the panel narrows: the colour of a
+    // confining stress is the same in every plot, and a legend per chart of this size elides.
+    m_legend = new QLabel;
+    m_legend->setObjectName("plotLegend");
+    m_legend->setWordWrap(true);
+    m_legend->setTextFormat(Qt::RichText);
+    grid->addWidget(m_legend, 0, 0, 1, 2);
     const struct { const char* key; const char* title; const char* x; const char* y; } specs[] = {
         {"q_eps_a", "Deviatoric stress", "axial strain eps_a [%]", "q [kPa]"},
-        {"eps_v_eps_a", "Volumetric strain (compression +)", "axial strain eps_a [%]", "eps_v [%]"},
-        {"stress_path", "Stress path", "p [kPa]", "q [kPa]"},
-        {"mohr", "Mohr circles at peak, failure envelope", "normal stress [kPa]", "shear stress [kPa]"},
-        {"localisation", "Shear band contrast", "axial strain eps_a [%]", "band / mean shear strain [-]"},
+        {"eps_v_eps_a", "Volumetric strain", "axial strain eps_a [%]", "eps_v [%] (+ compr.)"},
+        {"stress_path", "Stress path", "mean stress p [kPa]", "q [kPa]"},
+        {"mohr", "Mohr circles at peak", "normal stress [kPa]", "shear stress [kPa]"},
+        {"localisation", "Shear band contrast", "axial strain eps_a [%]", "contrast [-]"},
     };
     int k = 0;
     for (const auto& s : specs) {
@@ -79,14 +94,14 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
         auto* chart = new QChart;
         chart->setTitle(s.title);
         chart->legend()->setAlignment(Qt::AlignBottom);
+        chart->legend()->hide();   // the panel's legend; shown in exported images
         plot->x = new QValueAxis;
         plot->x->setTitleText(s.x);
-        plot->x->setLabelFormat("%.3g");
         plot->y = new QValueAxis;
         plot->y->setTitleText(s.y);
-        plot->y->setLabelFormat("%.3g");
         chart->addAxis(plot->x, Qt::AlignBottom);
         chart->addAxis(plot->y, Qt::AlignLeft);
+        plots::applyChartStyle(chart);
         plot->view = new QChartView(chart);
         plot->view->setObjectName(QString("plot_") + s.key);
         plot->view->setRenderHint(QPainter::Antialiasing);
@@ -99,23 +114,40 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
             menu.exec(raw->view->mapToGlobal(at));
         });
         if (plot->key == "localisation") {
-            // Full width under the others, no legend (the colours are those of the plots above):
-            // a short chart that keeps its axis labels.
-            chart->legend()->hide();
+            // Full width under the others: a short chart that keeps its axis labels.
             chart->setTitle(QString("%1 (a band above %2, dashed)").arg(s.title).arg(BandOptions{}.contrastThreshold, 0, 'f', 2));
             chart->setToolTip("Share of the total local shear strain carried by the most strained 10 % of the spheres: "
                               "0.1 when uniform, towards 1 when a thin band carries it");
             plot->view->setMinimumHeight(230);   // shorter, QtCharts elides the axis labels
-            grid->addWidget(plot->view, 2, 0, 1, 2);
+            grid->addWidget(plot->view, 3, 0, 1, 2);
         } else {
-            grid->addWidget(plot->view, k / 2, k % 2);
+            grid->addWidget(plot->view, 1 + k / 2, k % 2);
         }
         m_plots.push_back(std::move(plot));
         ++k;
     }
-    grid->setRowStretch(0, 3);
     grid->setRowStretch(1, 3);
-    grid->setRowStretch(2, 2);
+    grid->setRowStretch(2, 3);
+    grid->setRowStretch(3, 2);
+    updateLegend();
+}
+
+void PlotPanel::updateLegend() {
+    // Line samples as text: heavy horizontals for the model, heavy dashes for the lab.
+    auto entry = [](const QColor& colour, const QString& sample, const QString& text) {
+        return QString("<span style='color:%1'><b>%2</b></span>&nbsp;%3").arg(colourHex(colour), sample, text.toHtmlEscaped().replace(" ", "&nbsp;"));
+    };
+    const QString solid = QString::fromUtf8("\u2501\u2501\u2501"), dashed = QString::fromUtf8("\u254d\u254d\u254d");
+    QStringList entries;
+    for (std::size_t i = 0; i < m_confining.size(); ++i) entries << entry(plots::testColour(i), solid, plots::stressLabel(m_confining[i]));
+    bool measured = false;
+    for (const auto& p : m_plots)
+        for (QLineSeries* s : p->measured) measured = measured || s->isVisible();
+    if (measured) entries << entry(Qt::darkGray, dashed, "lab (measured)");
+    if (!m_envelope.isEmpty()) entries << entry(Qt::black, solid, m_envelope);
+    if (entries.isEmpty()) entries << "<span style='color:gray'>no test yet: the curves of each confining stress appear here</span>";
+    // Two spaces between entries, the only places where the line may wrap.
+    m_legend->setText(entries.join(" &nbsp; "));
 }
 
 PlotPanel::~PlotPanel() = default;
@@ -127,6 +159,7 @@ void PlotPanel::clear() {
         p->measured.clear();
     }
     m_curves.clear();
+    m_strainEnd_pct = 0;
     addMeasuredSeries();
 }
 
@@ -145,7 +178,7 @@ void PlotPanel::setCurves(const std::vector<std::shared_ptr<const std::vector<Me
             auto* s = new QLineSeries;
             const std::size_t i = plot.series.size();
             s->setColor(plots::testColour(i));
-            if (named && i < confining.size()) s->setName(QString("sigma3 %1 kPa").arg(confining[i]));
+            if (named && i < confining.size()) s->setName(plots::stressLabel(confining[i]));
             plot.view->chart()->addSeries(s);
             s->attachAxis(plot.x);
             s->attachAxis(plot.y);
@@ -172,6 +205,7 @@ void PlotPanel::setCurves(const std::vector<std::shared_ptr<const std::vector<Me
     Plot& mohr = *m_plots[3];
     mohr.view->chart()->removeAllSeries();
     mohr.series.clear();
+    m_envelope.clear();
     for (std::size_t i = 0; i < curves.size(); ++i) {
         if (!curves[i] || curves[i]->size() < 3) continue;
         const TestCurve tc = curveOf(*curves[i]);
@@ -182,7 +216,7 @@ void PlotPanel::setCurves(const std::vector<std::shared_ptr<const std::vector<Me
             failure.push_back(fp);
             const MohrCircle circle = mohrCircle(fp);
             auto* s = new QLineSeries;
-            s->setName(QString("sigma3 %1 kPa").arg(i < confining.size() ? confining[i] : 0));
+            s->setName(plots::stressLabel(i < confining.size() ? confining[i] : 0));
             s->setColor(plots::testColour(i));
             for (int k = 0; k <= 90; ++k) {
                 const double a = std::numbers::pi * k / 90;
@@ -201,12 +235,15 @@ void PlotPanel::setCurves(const std::vector<std::shared_ptr<const std::vector<Me
             double sMax = 0;
             for (const auto& fp : failure) sMax = std::max(sMax, fp.sigma1);
             auto* line = new QLineSeries;
-            line->setName(QString("envelope phi %1 deg, c %2 kPa").arg(e.phi_deg, 0, 'f', 1).arg(e.c_kPa, 0, 'f', 1));
-            line->setColor(Qt::black);
+            // |c| under the last digit shown reads 0.0, not -0.0.
+            const double c = std::abs(e.c_kPa) < 0.05 ? 0.0 : e.c_kPa;
+            m_envelope = QString("envelope phi %1 deg, c %2 kPa").arg(e.phi_deg, 0, 'f', 1).arg(c, 0, 'f', 1);
+            line->setName(m_envelope);
             const double t = std::tan(e.phi_deg * std::numbers::pi / 180);
             line->append(0, e.c_kPa);
             line->append(sMax / 1e3, e.c_kPa + t * sMax / 1e3);
             mohr.view->chart()->addSeries(line);
+            line->setPen(QPen(Qt::black, 1.5));   // after addSeries: the chart's theme colours a series it takes in
             line->attachAxis(mohr.x);
             line->attachAxis(mohr.y);
             mohr.series.push_back(line);
@@ -219,7 +256,14 @@ void PlotPanel::setCurves(const std::vector<std::shared_ptr<const std::vector<Me
     double top = 2.0;
     for (std::size_t k = 1; k < m_plots[kLocalisationPlot]->series.size(); ++k)
         for (const QPointF& p : m_plots[kLocalisationPlot]->series[k]->pointsVector()) top = std::max(top, std::ceil(2.0 * p.y()) / 2.0);
-    m_plots[kLocalisationPlot]->y->setRange(0.8, top);
+    QValueAxis* contrast = m_plots[kLocalisationPlot]->y;
+    const double step = plots::niceStep(top - 1.0, 3);
+    contrast->setTickInterval(step);
+    contrast->setTickAnchor(1.0);
+    contrast->setTickType(QValueAxis::TicksDynamic);
+    contrast->setLabelFormat(plots::plainLabelFormat(step));
+    contrast->setRange(0.8, top);
+    updateLegend();
 }
 
 int PlotPanel::localisationPointCount() const {
@@ -250,29 +294,49 @@ void PlotPanel::updateLocalisation(std::size_t test, const std::vector<Measureme
         const std::size_t i = plot.series.size() - 1;
         auto* s = new QLineSeries;
         s->setColor(plots::testColour(i));
-        if (i < m_confining.size()) s->setName(QString("sigma3 %1 kPa").arg(m_confining[i]));
+        if (i < m_confining.size()) s->setName(plots::stressLabel(m_confining[i]));
         add(s);
     }
     QVector<QPointF> points;
     for (const Measurement& m : rows)
         if (m.band.contrast > 0) points.append({100 * m.axialStrain, m.band.contrast});
     plot.series[test + 1]->replace(points);
-    double xMax = 0;
+    // The threshold over the strain the tests have reached, so that this plot's strain axis is
+    // that of the q and eps_v plots, with or without band evaluations.
+    for (const Measurement& m : rows) m_strainEnd_pct = std::max(m_strainEnd_pct, 100 * m.axialStrain);
+    double xMax = m_strainEnd_pct;
     for (std::size_t k = 1; k < plot.series.size(); ++k)
         for (const QPointF& p : plot.series[k]->pointsVector()) xMax = std::max(xMax, p.x());
     plot.series[0]->replace(QVector<QPointF>{{0.0, threshold}, {std::max(xMax, 1e-3), threshold}});
 }
 
 void PlotPanel::exportPlot(const Plot& plot, const QString& stem) {
-    plot.view->grab().save(stem + ".png");
+    // A figure of its own size with the chart's legend, not the panel's small chart: the chart
+    // is laid out at that size for the drawing and put back before anything repaints.
+    QChart* chart = plot.view->chart();
+    const QSizeF shownSize = chart->size();
+    const QSize size(900, plot.key == "localisation" ? 450 : 600);
+    chart->legend()->show();
+    chart->resize(size);
+    chart->layout()->activate();
+    auto draw = [&](QPaintDevice& device) {
+        QPainter painter(&device);
+        painter.setRenderHint(QPainter::Antialiasing);
+        chart->scene()->render(&painter, QRectF(QPointF(0, 0), QSizeF(size)), QRectF(chart->pos(), QSizeF(size)));
+    };
+    QImage image(size, QImage::Format_RGB32);
+    image.fill(Qt::white);
+    draw(image);
+    plots::saveImageAtomically(image, stem + ".png");
     QSvgGenerator svg;
     svg.setFileName(stem + ".svg");
-    svg.setSize(plot.view->size());
-    svg.setViewBox(QRect(QPoint(0, 0), plot.view->size()));
-    svg.setTitle(plot.view->chart()->title());
-    QPainter painter(&svg);
-    plot.view->render(&painter);
-    painter.end();
+    svg.setSize(size);
+    svg.setViewBox(QRect(QPoint(0, 0), size));
+    svg.setTitle(chart->title());
+    draw(svg);
+    chart->legend()->hide();
+    chart->resize(shownSize);
+    chart->layout()->activate();
     QFile csv(stem + ".csv");
     if (csv.open(QIODevice::WriteOnly | QIODevice::Text)) {
         QTextStream out(&csv);
@@ -329,10 +393,8 @@ void PlotPanel::addMeasuredSeries() {
             auto* s = new QLineSeries;
             QColor tone = plots::testColour(colour);
             tone.setAlpha(170);
-            QPen pen(tone, 1.5);
-            pen.setStyle(Qt::DashLine);
-            s->setPen(pen);
-            s->setName(QString("measured sigma3 %1 kPa").arg(c.sigma3_kPa));
+            s->setPen(plots::measuredPen(tone, 1.6));
+            s->setName(plots::stressLabel(c.sigma3_kPa) + " lab");
             s->append(k == 0 ? c.q : c.volumetric);
             plot.view->chart()->addSeries(s);
             s->attachAxis(plot.x);
@@ -352,6 +414,7 @@ void PlotPanel::addMeasuredSeries() {
         }
         fitAxes(plot.x, plot.y, fittedSeries(plot.series, plot.measured));
     }
+    updateLegend();
 }
 
 void PlotPanel::setMeasuredOverlayVisible(bool on) {
@@ -360,6 +423,7 @@ void PlotPanel::setMeasuredOverlayVisible(bool on) {
         for (QLineSeries* s : m_plots[k]->measured) s->setVisible(on);
         fitAxes(m_plots[k]->x, m_plots[k]->y, fittedSeries(m_plots[k]->series, m_plots[k]->measured));
     }
+    updateLegend();
 }
 
 int PlotPanel::measuredSeriesCount(bool volumetric) const {

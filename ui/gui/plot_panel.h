@@ -1,7 +1,8 @@
 #pragma once
 // Live plots (QtCharts): q - eps_a, eps_v - eps_a, stress path q - p, Mohr circles with
-// the failure envelope of the finished tests, and the shear band's localisation index. One colour per confining stress; rubber-band
-// zoom (right click resets); each plot exports as PNG, SVG and CSV.
+// the failure envelope of the finished tests, and the shear band's localisation index. One colour
+// per confining stress, explained once by a legend above the plots (model solid, lab dashed);
+// rubber-band zoom (right click resets); each plot exports as PNG, SVG and CSV, with its legend.
 #include <QWidget>
 
 #include <memory>
@@ -9,6 +10,7 @@
 
 #include "triaxlab/triaxial_test.h"
 
+class QLabel;
 namespace QtCharts { class QChartView; class QLineSeries; class QChart; }
 namespace triaxlab::io { struct MeasuredTest; }
 
@@ -43,6 +45,11 @@ private:
     /// evaluation (index 0) left out; series 0 is the "localised" threshold line.
     void updateLocalisation(std::size_t test, const std::vector<Measurement>& rows);
     void addMeasuredSeries();
+    /// The panel's legend: a line sample and label per confining stress, the lab's dashes, the envelope.
+    void updateLegend();
+    QLabel* m_legend = nullptr;
+    QString m_envelope;   // the Mohr plot's failure envelope, empty when none
+    double m_strainEnd_pct = 0;   // the largest axial strain of the tests shown
     std::vector<std::unique_ptr<Plot>> m_plots;
     struct MeasuredCurve;
     std::vector<MeasuredCurve> m_measured;   // in plot units, kept to redraw after clear()

@@ -17,8 +17,8 @@
 #include <QtCharts/QValueAxis>
 
 #include <nlohmann/json.hpp>
-#include <sstream>
 
+#include "field_labels.h"
 #include "triaxlab/grain_size.h"
 #include "triaxlab/io/config_json.h"
 
@@ -31,15 +31,16 @@ QString sectionTitle(const std::string& section) {
     static const std::map<std::string, QString> titles{
         {"material", "Material"}, {"grain_size", "Grain size curve"}, {"specimen", "Specimen"},
         {"boundary", "Boundary"}, {"contact", "Contact model and effects"}, {"protocol", "Protocol"},
-        {"output", "Output"}};
+        {"output", "Output"}, {"calibration", "Calibration (diagnose, calibrate)"}};
     auto it = titles.find(section);
     return it == titles.end() ? QString::fromStdString(section) : it->second;
 }
 
+// Each number as the shortest text that reads back as the same double.
 std::string joinNumbers(const std::vector<double>& v) {
-    std::ostringstream s;
-    for (std::size_t i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
-    return s.str();
+    std::string s;
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + plots::shownValue(v[i], 0);
+    return s;
 }
 
 }  // namespace
@@ -105,17 +106,24 @@ void SetupPanel::buildForm() {
         } else {
             editor = new QLineEdit;
         }
+        // Numbers in the unit the label names (GPa for a modulus in Pa); texts and switches have none.
+        plots::FieldLabel label = plots::fieldLabel(path, f.unit);
+        if constexpr (!std::is_same_v<T, double>) label.exponent = 0;
+        if constexpr (!std::is_arithmetic_v<T> && !std::is_same_v<T, std::vector<double>>) label.unit.clear();
+        if constexpr (std::is_same_v<T, bool>) label.unit.clear();
+        if (label.exponent != 0) m_exponents[path] = label.exponent;
         QString tip = QString::fromStdString(f.help);
         if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>)
-            tip += QString("\nrange %1 .. %2 %3").arg(f.min).arg(f.max).arg(f.unit);
+            tip += QString::fromStdString("\nrange " + plots::shownValue(f.min, label.exponent) + " .. " +
+                                          plots::shownValue(f.max, label.exponent) + (label.unit.empty() ? "" : " " + label.unit));
+        tip += QString::fromStdString("\nconfig field " + path);
         editor->setToolTip(tip);
         editor->setObjectName(QString::fromStdString(path));
         m_fields[path] = editor;
-        const std::string name = path.substr(dot + 1);
-        const std::string unit = std::string(f.unit).empty() || std::string(f.unit) == "-" ? "" : " [" + std::string(f.unit) + "]";
-        auto* label = new QLabel(QString::fromStdString(name + unit));
-        label->setToolTip(tip);
-        forms[section]->addRow(label, editor);
+        auto* caption = new QLabel(QString::fromStdString(plots::labelText(label)));
+        caption->setToolTip(tip);
+        caption->setBuddy(editor);
+        forms[section]->addRow(caption, editor);
     });
     layout->addWidget(toolbox, 1);
     m_status = new QLabel;
@@ -145,8 +153,11 @@ void SetupPanel::setConfig(const SimulationConfig& config) {
             else static_cast<QLineEdit*>(it->second)->setText(QString::fromStdString(ref));
         } else if constexpr (std::is_same_v<T, std::vector<double>>) {
             static_cast<QLineEdit*>(it->second)->setText(QString::fromStdString(joinNumbers(ref)));
+        } else if constexpr (std::is_integral_v<T>) {
+            static_cast<QLineEdit*>(it->second)->setText(QString::number(ref));
         } else {
-            static_cast<QLineEdit*>(it->second)->setText(QString::number(static_cast<double>(ref), 'g', 10));
+            const auto exponent = m_exponents.find(f.path);
+            static_cast<QLineEdit*>(it->second)->setText(QString::fromStdString(plots::shownValue(ref, exponent == m_exponents.end() ? 0 : exponent->second)));
         }
     });
     m_curve->blockSignals(true);
@@ -177,8 +188,11 @@ std::string SetupPanel::formJson() const {
             if (auto* combo = qobject_cast<QComboBox*>(it->second)) doc[ptr] = combo->currentText().toStdString();
             else doc[ptr] = static_cast<QLineEdit*>(it->second)->text().toStdString();
         } else {
-            // Numbers (and lists) as typed: the config reader checks and explains them.
-            const std::string text = static_cast<QLineEdit*>(it->second)->text().toStdString();
+            // Numbers (and lists) as typed: the config reader checks and explains them. A number
+            // shown in another unit moves back by its decimal point, so it arrives as typed.
+            std::string text = static_cast<QLineEdit*>(it->second)->text().toStdString();
+            if (const auto exponent = m_exponents.find(f.path); exponent != m_exponents.end())
+                if (const auto stored = plots::shiftDecimal(text, exponent->second)) text = *stored;
             const std::string wrapped = std::is_same_v<T, std::vector<double>> ? "[" + text + "]" : text;
             try {
                 doc[ptr] = nlohmann::json::parse(wrapped);

@@ -1,6 +1,7 @@
 #pragma once
 // Specimen set-up: every configuration field as a form row built from the engine's field
-// list (visitFields: name, unit, range, help), the grain size curve as an editable table with
+// list (visitFields: name, unit, range, help), labelled for a person ("Shear modulus G [GPa]",
+// plots::fieldLabel) with the help as tooltip, the grain size curve as an editable table with
 // a log-scale plot of the original and the cut, upscaled curve. Invalid values are marked at
 // the field with the reason.
 #include <QWidget>
@@ -34,6 +35,7 @@ private:
     void markField(const std::string& path, const QString& reason);
 
     std::map<std::string, QWidget*> m_fields;   // path -> editor
+    std::map<std::string, int> m_exponents;     // path -> shown value = stored / 10^exponent (others: as stored)
     QTableWidget* m_curve = nullptr;
     QtCharts::QChartView* m_curvePlot = nullptr;
     QLabel* m_status = nullptr;

@@ -1,4 +1,6 @@
 #include "compare_plots.h"
+#include "chart_style.h"
+#include "palette.h"
 #include "save_image.h"
 
 #include "triaxlab/analysis.h"
@@ -20,15 +22,6 @@
 namespace triaxlab::plots {
 using namespace QtCharts;
 
-namespace {
-
-QColor testColour(int k) {
-    static const QColor colours[] = {QColor(31, 119, 180), QColor(214, 39, 40), QColor(44, 160, 44), QColor(148, 103, 189),
-                                     QColor(255, 127, 14), QColor(140, 86, 75)};
-    return colours[k % 6];
-}
-
-}  // namespace
 
 QImage renderChart(QChart* chart, QSize size) {
     QChartView view(chart);   // owns the chart from here
@@ -44,12 +37,13 @@ QImage renderChart(QChart* chart, QSize size) {
 
 QChart* comparisonChart(const std::vector<ComparedTest>& tests, bool volumetric) {
     auto* chart = new QChart;
-    chart->setTitle(volumetric ? "volumetric strain (compression +); shaded: model fails" : "deviatoric stress; shaded: model fails");
-    chart->legend()->setAlignment(Qt::AlignBottom);
+    chart->setTitle(volumetric ? "Volumetric strain (shaded: model fails)" : "Deviatoric stress q (shaded: model fails)");
+    // A column at the side: "400 kPa model" and "400 kPa lab" for each test do not fit one row.
+    chart->legend()->setAlignment(Qt::AlignRight);
     auto* x = new QValueAxis;
     auto* y = new QValueAxis;
-    x->setTitleText("eps_a [%]");
-    y->setTitleText(volumetric ? "eps_v [%]" : "q [kPa]");
+    x->setTitleText("axial strain eps_a [%]");
+    y->setTitleText(volumetric ? "eps_v [%] (+ = compression)" : "q [kPa]");
     chart->addAxis(x, Qt::AlignBottom);
     chart->addAxis(y, Qt::AlignLeft);
     double xmax = 0, ymin = 0, ymax = 0;
@@ -59,23 +53,24 @@ QChart* comparisonChart(const std::vector<ComparedTest>& tests, bool volumetric)
         for (double v : volumetric ? t.measuredEv_pct : t.measuredQ_kPa) ymin = std::min(ymin, v), ymax = std::max(ymax, v);
         for (double v : volumetric ? t.modelEv_pct : t.modelQ_kPa) ymin = std::min(ymin, v), ymax = std::max(ymax, v);
     }
-    const double pad = 0.05 * (ymax - ymin);
+    setNiceRange(x, 0, xmax);
+    setNiceRange(y, ymin, ymax);
     // Failing ranges first, under the curves: a translucent band over the whole height.
-    int k = 0;
+    std::size_t k = 0;
     for (const ComparedTest& t : tests) {
         for (const auto& [from, to] : volumetric ? t.evFails_pct : t.qFails_pct) {
             auto* upper = new QLineSeries;
             auto* lower = new QLineSeries;
-            upper->append(from, ymax + pad);
-            upper->append(to, ymax + pad);
-            lower->append(from, ymin - pad);
-            lower->append(to, ymin - pad);
+            upper->append(from, y->max());
+            upper->append(to, y->max());
+            lower->append(from, y->min());
+            lower->append(to, y->min());
             auto* band = new QAreaSeries(upper, lower);
             QColor c = testColour(k);
             c.setAlpha(40);
             band->setBrush(c);
             band->setPen(Qt::NoPen);
-            band->setName(QString("fails at %1 kPa").arg(t.sigma3_kPa));
+            band->setName(QString("fails at %1").arg(stressLabel(t.sigma3_kPa)));
             chart->addSeries(band);
             band->attachAxis(x);
             band->attachAxis(y);
@@ -88,13 +83,11 @@ QChart* comparisonChart(const std::vector<ComparedTest>& tests, bool volumetric)
         const QColor c = testColour(k++);
         auto add = [&](const std::vector<double>& xs, const std::vector<double>& ys, bool model) {
             auto* line = new QLineSeries;
-            QPen pen(c, model ? 2.2 : 1.6);
-            if (!model) pen.setStyle(Qt::DashLine);
-            line->setPen(pen);
+            line->setPen(model ? modelPen(c, 2.2) : measuredPen(c, 1.8));
             QList<QPointF> points;
             for (std::size_t i = 0; i < std::min(xs.size(), ys.size()); ++i) points.append(QPointF(xs[i], ys[i]));
             line->append(points);
-            line->setName(QString("%1 %2").arg(t.sigma3_kPa).arg(model ? "model" : "lab"));
+            line->setName(stressLabel(t.sigma3_kPa) + (model ? " model" : " lab"));
             chart->addSeries(line);
             line->attachAxis(x);
             line->attachAxis(y);
@@ -102,10 +95,7 @@ QChart* comparisonChart(const std::vector<ComparedTest>& tests, bool volumetric)
         add(t.modelStrain_pct, volumetric ? t.modelEv_pct : t.modelQ_kPa, true);
         add(t.measuredStrain_pct, volumetric ? t.measuredEv_pct : t.measuredQ_kPa, false);
     }
-    x->setRange(0, xmax);
-    y->setRange(ymin - pad, ymax + pad);
-    x->applyNiceNumbers();
-    y->applyNiceNumbers();
+    applyChartStyle(chart);
     return chart;
 }
 

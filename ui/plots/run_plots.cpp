@@ -13,6 +13,7 @@
 #include <regex>
 #include <stdexcept>
 
+#include "chart_style.h"
 #include "palette.h"
 #include "triaxlab/config.h"
 #include "triaxlab/io/writers.h"
@@ -42,8 +43,6 @@ Axes newChart(const QString& title, const QString& xTitle, const QString& yTitle
     a.y = new QValueAxis;
     a.x->setTitleText(xTitle);
     a.y->setTitleText(yTitle);
-    a.x->setLabelFormat("%.3g");
-    a.y->setLabelFormat("%.3g");
     a.chart->addAxis(a.x, Qt::AlignBottom);
     a.chart->addAxis(a.y, Qt::AlignLeft);
     return a;
@@ -66,25 +65,8 @@ struct Range {
     bool empty() const { return lo > hi; }
 };
 
-// The data's range widened to whole steps of 1, 2 or 5 x 10^n, about five of them, with a tick
-// at each: QValueAxis::applyNiceNumbers pads further and leaves a -200 kPa half-axis under a
-// q curve that starts at -0.01. Ends a hair past a step (under 1 % of the range: a q of -0.01
-// kPa at the start, a final strain of 3.002 %) stay on that step; the overshoot is sub-pixel.
 void fit(QValueAxis* axis, const Range& r) {
-    if (r.empty()) return;
-    double lo = r.lo, hi = r.hi;
-    if (hi - lo < 1e-12) {
-        const double half = std::max(1e-9, 0.1 * std::abs(hi));
-        lo -= half;
-        hi += half;
-    }
-    const double raw = (hi - lo) / 5, decade = std::pow(10.0, std::floor(std::log10(raw)));
-    const double step = decade * (raw <= decade ? 1 : raw <= 2 * decade ? 2 : raw <= 5 * decade ? 5 : 10);
-    const double slack = 0.01 * (hi - lo) / step;
-    lo = step * std::floor(lo / step + slack);
-    hi = step * std::ceil(hi / step - slack);
-    axis->setRange(lo, hi);
-    axis->setTickCount(static_cast<int>(std::lround((hi - lo) / step)) + 1);
+    if (!r.empty()) setNiceRange(axis, r.lo, r.hi);
 }
 
 using Coordinate = std::function<double(const Measurement&)>;
@@ -182,6 +164,7 @@ std::unique_ptr<QChart> curveChart(const std::vector<RunTest>& tests, const QStr
     }
     fit(a.x, xr);
     fit(a.y, yr);
+    applyChartStyle(a.chart.get());
     return std::move(a.chart);
 }
 
@@ -194,7 +177,7 @@ std::unique_ptr<QChart> localisationChart(const std::vector<RunTest>& tests) {
     auto* inclination = new QValueAxis;
     inclination->setTitleText("inclination [deg] (dotted)");
     inclination->setGridLineVisible(false);   // the index's grid is the chart's
-    inclination->setLabelFormat("%.3g");
+    inclination->setLabelFormat("%.0f");
     inclination->setRange(0, 90);
     inclination->setTickCount(7);
     a.chart->addAxis(inclination, Qt::AlignRight);
@@ -202,8 +185,11 @@ std::unique_ptr<QChart> localisationChart(const std::vector<RunTest>& tests) {
     for (const RunTest& t : tests)
         for (const Measurement& m : t.rows)
             if (std::isfinite(m.band.contrast)) top = std::max(top, std::ceil(2.0 * m.band.contrast) / 2.0);
+    a.y->setTickInterval(niceStep(top - 1.0, 6));
+    a.y->setTickAnchor(1.0);
+    a.y->setTickType(QValueAxis::TicksDynamic);
+    a.y->setLabelFormat(plainLabelFormat(a.y->tickInterval()));
     a.y->setRange(0.8, top);
-    a.y->setTickCount(7);
     Range xr;
     xr.add(0);   // from the start of shearing, as the q and eps_v plots
     bool anyInclination = false;
@@ -235,6 +221,7 @@ std::unique_ptr<QChart> localisationChart(const std::vector<RunTest>& tests) {
     dashed.setStyle(Qt::DashLine);
     addLine(*a.chart, a.x, a.y, {{a.x->min(), threshold}, {a.x->max(), threshold}}, dashed,
             QString("localised above %1").arg(threshold, 0, 'f', 2));
+    applyChartStyle(a.chart.get());
     return std::move(a.chart);
 }
 
@@ -287,7 +274,7 @@ std::vector<NamedChart> runCharts(const std::vector<RunTest>& tests) {
     charts.push_back({"q_eps_a", curveChart(tests, "Deviatoric stress", strain, "deviatoric stress q [kPa]",
                                             [](const Measurement& m) { return 100 * m.axialStrain; },
                                             [](const Measurement& m) { return m.q / 1e3; })});
-    charts.push_back({"eps_v_eps_a", curveChart(tests, "Volumetric strain (compression +)", strain, "volumetric strain eps_v [%]",
+    charts.push_back({"eps_v_eps_a", curveChart(tests, "Volumetric strain", strain, "volumetric strain eps_v [%] (+ = compression)",
                                                 [](const Measurement& m) { return 100 * m.axialStrain; },
                                                 [](const Measurement& m) { return 100 * m.volumetricStrain; })});
     charts.push_back({"stress_path", curveChart(tests, "Stress path", "mean stress p [kPa]", "deviatoric stress q [kPa]",

@@ -1,4 +1,6 @@
 #include "sweep_plots.h"
+#include "chart_style.h"
+#include "field_labels.h"
 #include "save_image.h"
 
 #include <QChart>
@@ -39,17 +41,30 @@ QColor familyColour(int k, int n) {
     return QColor(mix(ramp[i].red(), ramp[i + 1].red()), mix(ramp[i].green(), ramp[i + 1].green()), mix(ramp[i].blue(), ramp[i + 1].blue()));
 }
 
-// "material.shear_modulus_Pa" -> "shear_modulus_Pa": axis titles without the section.
-QString shortName(const std::string& path) {
-    const auto dot = path.rfind('.');
-    return QString::fromStdString(dot == std::string::npos ? path : path.substr(dot + 1));
+// A field or column as a person reads it, with the factor from its stored unit to the shown one
+// ("material.shear_modulus_Pa" -> "Shear modulus G [GPa]", values / 1e9).
+struct Shown {
+    FieldLabel label;
+    double scale = 1;   ///< stored value / scale = shown value
+    QString name() const { return QString::fromStdString(label.name); }
+    QString title() const { return QString::fromStdString(labelText(label)); }
+};
+
+Shown shown(const std::string& path) {
+    Shown s;
+    s.label = fieldLabel(path);
+    s.scale = std::pow(10.0, s.label.exponent);
+    return s;
 }
 
-// A varied value as it reads on a legend: numbers with 4 significant digits.
-QString valueText(const std::string& text) {
+// A varied value as it reads on a legend: numbers in the field's shown unit ("G 1 GPa").
+QString valueText(const std::string& path, const std::string& text) {
     bool isNumber = false;
     const double v = QString::fromStdString(text).toDouble(&isNumber);
-    return isNumber ? QString::number(v, 'g', 4) : QString::fromStdString(text);
+    if (!isNumber) return QString::fromStdString(text);
+    const Shown s = shown(path);
+    const QString unit = QString::fromStdString(s.label.unit);
+    return QString::number(v / s.scale, 'g', 4) + (unit.isEmpty() ? QString() : " " + unit);
 }
 
 std::unique_ptr<QChart> newChart(const QString& title) {
@@ -69,17 +84,17 @@ void attach(QChart& chart, QAbstractSeries* series, QAbstractAxis* x, QAbstractA
 std::unique_ptr<QChart> relationChart(const json& relation) {
     const bool power = relation["kind"] == "power_law";
     const std::string family = relation["family"].get<std::string>();
-    auto chart = newChart(QString("%1 against %2%3").arg(shortName(relation["y"]), shortName(relation["x"]),
-                                                          family.empty() ? QString() : ", by " + shortName(family)));
+    const Shown xs = shown(relation["x"]), ys = shown(relation["y"]);
+    auto chart = newChart(QString("%1 against %2%3").arg(ys.name(), xs.name(), family.empty() ? QString() : ", by " + shown(family).name()));
     QAbstractAxis* x;
     QAbstractAxis* y;
     double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
     for (const json& f : relation["fits"])
         for (std::size_t i = 0; i < f["x"].size(); ++i) {
-            xmin = std::min(xmin, f["x"][i].get<double>());
-            xmax = std::max(xmax, f["x"][i].get<double>());
-            ymin = std::min(ymin, f["y"][i].get<double>());
-            ymax = std::max(ymax, f["y"][i].get<double>());
+            xmin = std::min(xmin, f["x"][i].get<double>() / xs.scale);
+            xmax = std::max(xmax, f["x"][i].get<double>() / xs.scale);
+            ymin = std::min(ymin, f["y"][i].get<double>() / ys.scale);
+            ymax = std::max(ymax, f["y"][i].get<double>() / ys.scale);
         }
     if (power) {
         auto* lx = new QLogValueAxis;
@@ -87,8 +102,8 @@ std::unique_ptr<QChart> relationChart(const json& relation) {
         // Labels sit at powers of the base: a range under a decade needs a finer base.
         lx->setBase(xmax >= 10 * xmin ? 10.0 : 2.0);
         ly->setBase(ymax >= 10 * ymin ? 10.0 : 2.0);
-        lx->setLabelFormat("%.3g");
-        ly->setLabelFormat("%.3g");
+        lx->setLabelFormat("%g");
+        ly->setLabelFormat("%g");
         lx->setMinorTickCount(8);
         ly->setMinorTickCount(8);
         if (xmin < xmax) lx->setRange(xmin / 1.2, xmax * 1.2);
@@ -98,16 +113,14 @@ std::unique_ptr<QChart> relationChart(const json& relation) {
     } else {
         auto* vx = new QValueAxis;
         auto* vy = new QValueAxis;
-        const double px = 0.08 * std::max(1e-12, xmax - xmin), py = 0.08 * std::max(1e-12, ymax - ymin);
-        if (xmin <= xmax) vx->setRange(xmin - px, xmax + px);
-        if (ymin <= ymax) vy->setRange(ymin - py, ymax + py);
-        vx->applyNiceNumbers();
-        vy->applyNiceNumbers();
+        const double px = 0.05 * std::max(1e-12, xmax - xmin), py = 0.05 * std::max(1e-12, ymax - ymin);
+        if (xmin <= xmax) setNiceRange(vx, xmin - px, xmax + px);
+        if (ymin <= ymax) setNiceRange(vy, ymin - py, ymax + py);
         x = vx;
         y = vy;
     }
-    x->setTitleText(shortName(relation["x"]));
-    y->setTitleText(shortName(relation["y"]));
+    x->setTitleText(xs.title());
+    y->setTitleText(ys.title());
     chart->addAxis(x, Qt::AlignBottom);
     chart->addAxis(y, Qt::AlignLeft);
     const int n = static_cast<int>(relation["fits"].size());
@@ -118,15 +131,18 @@ std::unique_ptr<QChart> relationChart(const json& relation) {
         points->setMarkerSize(9);
         points->setColor(colour);
         points->setBorderColor(colour.darker(130));
-        for (std::size_t i = 0; i < f["x"].size(); ++i) points->append(f["x"][i].get<double>(), f["y"][i].get<double>());
-        QString label = family.empty() ? QString() : shortName(family) + " " + valueText(f["family"].get<std::string>()) + ", ";
-        label += QString("%1 kPa").arg(f["sigma3_kPa"].get<double>());
+        for (std::size_t i = 0; i < f["x"].size(); ++i) points->append(f["x"][i].get<double>() / xs.scale, f["y"][i].get<double>() / ys.scale);
+        QString label = family.empty() ? QString() : shown(family).name() + " " + valueText(family, f["family"].get<std::string>()) + ", ";
+        label += stressLabel(f["sigma3_kPa"].get<double>());
         points->setName(label);
         attach(*chart, points, x, y);
         if (!f["valid"].get<bool>()) continue;
         auto* line = new QLineSeries;
         line->setPen(QPen(colour, 2));
-        const double a = f.value("a", 0.0), b = f.value("b", 0.0), c0 = f.value("intercept", 0.0), c1 = f.value("slope", 0.0);
+        // The fit in the shown units: y/t = (a s^b / t) (x/s)^b, and y/t = c0/t + (c1 s/t) (x/s).
+        const double b = f.value("b", 0.0);
+        const double a = f.value("a", 0.0) * std::pow(xs.scale, b) / ys.scale;
+        const double c0 = f.value("intercept", 0.0) / ys.scale, c1 = f.value("slope", 0.0) * xs.scale / ys.scale;
         for (int i = 0; i <= 40; ++i) {
             const double t = i / 40.0;
             const double xv = power ? std::exp(std::log(xmin) + t * (std::log(xmax) - std::log(xmin))) : xmin + t * (xmax - xmin);
@@ -136,6 +152,7 @@ std::unique_ptr<QChart> relationChart(const json& relation) {
                             : QString("%1 + %2 x, R\u00b2 %3").arg(c0, 0, 'g', 4).arg(c1, 0, 'g', 4).arg(f["r2"].get<double>(), 0, 'f', 3));
         attach(*chart, line, x, y);
     }
+    applyChartStyle(chart.get());
     return chart;
 }
 
@@ -167,11 +184,12 @@ std::vector<NamedChart> sweepCharts(const QString& sweepDir) {
             return a.first.isNumber && b.first.isNumber && a.first.number < b.first.number;
         });
         for (double s3 : cases.front().config.protocol.confining_kPa) {
-            auto chart = newChart(QString("%1 against %2 at %3 kPa").arg(QString::fromStdString(family.y), QString::fromStdString(family.x)).arg(s3));
+            const Shown xShown = shown(family.x), yShown = shown(family.y);
+            auto chart = newChart(QString("%1 against %2 at %3").arg(yShown.name(), xShown.name(), stressLabel(s3)));
             auto* x = new QValueAxis;
             auto* y = new QValueAxis;
-            x->setTitleText(QString::fromStdString(family.x));
-            y->setTitleText(QString::fromStdString(family.y));
+            x->setTitleText(xShown.title());
+            y->setTitleText(yShown.title());
             chart->addAxis(x, Qt::AlignBottom);
             chart->addAxis(y, Qt::AlignLeft);
             double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
@@ -186,7 +204,7 @@ std::vector<NamedChart> sweepCharts(const QString& sweepDir) {
             auto restOf = [&](const io::SweepCase& c) {
                 QString rest;
                 for (const auto& [p, v] : c.values)
-                    if (p != family.family) rest += (rest.isEmpty() ? "" : " ") + shortName(p) + "=" + valueText(v.is_string() ? v.get<std::string>() : v.dump());
+                    if (p != family.family) rest += (rest.isEmpty() ? "" : ", ") + shown(p).name() + " " + valueText(p, v.is_string() ? v.get<std::string>() : v.dump());
                 return rest.toStdString();
             };
             for (const auto& [value, c] : members) {
@@ -210,22 +228,22 @@ std::vector<NamedChart> sweepCharts(const QString& sweepDir) {
                 line->setPen(pen);
                 QList<QPointF> points;
                 for (std::size_t i = 0; i < std::min(xs->size(), ys->size()); ++i) {
-                    points.append(QPointF((*xs)[i], (*ys)[i]));
-                    xmin = std::min(xmin, (*xs)[i]);
-                    xmax = std::max(xmax, (*xs)[i]);
-                    ymin = std::min(ymin, (*ys)[i]);
-                    ymax = std::max(ymax, (*ys)[i]);
+                    const double xv = (*xs)[i] / xShown.scale, yv = (*ys)[i] / yShown.scale;
+                    points.append(QPointF(xv, yv));
+                    xmin = std::min(xmin, xv);
+                    xmax = std::max(xmax, xv);
+                    ymin = std::min(ymin, yv);
+                    ymax = std::max(ymax, yv);
                 }
                 line->append(points);
                 const QString rest = QString::fromStdString(restOf(*c));
                 line->setName(family.family.empty() ? QString::fromStdString(c->label())
-                                                    : shortName(family.family) + " " + valueText(value.text) + (rest.isEmpty() ? "" : ", " + rest));
+                                                    : shown(family.family).name() + " " + valueText(family.family, value.text) + (rest.isEmpty() ? "" : ", " + rest));
                 attach(*chart, line, x, y);
             }
-            if (xmin <= xmax) x->setRange(xmin, xmax);
-            if (ymin <= ymax) y->setRange(std::min(0.0, ymin), ymax);
-            x->applyNiceNumbers();
-            y->applyNiceNumbers();
+            if (xmin <= xmax) setNiceRange(x, xmin, xmax);
+            if (ymin <= ymax) setNiceRange(y, std::min(0.0, ymin), ymax);
+            applyChartStyle(chart.get());
             charts.push_back({QString::fromStdString(family.name) + QString("_%1kPa").arg(std::llround(s3)), std::move(chart)});
         }
     }

@@ -3,6 +3,7 @@
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkOpenGLSphereMapper.h>
@@ -113,14 +114,23 @@ const ShearBand& Scene::band() const { return m->band; }
 void Scene::show(const Snapshot& snapshot, const SceneOptions& options) {
     const std::vector<double> values = colorValues(snapshot, options.color, options.reference.get());
     vtkSmartPointer<vtkPolyData> spheres = spherePolyData(snapshot, options, values);
-    double range[2] = {0, 1};
-    if (spheres->GetNumberOfPoints() > 0) spheres->GetPointData()->GetArray("color")->GetRange(range);
-    if (range[1] <= range[0]) range[1] = range[0] + (range[0] == 0 ? 1.0 : std::abs(range[0]) * 1e-3);
+    // The range of the spheres shown (a half cut hides some), round labels, and no range of
+    // rounding noise for a field that is still zero.
+    std::vector<double> shown;
+    if (auto* colour = spheres->GetPointData()->GetArray("color"))
+        for (vtkIdType k = 0; k < colour->GetNumberOfTuples(); ++k) shown.push_back(colour->GetTuple1(k));
+    const ColorScale scale = colorScale(options.color, shown, referenceApplies(snapshot, options.reference.get()));
+    const double range[2] = {scale.min, scale.max};
     m->range = {range[0], range[1]};
     m->sphereMapper->SetInputData(spheres);
     m->sphereMapper->SetScalarRange(range);
     m->lut->SetTableRange(range);
-    m->bar->SetTitle(colorFieldTitle(options.color).c_str());
+    m->bar->SetTitle(scale.title.c_str());
+    vtkNew<vtkDoubleArray> ticks;
+    for (double t : scale.ticks) ticks->InsertNextValue(t);
+    m->bar->SetCustomLabels(ticks);
+    m->bar->UseCustomLabelsOn();
+    m->bar->SetLabelFormat(scale.labelFormat.c_str());
     m->wallMapper->SetInputData(wallPolyData(snapshot, options));
     m->walls->SetVisibility(options.showWalls);
     const bool membrane = options.showWalls && snapshot.walls.membrane.active();

@@ -17,16 +17,25 @@
 namespace triaxlab::render {
 namespace {
 
-struct FieldInfo { ColorField field; const char* name; const char* title; };
+// `resolution`: a spread below it is rounding, not a field (a nanometre of displacement, a
+// micro-degree of rotation); `sinceShearing`: measured from the start of shearing or the
+// strain reference, so zero everywhere until then.
+struct FieldInfo { ColorField field; const char* name; const char* title; double resolution; bool sinceShearing; };
 const FieldInfo kFields[] = {
-    {ColorField::Radius, "radius", "radius [mm]"},
-    {ColorField::Displacement, "displacement", "displacement [mm]"},
-    {ColorField::Rotation, "rotation", "rotation [deg]"},
-    {ColorField::Velocity, "velocity", "speed [mm/s]"},
-    {ColorField::ContactForce, "contact_force", "contact force [N]"},
-    {ColorField::ShearStrain, "shear_strain", "local shear strain [%]"},
-    {ColorField::D2min, "d2min", "non-affine residual D2min [-]"},
+    {ColorField::Radius, "radius", "radius [mm]", 1e-9, false},
+    {ColorField::Displacement, "displacement", "displacement [mm]", 1e-6, true},
+    {ColorField::Rotation, "rotation", "rotation [deg]", 1e-6, true},
+    {ColorField::Velocity, "velocity", "speed [mm/s]", 1e-6, false},
+    {ColorField::ContactForce, "contact_force", "contact force [N]", 1e-9, false},
+    {ColorField::ShearStrain, "shear_strain", "local shear strain [%]", 1e-6, true},
+    {ColorField::D2min, "d2min", "non-affine residual D2min [-]", 1e-12, true},
 };
+
+const FieldInfo& infoOf(ColorField field) {
+    for (const auto& f : kFields)
+        if (f.field == field) return f;
+    return kFields[0];
+}
 
 // Normal of the cut plane: points x with cutNormal . x > 0 are in front of it.
 Vec3 cutNormal(const SceneOptions& o) {
@@ -77,6 +86,43 @@ std::optional<CameraView> cameraViewFromName(std::string_view name) {
     if (name == "top") return CameraView::Top;
     if (name == "iso") return CameraView::Iso;
     return std::nullopt;
+}
+
+ColorScale colorScale(ColorField field, const std::vector<double>& values, bool fromReference) {
+    const FieldInfo& info = infoOf(field);
+    ColorScale scale;
+    scale.title = info.title;
+    double lo = 1e300, hi = -1e300;
+    for (double v : values)
+        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    const double size = std::max(std::abs(lo), std::abs(hi));
+    if (lo > hi || size <= info.resolution) {
+        // Nothing to tell apart: a fixed range, and the title says why it is flat.
+        lo = 0;
+        hi = 1;
+        if (info.sinceShearing) scale.title += fromReference ? ": 0 (measured from the reference)" : ": 0 (measured from the start of shearing)";
+        else if (!values.empty()) scale.title += ": 0 everywhere";
+    } else if (hi - lo <= std::max(info.resolution, 1e-6 * size)) {
+        const double centre = 0.5 * (lo + hi), half = 0.05 * std::abs(centre);
+        lo = centre - half;
+        hi = centre + half;
+        scale.title += ": one value";
+    }
+    scale.min = lo;
+    scale.max = hi;
+    // Round label values: at most 6 intervals, ticks on multiples of the step inside the range.
+    const double raw = (hi - lo) / 6, decade = std::pow(10.0, std::floor(std::log10(raw)));
+    double step = 10 * decade;
+    for (double m : {1.0, 2.0, 5.0})
+        if (raw <= m * decade * (1 + 1e-9)) {
+            step = m * decade;
+            break;
+        }
+    for (auto k = static_cast<long long>(std::ceil(lo / step - 1e-9)); k * step <= hi + 1e-9 * step; ++k)
+        scale.ticks.push_back(static_cast<double>(k) * step);
+    const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
+    scale.labelFormat = decimals > 4 || std::abs(hi) >= 1e6 ? "%.3g" : "%." + std::to_string(decimals) + "f";
+    return scale;
 }
 
 bool referenceApplies(const Snapshot& s, const Snapshot* reference) {

@@ -17,6 +17,19 @@ namespace triaxlab::render {
 /// and rotation are measured from `reference` when referenceApplies(), else from the start of
 /// shearing (rotation: as accumulated).
 std::vector<double> colorValues(const Snapshot& snapshot, ColorField field, const Snapshot* reference = nullptr);
+/// What the colour bar shows for these values of a field.
+struct ColorScale {
+    double min = 0, max = 1;     ///< the colour range [unit of colorFieldTitle()]
+    std::string title;           ///< colorFieldTitle(), with what a flat field means
+    std::vector<double> ticks;   ///< labelled values: round steps of 1, 2 or 5 x 10^k inside [min, max]
+    std::string labelFormat;     ///< printf format of the labels ("%.1f")
+};
+/// The colour bar of `values` of `field`: their range with round labels. A field that is zero
+/// everywhere (displacement, rotation, local strain or D2min before shearing starts, or at the
+/// strain reference itself: `fromReference`) shows 0 .. 1 and says so in the title; one value
+/// everywhere gets a margin around it. Never a range of rounding noise such as 0 .. 1e-13.
+ColorScale colorScale(ColorField field, const std::vector<double>& values, bool fromReference = false);
+
 /// Whether `reference` (may be null) can be the strain reference of `snapshot`: the same spheres.
 bool referenceApplies(const Snapshot& snapshot, const Snapshot* reference);
 /// Local strain of each sphere since the reference (as colorValues), neighbours within three
