@@ -5,6 +5,7 @@
 #include <cstring>
 #include <iomanip>
 #include <sstream>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include "triaxlab/config.h"
@@ -77,7 +78,15 @@ void AtomicFile::commit() {
     errno = 0;
     m_out.flush();
     m_out.close();
-    const bool written = !m_out.fail();
+    bool written = !m_out.fail();
+    if (written) {
+        // On the disk before it replaces the earlier file: a power cut after the rename must
+        // not leave an empty file where a result was (the rename itself is then made durable
+        // by syncing the folder).
+        const int fd = ::open(m_temporary.c_str(), O_RDONLY | O_CLOEXEC);
+        written = fd >= 0 && ::fsync(fd) == 0;
+        if (fd >= 0) ::close(fd);
+    }
     std::error_code ec;
     if (!written) {
         const std::string why = reason();
@@ -90,6 +99,11 @@ void AtomicFile::commit() {
     if (ec) {
         fs::remove(m_temporary, ec);
         throw std::runtime_error(m_path.string() + ": cannot put the written file in place: " + ec.message());
+    }
+    const fs::path folder = m_path.has_parent_path() ? m_path.parent_path() : fs::path(".");
+    if (const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dir >= 0) {
+        ::fsync(dir);   // best effort: some file systems cannot sync a folder
+        ::close(dir);
     }
 }
 

@@ -25,7 +25,7 @@ std::string readInputFile(const std::string& path, const char* what, std::uintma
 void checkInputFile(const std::string& path, const char* what, std::uintmax_t maxBytes = kMaxInputBytes);
 
 /// A result file written whole or not at all. Write into stream(), then commit(): close,
-/// check, rename over `path`. Without commit() the temporary file is removed and `path` is
+/// check, sync to the disk, rename over `path` (and sync its folder). Without commit() the temporary file is removed and `path` is
 /// left as it was. Errors are std::runtime_error naming the file and the system's reason.
 class AtomicFile {
 public:
