@@ -151,7 +151,7 @@ int compareCommand(const CompareOptions& o) {
     std::printf("error %.3f (mean of (error_q + error_ev) / 2)\n", io::overallError(tests));
     for (std::size_t i = 0; i < tests.size(); ++i) {
         const auto& c = tests[i];
-        std::printf("%s, sigma3 %.0f kPa: error_q %.3f, error_ev %.3f; q_peak %.0f vs %.0f kPa, phi %.1f vs %.1f deg, psi %.1f vs %.1f deg\n",
+        std::printf("%s, sigma3 %.0f kPa: error_q %.3f, error_ev %.3f; model vs lab: q_peak %.0f vs %.0f kPa, phi %.1f vs %.1f deg, psi %.1f vs %.1f deg\n",
                     set[i].name.c_str(), c.sigma3_kPa, c.errorQ, c.errorEv, c.model.q_peak_kPa, c.measured.q_peak_kPa,
                     c.model.phi_peak_deg, c.measured.phi_peak_deg, c.model.psi_max_deg, c.measured.psi_max_deg);
         for (const auto& f : c.fails) std::printf("    fails: %s\n", f.text.c_str());

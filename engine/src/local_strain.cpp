@@ -18,7 +18,9 @@ LocalStrain computeLocalStrain(const std::vector<Vec3>& reference, const std::ve
     detail::PointGrid grid(cutoff);
     for (std::size_t i = 0; i < n; ++i) grid.insert(i, reference[i]);
     const double cut2 = cutoff * cutoff;
-#pragma omp parallel for schedule(dynamic, 64)
+// Serial below 20,000 spheres: a test thread that analyses its band must not start a team
+// of threads that waits on the cores the other tests run on.
+#pragma omp parallel for schedule(dynamic, 64) if (n >= 20000)
     for (std::size_t i = 0; i < n; ++i) {
         const Vec3& x0 = reference[i];
         Eigen::Matrix3d X = Eigen::Matrix3d::Zero(), Y = Eigen::Matrix3d::Zero();

@@ -196,7 +196,9 @@ std::vector<double> coarseGrain(const std::vector<Vec3>& x, const std::vector<do
     detail::PointGrid grid(radius);
     for (std::size_t i = 0; i < n; ++i) grid.insert(i, x[i]);
     const double r2 = radius * radius, twoSigma2 = 2.0 * 0.25 * r2;
-#pragma omp parallel for schedule(dynamic, 64)
+// Serial below 20,000 spheres: a test thread that analyses its band must not start a team
+// of threads that waits on the cores the other tests run on.
+#pragma omp parallel for schedule(dynamic, 64) if (n >= 20000)
     for (std::size_t i = 0; i < n; ++i) {
         double sum = 0, weight = 0;
         grid.forEachNear(x[i], [&](std::size_t j) {

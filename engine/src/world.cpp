@@ -259,7 +259,7 @@ void World::updateNeighbours() {
     const bool wallsMoved = reach + wallShift(m_walls, m_bottomAtBuild, m_topAtBuild, m_radiusOfWallAtBuild) >= m_skin;
     if (!m_needRebuild && 2.0 * reach < m_skin && !wallsMoved && m_positionAtBuild.size() == n) return;
     if (m_dropHistory) m_neighbours.clearHistory();
-    m_threads = static_cast<int>(std::clamp<std::size_t>(n / m_particlesPerThread, 1, static_cast<std::size_t>(m_requestedThreads)));
+    m_threads = threadsInUse();
     m_neighbours.build(m_particles, m_skin, m_threads);
     if (m_dropHistory) m_neighbours.clearHistory();
     m_positionAtBuild = m_particles.position;

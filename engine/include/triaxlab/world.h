@@ -3,6 +3,7 @@
 // its table of contents (Box2D's b2World_Step): updateNeighbours, computeForces (walls, then
 // the pairs summed straight into the spheres' forces, slab by slab: neighbour_list.h),
 // integrate, controlWalls; each stage is timed into a StepProfile.
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -117,10 +118,16 @@ public:
     /// particlesPerThread spheres per thread, default 2048), where waking threads costs more
     /// than it saves and busy-waiting threads on a loaded machine cost ten times the step.
     void setThreads(int threads, std::size_t particlesPerThread = 2048) {
-        m_requestedThreads = m_threads = threads < 1 ? 1 : threads;
+        m_requestedThreads = threads < 1 ? 1 : threads;
         m_particlesPerThread = particlesPerThread < 1 ? 1 : particlesPerThread;
+        m_threads = threadsInUse();   // at once: not only from the next pair list build
     }
     int threads() const { return m_requestedThreads; }
+    /// Threads the step loop uses now: the requested ones, at most one per particlesPerThread spheres.
+    int threadsInUse() const {
+        const std::size_t byWork = m_particles.size() / m_particlesPerThread;
+        return static_cast<int>(std::clamp<std::size_t>(byWork, 1, static_cast<std::size_t>(m_requestedThreads)));
+    }
     /// Call after particles were added, removed or resized: the pair list is rebuilt and its
     /// history dropped at the next step.
     void invalidateNeighbours(bool dropHistory);

@@ -277,11 +277,26 @@ MeasuredTest readMeasuredCsv(const std::string& path) {
             if (const auto [it, fresh] = metadataLine.emplace(key, number_); !fresh)
                 fail(path, number_, "'# " + key + ":' again (first on line " + std::to_string(it->second) + "); keep one");
             t.metadata[key] = value;
+            // A number of the metadata, with a decimal comma as in the data ("0,62").
+            auto metadataNumber = [&](const char* name) {
+                std::string text = value;
+                if (text.find('.') == std::string::npos && std::count(text.begin(), text.end(), ',') == 1) text[text.find(',')] = '.';
+                std::size_t used = 0;
+                double v = 0;
+                try {
+                    v = std::stod(text, &used);
+                } catch (const std::exception&) {
+                    used = 0;
+                }
+                if (used == 0 || !trim(text.substr(used)).empty() || !std::isfinite(v))
+                    fail(path, number_, std::string("'# ") + name + ": " + value + "': not a number");
+                return v;
+            };
             if (key == "sigma3_kPa") {
-                t.sigma3_kPa = bounded(path, number_, "sigma3_kPa", number(path, number_, "sigma3_kPa", value), 1e-3, 1e5, "kPa");
+                t.sigma3_kPa = bounded(path, number_, "sigma3_kPa", metadataNumber("sigma3_kPa"), 1e-3, 1e5, "kPa");
                 haveSigma3 = true;
             } else if (key == "e0") {
-                t.e0 = bounded(path, number_, "e0", number(path, number_, "e0", value), 0.01, 5.0, "");
+                t.e0 = bounded(path, number_, "e0", metadataNumber("e0"), 0.01, 5.0, "");
             } else if (key == "name") {
                 t.name = value;
             } else if (key == "convention") {

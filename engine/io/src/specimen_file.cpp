@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -567,10 +568,18 @@ std::map<std::string, std::string> fieldTexts(SimulationConfig c) {
     std::map<std::string, std::string> out;
     visitFields(c, [&](const FieldSpec& spec, auto& ref) {
         using T = std::decay_t<decltype(ref)>;
+        // Numbers in their shortest form that reads back exactly: equal texts, equal values.
+        auto exact = [](double v) {
+            char text[32];
+            const auto end = std::to_chars(text, text + sizeof text, v).ptr;
+            return std::string(text, end);
+        };
         std::ostringstream s;
-        s.precision(17);
         if constexpr (std::is_same_v<T, std::vector<double>>) {
-            for (double v : ref) s << v << ' ';
+            for (std::size_t i = 0; i < ref.size(); ++i) s << (i ? ", " : "[") << exact(ref[i]);
+            s << (ref.empty() ? "[]" : "]");
+        } else if constexpr (std::is_same_v<T, double>) {
+            s << exact(ref);
         } else {
             s << ref;
         }
@@ -599,12 +608,24 @@ SimulationConfig configForSpecimens(const SimulationConfig* config, const std::v
         }
         if (!differ.empty()) {
             std::string list;
-            for (std::size_t i = 0; i < differ.size() && i < 8; ++i) list += (i ? ", " : "") + differ[i];
+            for (std::size_t i = 0; i < differ.size() && i < 8; ++i) {
+                const auto here = given.find(differ[i]);
+                list += (i ? ", " : "") + differ[i] + " (specimen " + own.at(differ[i]) + ", here " +
+                        (here == given.end() ? std::string("-") : here->second) + ")";
+            }
             if (differ.size() > 8) list += " and " + std::to_string(differ.size() - 8) + " more";
             throw ConfigError::located(differ.front(), paths[k] + ": the specimen was prepared under other values of " + list +
-                                                           ", which act before shearing; use its own config (run --from-specimen "
-                                                           "without a config) or prepare a new one");
+                                                           ", which act before shearing; shear it under its own config (leave "
+                                                           "the config out) or prepare a new specimen");
         }
+        const auto& listed = run.protocol.confining_kPa;
+        if (!listed.empty() && std::none_of(listed.begin(), listed.end(), [&](double kPa) {
+                return std::abs(1e3 * kPa - specimens[k].confining) <= 1e-6 * specimens[k].confining;
+            }))
+            throw ConfigError("protocol.confining_kPa", paths[k] + ": the specimen was consolidated at " +
+                                                            std::to_string(std::lround(specimens[k].confining / 1e3)) +
+                                                            " kPa and shears there, but protocol.confining_kPa does not list it "
+                                                            "(a test at another stress needs a specimen consolidated there)");
         for (std::size_t j = 0; j < k; ++j)
             if (std::abs(specimens[j].confining - specimens[k].confining) <= 1e-9 * specimens[k].confining)
                 throw ConfigError("", paths[k] + ": a second specimen at " + std::to_string(std::lround(specimens[k].confining / 1e3)) +

@@ -233,7 +233,29 @@ SweepSpec readSweep(const std::string& path, const std::vector<std::string>& ove
     }
     if (doc.contains("outputs")) {
         if (!doc["outputs"].is_array()) throw ConfigError("outputs", at("outputs") + ": expected a list of summary.json names");
-        for (const json& o : doc["outputs"]) spec.outputs.push_back(o.get<std::string>());
+        // A quantity no test reports would be an empty column: the names of a test's entry in
+        // summary.json (taken from a test that reports everything), or a config field.
+        static const std::set<std::string> known = [] {
+            SeriesResult probe;
+            TestResult t;
+            t.featuresValid = true;
+            t.measurements.resize(1);
+            t.measurements[0].band.spheres = 1;   // the band's keys too
+            t.specimenFile = "probe";
+            probe.tests.push_back(t);
+            std::set<std::string> names;
+            const json summary = summaryJson(SimulationConfig{}, probe);
+            for (const auto& [key, value] : summary["tests"][0].items()) names.insert(key);
+            SimulationConfig c;
+            visitFields(c, [&](const FieldSpec& f, auto&) { names.insert(f.path); });
+            return names;
+        }();
+        for (const json& o : doc["outputs"]) {
+            const std::string name = o.get<std::string>();
+            if (!known.count(name))
+                throw ConfigError("outputs", at("outputs") + ": '" + name + "' is not a quantity of summary.json's tests nor a config field (e.g. q_peak_kPa, E50_MPa, phi_peak_deg, psi_max_deg, porosity_at_shearing)");
+            spec.outputs.push_back(name);
+        }
     }
     auto nameOf = [](const json& e, const std::string& fallback) { return e.value("name", fallback); };
     if (doc.contains("relations")) {
