@@ -92,8 +92,8 @@ TriaxialTest::TriaxialTest(const TriaxialTest& o)
       m_preparationRests(o.m_preparationRests), m_preparationNote(o.m_preparationNote), m_maxInertial(o.m_maxInertial),
       m_platenSpeed(o.m_platenSpeed), m_ownModel(o.m_ownModel), m_nextBand(o.m_nextBand), m_band(o.m_band),
       m_bandStates(o.m_bandStates), m_referencePosition(o.m_referencePosition), m_measurements(o.m_measurements),
-      m_generationSteps(o.m_generationSteps), m_keepSpecimen(o.m_keepSpecimen), m_fromSpecimen(o.m_fromSpecimen),
-      m_specimen(o.m_specimen), m_lastStressError(o.m_lastStressError), m_lastUnbalanced(o.m_lastUnbalanced) {}
+      m_generationSteps(o.m_generationSteps), m_lastStressError(o.m_lastStressError), m_lastUnbalanced(o.m_lastUnbalanced),
+      m_keepSpecimen(o.m_keepSpecimen), m_fromSpecimen(o.m_fromSpecimen), m_specimen(o.m_specimen) {}
 
 TriaxialTest::TriaxialTest(const SimulationConfig& config, const Specimen& specimen)
     : m_config(config), m_world(config), m_initialWorld(config) {

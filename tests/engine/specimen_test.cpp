@@ -209,6 +209,13 @@ TEST(Specimen, DamagedAndForeignFilesAreRefusedWithTheReason) {
     wrongCount.insert(at + 10, "1");
     const std::string m = refusal(wrongCount);
     EXPECT_TRUE(m.find("counts.spheres") != std::string::npos || m.find("blocks[") != std::string::npos) << m;
+    // A changed value in the header (the time step) is damage too, as a changed block is.
+    std::string header2 = bytes;
+    const std::size_t dt = header2.find("\"time_step_s\":", header);
+    ASSERT_LT(dt, headerEnd);
+    const std::size_t digit = header2.find_first_of("123456789", dt + 14);
+    header2[digit] = header2[digit] == '9' ? '8' : char(header2[digit] + 1);
+    EXPECT_NE(refusal(header2).find("damaged"), std::string::npos);
     std::string badJson = bytes;
     badJson.insert(header + 1, "\"engine\": 1, ");
     EXPECT_NE(refusal(badJson).find("twice"), std::string::npos);

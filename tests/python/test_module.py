@@ -65,6 +65,8 @@ e = value_error(triaxlab.run, tiny, out_dir=f"{out}/run")
 assert "already holds a run of 'tiny'" in e and "force" in e, e
 e = value_error(triaxlab.run, from_specimens=[specimen], overrides={"material.friction": 0.6})
 assert "material.friction" in e and "test_100kPa.specimen" in e, e
+e = value_error(triaxlab.run, from_specimens=[specimen], out_dir=f"{out}/saved", force=True)
+assert "out_dir" in e and os.path.exists(specimen), e
 e = value_error(triaxlab.run, from_specimens=[f"{out}/no.specimen"])
 assert "no.specimen" in e, e
 e = value_error(triaxlab.run, "no-such-preset")

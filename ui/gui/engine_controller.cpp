@@ -81,11 +81,19 @@ void EngineController::saveSpecimen(const QString& path) {
 bool EngineController::ensureTests() {
     if (!m_haveConfig) return false;
     if (!m_specimens.empty()) {
-        if (m_tests.empty())
-            for (const Specimen& s : m_specimens) {
-                m_tests.push_back(std::make_unique<TriaxialTest>(m_config, s));
-                m_tests.back()->world().setThreads(engineThreads());
+        if (m_tests.empty()) {
+            try {
+                for (const Specimen& s : m_specimens) {
+                    m_tests.push_back(std::make_unique<TriaxialTest>(m_config, s));
+                    m_tests.back()->world().setThreads(engineThreads());
+                }
+            } catch (const std::exception& e) {   // never out of a slot of the engine thread
+                m_tests.clear();
+                m_message = e.what();
+                emit failed(QString::fromStdString(m_message));
+                return false;
             }
+        }
         return true;
     }
     if (!m_prototype) {

@@ -285,7 +285,7 @@ json headerOf(const Specimen& s, const std::vector<Block>& list, std::uint64_t p
           {"membrane_contacts", countsOf(s).membraneContacts}}},
         {"blocks", blockList},
         {"payload_bytes", payload},
-        {"payload_fnv1a64", digestHex},
+        {"fnv1a64", digestHex},
     };
 }
 
@@ -398,7 +398,21 @@ void checkPayload(const Specimen& s, const Counts& n, const HeaderReader& h) {
     if (n.nodes > 0 && (std::int64_t(m.rings) * m.columns != std::int64_t(n.nodes)))
         h.fail("world.membrane.rings", "rings x columns is not the " + std::to_string(n.nodes) + " membrane nodes");
     if (!(w.timeStep > 0)) h.fail("world.time_step_s", "not positive");
-    if (!(w.skin > 0)) h.fail("world.skin_m", "not positive");
+    double rMax = 0;
+    for (double r : p.radius) rMax = std::max(rMax, r);
+    // A skin or node far larger than the grains would make the pair lists hold every pair.
+    if (!(w.skin > 0) || w.skin > 20.0 * rMax) h.fail("world.skin_m", "not between 0 and 20 grain radii");
+    if (n.nodes > 0 && (!(m.nodeRadius > 0) || m.nodeRadius > 10.0 * rMax)) h.fail("world.membrane.node_radius_m", "not between 0 and 10 grain radii");
+    const StepSettings& st = w.settings;
+    auto within = [&](const char* field, double v, double lo, double hi) {
+        if (!(v >= lo && v <= hi)) h.fail(field, std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    };
+    within("world.settings.friction", st.friction, 0, 10);
+    within("world.settings.platen_friction", st.platenFriction, 0, 10);
+    within("world.settings.rolling_friction", st.rollingFriction, 0, 10);
+    within("world.settings.local_damping", st.localDamping, 0, 0.99);
+    within("world.settings.viscous_factor", st.viscousFactor, 0, 100);
+    within("world.density_kg_m3", w.particles.density, 100, 30000);
     if (!(w.walls.top > w.walls.bottom)) h.fail("world.walls.top_m", "the top platen is not above the bottom one");
     if (!(s.confining > 0)) h.fail("confining_kPa", "not positive");
 }
@@ -415,14 +429,18 @@ void writeSpecimen(const std::string& path, const Specimen& specimen) {
     Flat flat = flatten(world);
     const Counts n = countsOf(specimen);
     const std::vector<Block> list = blocks(world, flat, n);
-    Digest d;
     std::uint64_t payload = 0;
-    for (const Block& b : list) {
-        d.add(b.data, b.count * typeSize(b.type));
-        payload += b.count * typeSize(b.type);
-    }
+    for (const Block& b : list) payload += b.count * typeSize(b.type);
+    // The digest covers the header (without the digest itself) and the blocks.
+    json header = headerOf(specimen, list, payload, "");
+    header.erase("fnv1a64");
+    Digest d;
+    const std::string headerText = header.dump();
+    d.add(headerText.data(), headerText.size());
+    for (const Block& b : list) d.add(b.data, b.count * typeSize(b.type));
+    header["fnv1a64"] = d.hex();
     AtomicFile file(path);
-    file.stream() << kMagic << '\n' << headerOf(specimen, list, payload, d.hex()).dump() << '\n';
+    file.stream() << kMagic << '\n' << header.dump() << '\n';
     for (const Block& b : list) file.stream().write(static_cast<const char*>(b.data), static_cast<std::streamsize>(b.count * typeSize(b.type)));
     file.commit();
 }
@@ -511,6 +529,7 @@ Specimen readSpecimen(const std::string& path) {
     // The counts, bounded by the file's size before anything is allocated.
     std::error_code ec;
     const std::uintmax_t fileBytes = std::filesystem::file_size(path, ec);
+    if (ec) bad("cannot tell the file's size: " + ec.message());
     const std::int64_t cap = static_cast<std::int64_t>(fileBytes / 4 + 1);
     Counts n;
     n.spheres = std::size_t(h.integer("counts.spheres", 1, cap));
@@ -520,12 +539,15 @@ Specimen readSpecimen(const std::string& path) {
     n.triangles = std::size_t(h.integer("counts.membrane_triangles", 0, cap));
     n.bonds = std::size_t(h.integer("counts.membrane_bonds", 0, cap));
     n.membraneContacts = std::size_t(h.integer("counts.membrane_contacts", 0, cap));
-    Flat flat;
-    size(w, flat, n);
-    const std::vector<Block> list = blocks(w, flat, n);
+    // The blocks the counts ask for, checked against the header's list and the file's size
+    // before anything is allocated (no data yet: the table only gives the sizes).
+    WorldState noData;
+    Flat noFlat;
+    const std::vector<Block> expected = blocks(noData, noFlat, n);
     std::uint64_t payload = 0;
-    for (const Block& b : list) payload += b.count * typeSize(b.type);
+    for (const Block& b : expected) payload += b.count * typeSize(b.type);
     const json& listed = h.at("blocks");
+    const std::vector<Block>& list = expected;
     if (!listed.is_array() || listed.size() != list.size()) h.fail("blocks", "not the " + std::to_string(list.size()) + " blocks of this format");
     for (std::size_t k = 0; k < list.size(); ++k) {
         const json& b = listed[k];
@@ -540,15 +562,22 @@ Specimen readSpecimen(const std::string& path) {
     if (fileBytes != headerEnd + payload)
         bad("the file holds " + std::to_string(fileBytes - headerEnd) + " bytes after the header, the blocks need " + std::to_string(payload) +
             (fileBytes < headerEnd + payload ? " (truncated)" : ""));
+    Flat flat;
+    size(w, flat, n);
+    const std::vector<Block> filled = blocks(w, flat, n);
     Digest d;
-    for (const Block& b : list) {
+    json unsigned_ = header;
+    unsigned_.erase("fnv1a64");
+    const std::string headerDump = unsigned_.dump();
+    d.add(headerDump.data(), headerDump.size());
+    for (const Block& b : filled) {
         const std::size_t bytes = b.count * typeSize(b.type);
         if (bytes == 0) continue;
         in.read(static_cast<char*>(b.data), static_cast<std::streamsize>(bytes));
         if (!in) bad(std::string("block ") + b.name + ": cannot read it (truncated?)");
         d.add(b.data, bytes);
     }
-    if (d.hex() != h.text("payload_fnv1a64")) bad("the blocks' digest is not the one in the header: the file is damaged");
+    if (d.hex() != h.text("fnv1a64")) bad("the digest of the header and blocks is not the one in the header: the file is damaged");
     unflatten(flat, w);
     checkPayload(s, n, h);
     return s;
