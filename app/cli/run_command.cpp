@@ -39,12 +39,7 @@ int runCommand(const RunOptions& options) {
     }
     // Before any work: the folder is new, empty or replaced on request, and takes files. A
     // specimen is never in it (--force would remove it with the run it came from).
-    for (const std::string& path : options.fromSpecimens) {
-        std::error_code ec;
-        if (!options.outDir.empty() && std::filesystem::equivalent(std::filesystem::path(path).parent_path().empty() ? "." : std::filesystem::path(path).parent_path(), options.outDir, ec))
-            throw ConfigError("--out", path + " is in the output folder " + options.outDir +
-                                           ": write the run from it to another folder (--out), the specimen stays where it is");
-    }
+    io::checkSpecimensOutside(options.fromSpecimens, options.outDir, "--out");
     io::prepareOutputFolder(options.outDir, options.force);
     std::vector<std::string> labels;
     for (int k = 0; k < options.seeds; ++k)

@@ -173,13 +173,7 @@ Run run(const py::object& config, const py::object& overrides, const py::object&
     if (!outDir.is_none()) {
         options.outDir = py::str(outDir);
         // A specimen is never in the folder (force would remove it with the run it came from).
-        for (const std::string& path : paths) {
-            std::error_code ec;
-            const fs::path folder = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
-            if (fs::equivalent(folder, options.outDir, ec))
-                throw ConfigError("out_dir", path + " is in out_dir " + options.outDir +
-                                                 ": write the run from it to another folder; the specimen stays where it is");
-        }
+        io::checkSpecimensOutside(paths, options.outDir, "out_dir");
         io::prepareOutputFolder(options.outDir, force, "out_dir");
     }
     std::atomic<bool> cancel{false};

@@ -53,6 +53,13 @@ double meanTargetPorosity(const SimulationConfig& c) {
 }
 }  // namespace
 
+GrainSizeDistribution specimenDistribution(const SimulationConfig& config) {
+    const double radius = 0.5e-3 * config.specimen.diameter_mm;
+    const double height = 1e-3 * config.specimen.height_mm;
+    const double volume = std::numbers::pi * radius * radius * height;
+    return buildDistribution(config.grainSize, (1.0 - meanTargetPorosity(config)) * volume);
+}
+
 TriaxialTest::TriaxialTest(const SimulationConfig& config)
     : m_config(config), m_world(preparationModel(config)), m_initialWorld(preparationModel(config)) {
     validate(config);
@@ -61,7 +68,7 @@ TriaxialTest::TriaxialTest(const SimulationConfig& config)
     const double volume = std::numbers::pi * radius * radius * height;
     const double target = meanTargetPorosity(config);
     const double solid = (1.0 - target) * volume;
-    m_distribution = buildDistribution(config.grainSize, solid);
+    m_distribution = specimenDistribution(config);
     // With a fixed preparation friction, the spheres grow to the target in the specimen's own
     // cylinder (the state is what that friction then gives).
     double loosest = target;
@@ -98,9 +105,7 @@ TriaxialTest::TriaxialTest(const TriaxialTest& o)
 TriaxialTest::TriaxialTest(const SimulationConfig& config, const Specimen& specimen)
     : m_config(config), m_world(config), m_initialWorld(config) {
     validate(config);
-    const double radius = 0.5e-3 * config.specimen.diameter_mm;
-    const double height = 1e-3 * config.specimen.height_mm;
-    m_distribution = buildDistribution(config.grainSize, (1.0 - meanTargetPorosity(config)) * std::numbers::pi * radius * radius * height);
+    m_distribution = specimenDistribution(config);
     m_world.setThreads(config.output.threads > 0 ? config.output.threads : 1);
     m_fromSpecimen = true;
     m_specimen = specimen;

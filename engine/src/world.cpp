@@ -51,6 +51,11 @@ inline void projectKeepLength(Vec3& v, const Vec3& n) {
     const double after = v.squaredNorm();
     if (after > 0) v *= std::sqrt(before / after);
 }
+
+// A pair that remembers nothing: no springs, no plastic overlap, no bridge.
+inline bool isClear(const PairHistory& h) {
+    return h.shear.isZero(0) && h.rolling.isZero(0) && h.maxOverlap == 0 && h.bridgeVolume == 0;
+}
 }  // namespace
 
 World::World(const SimulationConfig& config) {
@@ -140,8 +145,7 @@ WorldState World::state() const {
             const std::int32_t j = second[k];
             const double reach = p.radius[i] + p.radius[j];
             const PairHistory& h = history[k];
-            const bool clear = h.shear.isZero(0) && h.rolling.isZero(0) && h.maxOverlap == 0 && h.bridgeVolume == 0;
-            if (clear && (p.position[j] - p.position[i]).squaredNorm() >= reach * reach) continue;
+            if (isClear(h) && (p.position[j] - p.position[i]).squaredNorm() >= reach * reach) continue;
             s.pairFirst.push_back(static_cast<std::int32_t>(i));
             s.pairSecond.push_back(j);
             s.pairHistory.push_back(h);
@@ -368,10 +372,6 @@ template <class Normal>
 inline NormalResponse normalResponse(const Normal& law, double overlap, double rStar, PairHistory& history) {
     if constexpr (std::is_same_v<Normal, ThorntonNormal>) return law.compute(overlap, rStar, history.maxOverlap);
     else return law.compute(overlap, rStar);
-}
-
-inline bool isClear(const PairHistory& h) {
-    return h.shear.isZero(0) && h.rolling.isZero(0) && h.maxOverlap == 0 && h.bridgeVolume == 0;
 }
 }  // namespace
 

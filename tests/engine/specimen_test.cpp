@@ -32,6 +32,13 @@ void runToEnd(TriaxialTest& t) {
     ASSERT_EQ(t.stage(), Stage::Finished) << t.failure();
 }
 
+// To the start of shearing, keeping the specimen.
+void consolidate(TriaxialTest& t) {
+    t.keepSpecimen(true);
+    while (t.stage() != Stage::Shearing && t.stage() != Stage::Failed) t.advance(100000, true);
+    ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
+}
+
 // Every number of every row, exactly.
 void expectSameRows(const TriaxialTest& a, const TriaxialTest& b) {
     const auto& ma = a.measurements();
@@ -107,9 +114,7 @@ TEST(Specimen, KeepsTheMembraneYieldAndBridgesExactly) {
 TEST(Specimen, StateOfARestartedWorldIsTheStateItRestartedFrom) {
     SimulationConfig c = shortTest();
     TriaxialTest t(c);
-    t.keepSpecimen(true);
-    while (t.stage() != Stage::Shearing && t.stage() != Stage::Failed) t.advance(100000, true);
-    ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
+    ASSERT_NO_FATAL_FAILURE(consolidate(t));
     const WorldState& s = t.specimen()->world;
     World w(c);
     w.restart(s);
@@ -129,9 +134,7 @@ TEST(Specimen, StateOfARestartedWorldIsTheStateItRestartedFrom) {
 TEST(Specimen, ShearingOnlyFieldsMayDifferOthersAreRefused) {
     SimulationConfig c = shortTest();
     TriaxialTest t(c);
-    t.keepSpecimen(true);
-    while (t.stage() != Stage::Shearing && t.stage() != Stage::Failed) t.advance(100000, true);
-    ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
+    ASSERT_NO_FATAL_FAILURE(consolidate(t));
     const std::vector<Specimen> specimens{*t.specimen()};
     const std::vector<std::string> paths{"a.specimen"};
 
@@ -169,9 +172,7 @@ TEST(Specimen, ShearingOnlyFieldsMayDifferOthersAreRefused) {
 TEST(Specimen, DamagedAndForeignFilesAreRefusedWithTheReason) {
     SimulationConfig c = shortTest();
     TriaxialTest t(c);
-    t.keepSpecimen(true);
-    while (t.stage() != Stage::Shearing && t.stage() != Stage::Failed) t.advance(100000, true);
-    ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
+    ASSERT_NO_FATAL_FAILURE(consolidate(t));
     const std::string path = tempPath("good.specimen");
     io::writeSpecimen(path, *t.specimen());
     std::string bytes;

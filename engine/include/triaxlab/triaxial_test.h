@@ -94,6 +94,10 @@ struct ServoProgress {
     }
 };
 
+/// The grain size distribution of the config's specimen: its solid volume at the tests' mean
+/// target porosity, cut into the size classes of the grading.
+GrainSizeDistribution specimenDistribution(const SimulationConfig& config);
+
 /// A consolidated specimen at the start of shearing: the world's restart state (WorldState)
 /// with how the test got there. A test started from it (TriaxialTest(config, specimen)) shears
 /// exactly as the test that made it would have: the start of shearing is a restart point of

@@ -2,6 +2,7 @@
 #include "triaxlab/io/files.h"
 
 #include <algorithm>
+#include <optional>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -28,17 +29,23 @@ std::string trim(const std::string& s) {
     throw ConfigError("", path + (line > 0 ? ":" + std::to_string(line) : "") + ": " + message);
 }
 
-double number(const std::string& path, int line, const std::string& column, const std::string& cell) {
+// The finite number that is the whole of `text` (spaces aside), if it is one.
+std::optional<double> wholeNumber(const std::string& text) {
     std::size_t used = 0;
     double v = 0;
     try {
-        v = std::stod(cell, &used);
+        v = std::stod(text, &used);
     } catch (const std::exception&) {
-        used = 0;
+        return std::nullopt;
     }
-    if (used == 0 || trim(cell.substr(used)).size() > 0 || !std::isfinite(v))
-        fail(path, line, "column " + column + ": '" + trim(cell) + "' is not a number");
+    if (used == 0 || !trim(text.substr(used)).empty() || !std::isfinite(v)) return std::nullopt;
     return v;
+}
+
+double number(const std::string& path, int line, const std::string& column, const std::string& cell) {
+    const std::optional<double> v = wholeNumber(cell);
+    if (!v) fail(path, line, "column " + column + ": '" + trim(cell) + "' is not a number");
+    return *v;
 }
 
 // Compression positive: a drained compression test has mostly positive q and eps_a that grows.
@@ -281,16 +288,9 @@ MeasuredTest readMeasuredCsv(const std::string& path) {
             auto metadataNumber = [&](const char* name) {
                 std::string text = value;
                 if (text.find('.') == std::string::npos && std::count(text.begin(), text.end(), ',') == 1) text[text.find(',')] = '.';
-                std::size_t used = 0;
-                double v = 0;
-                try {
-                    v = std::stod(text, &used);
-                } catch (const std::exception&) {
-                    used = 0;
-                }
-                if (used == 0 || !trim(text.substr(used)).empty() || !std::isfinite(v))
-                    fail(path, number_, std::string("'# ") + name + ": " + value + "': not a number");
-                return v;
+                const std::optional<double> v = wholeNumber(text);
+                if (!v) fail(path, number_, std::string("'# ") + name + ": " + value + "': not a number");
+                return *v;
             };
             if (key == "sigma3_kPa") {
                 t.sigma3_kPa = bounded(path, number_, "sigma3_kPa", metadataNumber("sigma3_kPa"), 1e-3, 1e5, "kPa");

@@ -133,7 +133,7 @@ SeriesResult runSeries(const SimulationConfig& config, const SeriesOptions& opti
     result.generationSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
     if (fromSpecimens) {
         result.particles = static_cast<std::int64_t>(options.specimens.front().world.particles.size());
-        result.d50 = TriaxialTest(config, options.specimens.front()).distribution().d50;
+        result.d50 = specimenDistribution(config).d50;
     } else {
         const TriaxialTest& first = *prototypes.front();
         result.generationSteps = first.world().stepCount();

@@ -419,6 +419,17 @@ void checkPayload(const Specimen& s, const Counts& n, const HeaderReader& h) {
 
 }  // namespace
 
+void checkSpecimensOutside(const std::vector<std::string>& paths, const std::string& outDir, const char* option) {
+    if (outDir.empty()) return;
+    for (const std::string& path : paths) {
+        const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+        std::error_code ec;
+        if (std::filesystem::equivalent(parent.empty() ? std::filesystem::path(".") : parent, outDir, ec))
+            throw ConfigError(option, path + " is in the output folder " + outDir +
+                                          ": write the run from it to another folder, the specimen stays where it is");
+    }
+}
+
 double specimenPorosity(const Specimen& s) {
     const GrainEnvelope g = grainEnvelope(s.world.particles, s.world.walls);
     return g.volume > 0 ? 1.0 - solidVolume(s.world.particles) / g.volume : 0.0;

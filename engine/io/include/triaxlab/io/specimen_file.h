@@ -39,6 +39,10 @@ const std::vector<std::string>& shearingOnlyFields();
 SimulationConfig configForSpecimens(const SimulationConfig* config, const std::vector<Specimen>& specimens,
                                     const std::vector<std::string>& paths);
 
+/// ConfigError naming `option` when one of `paths` lies in the folder `outDir` (replacing
+/// that folder's run, as --force does, would remove the specimen being sheared).
+void checkSpecimensOutside(const std::vector<std::string>& paths, const std::string& outDir, const char* option);
+
 /// Porosity of the specimen's grains (grain envelope, specimen_state.h) [-].
 double specimenPorosity(const Specimen& specimen);
 
