@@ -18,6 +18,7 @@ endif()
 option(TRIAXLAB_BUILD_PYTHON "Build the Python module triaxlab (pybind11)" ON)
 option(TRIAXLAB_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(TRIAXLAB_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
+option(TRIAXLAB_FUZZ "Build the readers' libFuzzer targets (clang; scripts/fuzz.sh)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -40,7 +41,18 @@ message(STATUS "triaxlab: MPI sweeps ${TRIAXLAB_MPI_FOUND}")
 add_library(triaxlab_warnings INTERFACE)
 target_compile_options(triaxlab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-unknown-pragmas)
 if(TRIAXLAB_SANITIZE)
-  target_compile_options(triaxlab_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_compile_options(triaxlab_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                         -fno-omit-frame-pointer)
+  target_link_options(triaxlab_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(TRIAXLAB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TRIAXLAB_FUZZ needs clang (CC=clang CXX=clang++); scripts/fuzz.sh sets it up")
+  endif()
+  # Every library is instrumented for coverage, with address and undefined-behaviour checks
+  # that stop at the first report.
+  target_compile_options(triaxlab_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
   target_link_options(triaxlab_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 if(TRIAXLAB_NATIVE)

@@ -35,6 +35,7 @@ add_library(triaxlab_io
   io/src/model_steps.cpp
   io/src/csv_writer.cpp
   io/src/vtk_writer.cpp
+  io/src/vtp_reader.cpp
   io/src/compare.cpp
   io/src/measurements.cpp
   io/src/series_runner.cpp

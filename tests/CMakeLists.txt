@@ -198,3 +198,6 @@ set_tests_properties(cli_diagnose_and_calibrate_write_their_json PROPERTIES TIME
 add_test(NAME cli_compare_finds_the_error_it_should
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare -DPLOTS=${TRIAXLAB_SWEEP_PLOTS} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_check.cmake)
+
+# The readers' fuzz targets: their corpora replayed (ordinary build) or fuzzed (TRIAXLAB_FUZZ).
+add_subdirectory(fuzz)

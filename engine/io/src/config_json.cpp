@@ -232,6 +232,18 @@ json parseJsonDocument(const std::string& text, const std::string& source) {
     }
 }
 
+namespace {
+// Whether `text` is valid UTF-8 (the JSON library refuses to write anything else).
+bool isUtf8(const std::string& text) {
+    try {
+        (void)json(text).dump();
+        return true;
+    } catch (const json::type_error&) {
+        return false;
+    }
+}
+}  // namespace
+
 json parseOverrideValue(const std::string& text) {
     try {
         return json::parse(text);
@@ -250,6 +262,7 @@ SimulationConfig parseConfig(const std::string& text, const std::string& source,
         const auto eq = o.find('=');
         if (eq == std::string::npos || eq == 0) throw ConfigError("", "--set " + o + ": expected path.to.field=value");
         const std::string path = o.substr(0, eq);
+        if (!isUtf8(o)) throw ConfigError("", "--set " + json(o).dump(-1, ' ', false, json::error_handler_t::replace) + ": not valid UTF-8 text");
         if (!known.count(path)) {
             if (const auto it = renamedFields().find(path); it != renamedFields().end())
                 throw ConfigError(path, "--set " + o + ": renamed: " + it->second);

@@ -1,14 +1,8 @@
 #include "triaxlab/render/state_io.h"
 
-#include <vtkCellArray.h>
-#include <vtkDataArray.h>
-#include <vtkFieldData.h>
-#include <vtkNew.h>
-#include <vtkPointData.h>
-#include <vtkPolyData.h>
-#include <vtkXMLPolyDataReader.h>
-
+#include <array>
 #include <cmath>
+#include <map>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -17,6 +11,7 @@
 
 #include "triaxlab/config.h"
 #include "triaxlab/io/files.h"
+#include "triaxlab/io/vtp_reader.h"
 #include "triaxlab/io/writers.h"
 
 namespace triaxlab::render {
@@ -46,78 +41,57 @@ void checkState(const std::string& path, const Snapshot& s) {
 }  // namespace
 
 namespace {
-// A declared size the file cannot hold (NumberOfPoints="1000000000000" in a small file) is
-// refused before VTK allocates it: every point takes at least 6 bytes of text.
-void checkDeclaredSize(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::string head(8192, '\0');
-    in.read(head.data(), static_cast<std::streamsize>(head.size()));
-    head.resize(static_cast<std::size_t>(in.gcount()));
-    const std::uintmax_t bytes = std::filesystem::file_size(path);
-    for (const char* key : {"NumberOfPoints=\"", "NumberOfVerts=\"", "NumberOfPolys=\"", "NumberOfTuples=\""})
-        for (std::size_t at = head.find(key); at != std::string::npos; at = head.find(key, at + 1)) {
-            const double declared = std::strtod(head.c_str() + at + std::strlen(key), nullptr);
-            if (!(declared >= 0) || declared * 6 > double(bytes))
-                throw ConfigError("", path + ": declares " + std::string(key, std::strlen(key) - 2) + " " +
-                                          head.substr(at + std::strlen(key), head.find('"', at + std::strlen(key)) - at - std::strlen(key)) +
-                                          ", more than its " + std::to_string(bytes) + " bytes can hold (a damaged file?)");
-        }
+const io::VtpArray* arrayOf(const std::map<std::string, io::VtpArray>& section, const char* name, int components, std::size_t tuples) {
+    const auto it = section.find(name);
+    if (it == section.end() || it->second.components != components || it->second.tuples() != tuples) return nullptr;
+    return &it->second;
 }
+Vec3 tuple3(const io::VtpArray& a, std::size_t i) { return Vec3(a.values[3 * i], a.values[3 * i + 1], a.values[3 * i + 2]); }
 }  // namespace
 
 Snapshot readSnapshotVtp(const std::string& path) {
-    io::checkInputFile(path, "state file", 1ull << 34);
-    checkDeclaredSize(path);
-    vtkNew<vtkXMLPolyDataReader> reader;
-    if (!reader->CanReadFile(path.c_str())) throw ConfigError("", path + ": not a VTK PolyData (.vtp) file");
-    reader->SetFileName(path.c_str());
-    reader->Update();
-    vtkPolyData* poly = reader->GetOutput();
-    Snapshot s;
-    const vtkIdType n = poly->GetNumberOfPoints();
-    auto* pd = poly->GetPointData();
+    const io::VtpDocument doc = io::readVtp(path, "state file", 1ull << 34);
+    const std::size_t n = doc.points;
     auto need = [&](const char* name, int components) {
-        vtkDataArray* a = pd->GetArray(name);
-        if (!a || a->GetNumberOfComponents() != components || a->GetNumberOfTuples() != n)
-            throw ConfigError("", path + ": point array '" + name + "' missing or malformed (write it with triaxlab-cli run)");
+        const io::VtpArray* a = arrayOf(doc.pointData, name, components, n);
+        if (!a) throw ConfigError("", path + ": point array '" + name + "' missing or malformed (write it with triaxlab-cli run)");
         return a;
     };
-    vtkDataArray* radius = need("radius", 1);
-    vtkDataArray* velocity = need("velocity", 3);
-    vtkDataArray* displacement = need("displacement", 3);
-    vtkDataArray* rotation = need("rotation", 3);
-    vtkDataArray* force = pd->GetArray("contact_force");
-    for (vtkIdType i = 0; i < n; ++i) {
-        double x[3];
-        poly->GetPoint(i, x);
-        s.position.emplace_back(x[0], x[1], x[2]);
-        s.radius.push_back(radius->GetTuple1(i));
-        const double* v = velocity->GetTuple3(i);
-        s.velocity.emplace_back(v[0], v[1], v[2]);
-        const double* d = displacement->GetTuple3(i);
-        s.displacement.emplace_back(d[0], d[1], d[2]);
-        const double* r = rotation->GetTuple3(i);
-        s.rotation.emplace_back(r[0], r[1], r[2]);
-        s.contactForce.push_back(force ? force->GetTuple1(i) : 0.0);
+    const io::VtpArray* radius = need("radius", 1);
+    const io::VtpArray* velocity = need("velocity", 3);
+    const io::VtpArray* displacement = need("displacement", 3);
+    const io::VtpArray* rotation = need("rotation", 3);
+    const io::VtpArray* force = arrayOf(doc.pointData, "contact_force", 1, n);
+    Snapshot s;
+    for (std::size_t i = 0; i < n; ++i) {
+        s.position.push_back(tuple3(doc.positions, i));
+        s.radius.push_back(radius->values[i]);
+        s.velocity.push_back(tuple3(*velocity, i));
+        s.displacement.push_back(tuple3(*displacement, i));
+        s.rotation.push_back(tuple3(*rotation, i));
+        s.contactForce.push_back(force ? force->values[i] : 0.0);
     }
-    vtkFieldData* fd = poly->GetFieldData();
-    vtkDataArray* platens = fd ? fd->GetArray("platen_z") : nullptr;
-    vtkDataArray* segments = fd ? fd->GetArray("segment_radius") : nullptr;
-    if (!platens || !segments || platens->GetNumberOfTuples() != 2 || segments->GetNumberOfTuples() < 1)
+    const auto platens = doc.fieldData.find("platen_z");
+    const auto segments = doc.fieldData.find("segment_radius");
+    if (platens == doc.fieldData.end() || segments == doc.fieldData.end() || platens->second.values.size() != 2 || segments->second.values.empty())
         throw ConfigError("", path + ": field data 'platen_z' / 'segment_radius' missing (write it with triaxlab-cli run)");
-    if (segments->GetNumberOfTuples() > 1000) throw ConfigError("", path + ": segment_radius: more than 1000 wall segments");
-    s.walls.setup(segments->GetTuple1(0), platens->GetTuple1(0), platens->GetTuple1(1), static_cast<int>(segments->GetNumberOfTuples()));
-    for (vtkIdType k = 0; k < segments->GetNumberOfTuples(); ++k) s.walls.radius[k] = segments->GetTuple1(k);
-    if (vtkDataArray* state = fd->GetArray("state"); state && state->GetNumberOfTuples() == 4) {
+    const std::vector<double>& radii = segments->second.values;
+    if (radii.size() > 1000) throw ConfigError("", path + ": segment_radius: more than 1000 wall segments");
+    s.walls.setup(radii[0], platens->second.values[0], platens->second.values[1], static_cast<int>(radii.size()));
+    for (std::size_t k = 0; k < radii.size(); ++k) s.walls.radius[k] = radii[k];
+    if (const auto state = doc.fieldData.find("state"); state != doc.fieldData.end() && state->second.values.size() == 4) {
         // eps_a [-], eps_v [-], q [Pa], sigma3 [Pa] of the written state.
-        s.latest.axialStrain = state->GetTuple1(0);
-        s.latest.volumetricStrain = state->GetTuple1(1);
-        s.latest.q = state->GetTuple1(2);
-        s.latest.sigma3 = state->GetTuple1(3);
+        s.latest.axialStrain = state->second.values[0];
+        s.latest.volumetricStrain = state->second.values[1];
+        s.latest.q = state->second.values[2];
+        s.latest.sigma3 = state->second.values[3];
     }
-    if (vtkDataArray* step = fd->GetArray("step"); step && step->GetNumberOfTuples() == 1)
-        s.step = static_cast<std::int64_t>(step->GetTuple1(0));
-    if (vtkDataArray* time = fd->GetArray("time"); time && time->GetNumberOfTuples() == 1) s.time = time->GetTuple1(0);
+    if (const auto step = doc.fieldData.find("step"); step != doc.fieldData.end() && step->second.values.size() == 1) {
+        const double v = step->second.values[0];
+        if (!(v >= 0 && v < 9e18)) throw ConfigError("", path + ": step is not a whole number of steps (a damaged state file?)");
+        s.step = static_cast<std::int64_t>(v);
+    }
+    if (const auto time = doc.fieldData.find("time"); time != doc.fieldData.end() && time->second.values.size() == 1) s.time = time->second.values[0];
     s.stage = Stage::Finished;
     checkState(path, s);
     if (const std::string membrane = io::membraneVtpPath(path); std::filesystem::exists(membrane))
@@ -126,54 +100,51 @@ Snapshot readSnapshotVtp(const std::string& path) {
 }
 
 Membrane readMembraneVtp(const std::string& path) {
-    io::checkInputFile(path, "membrane state file", 1ull << 34);
-    checkDeclaredSize(path);
-    vtkNew<vtkXMLPolyDataReader> reader;
-    if (!reader->CanReadFile(path.c_str())) throw ConfigError("", path + ": not a VTK PolyData (.vtp) file");
-    reader->SetFileName(path.c_str());
-    reader->Update();
-    vtkPolyData* poly = reader->GetOutput();
-    vtkFieldData* fd = poly->GetFieldData();
-    vtkDataArray* grid = fd ? fd->GetArray("membrane_grid") : nullptr;
-    vtkDataArray* nodeRadius = fd ? fd->GetArray("node_radius") : nullptr;
-    if (!grid || grid->GetNumberOfTuples() != 2 || !nodeRadius || nodeRadius->GetNumberOfTuples() != 1)
+    const io::VtpDocument doc = io::readVtp(path, "membrane state file", 1ull << 34);
+    const auto grid = doc.fieldData.find("membrane_grid");
+    const auto nodeRadius = doc.fieldData.find("node_radius");
+    if (grid == doc.fieldData.end() || grid->second.values.size() != 2 || nodeRadius == doc.fieldData.end() || nodeRadius->second.values.size() != 1)
         throw ConfigError("", path + ": field data 'membrane_grid' / 'node_radius' missing (write it with triaxlab-cli run)");
     Membrane m;
-    const double rings = grid->GetTuple1(0), columns = grid->GetTuple1(1);
-    if (!(rings >= 2 && rings <= 1e5 && columns >= 3 && columns <= 1e5) || !(std::isfinite(nodeRadius->GetTuple1(0)) && nodeRadius->GetTuple1(0) > 0))
+    const double rings = grid->second.values[0], columns = grid->second.values[1], radius = nodeRadius->second.values[0];
+    if (!(rings >= 2 && rings <= 1e5 && columns >= 3 && columns <= 1e5 && rings == std::floor(rings) && columns == std::floor(columns)) ||
+        !(std::isfinite(radius) && radius > 0))
         throw ConfigError("", path + ": membrane_grid / node_radius out of range (a damaged file?)");
     m.rings = static_cast<int>(rings);
     m.columns = static_cast<int>(columns);
-    m.nodeRadius = nodeRadius->GetTuple1(0);
-    const vtkIdType n = poly->GetNumberOfPoints();
-    if (n != static_cast<vtkIdType>(m.rings) * m.columns)
-        throw ConfigError("", path + ": " + std::to_string(n) + " nodes, not rings x columns");
-    for (vtkIdType i = 0; i < n; ++i) {
-        double x[3];
-        poly->GetPoint(i, x);
-        if (!(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2])))
+    m.nodeRadius = radius;
+    const std::size_t n = doc.points;
+    if (double(n) != rings * columns) throw ConfigError("", path + ": " + std::to_string(n) + " nodes, not rings x columns");
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3 x = tuple3(doc.positions, i);
+        if (!(std::isfinite(x.x()) && std::isfinite(x.y()) && std::isfinite(x.z())))
             throw ConfigError("", path + ": membrane node " + std::to_string(i) + ": position is not a finite number");
-        m.position.emplace_back(x[0], x[1], x[2]);
+        m.position.push_back(x);
     }
-    m.velocity.assign(m.position.size(), Vec3::Zero());
-    m.force.assign(m.position.size(), Vec3::Zero());
-    if (vtkDataArray* f = poly->GetPointData()->GetArray("force"); f && f->GetNumberOfComponents() == 3 && f->GetNumberOfTuples() == n)
-        for (vtkIdType i = 0; i < n; ++i) {
-            const double* v = f->GetTuple3(i);
-            m.force[i] = Vec3(v[0], v[1], v[2]);
+    m.velocity.assign(n, Vec3::Zero());
+    m.force.assign(n, Vec3::Zero());
+    if (const io::VtpArray* f = arrayOf(doc.pointData, "force", 3, n))
+        for (std::size_t i = 0; i < n; ++i) m.force[i] = tuple3(*f, i);
+    const auto connectivity = doc.polys.find("connectivity");
+    const auto offsets = doc.polys.find("offsets");
+    if (connectivity == doc.polys.end() || offsets == doc.polys.end())
+        throw ConfigError("", path + ": the membrane's triangles (Polys connectivity / offsets) are missing");
+    const std::vector<double>& ids = connectivity->second.values;
+    const std::vector<double>& ends = offsets->second.values;
+    for (std::size_t k = 0; k < ends.size(); ++k)
+        if (ends[k] != 3.0 * double(k + 1)) throw ConfigError("", path + ": membrane cell " + std::to_string(k) + " is not a triangle");
+    if (ids.size() != 3 * ends.size()) throw ConfigError("", path + ": the membrane's connectivity does not match its offsets");
+    for (std::size_t k = 0; k < ends.size(); ++k) {
+        std::array<std::int32_t, 3> t{};
+        for (int j = 0; j < 3; ++j) {
+            const double id = ids[3 * k + static_cast<std::size_t>(j)];
+            if (!(id >= 0 && id < double(n) && id == std::floor(id)))
+                throw ConfigError("", path + ": a membrane triangle names node " + std::to_string(id) + " of " + std::to_string(n));
+            t[static_cast<std::size_t>(j)] = static_cast<std::int32_t>(id);
         }
-    vtkCellArray* polys = poly->GetPolys();
-    polys->InitTraversal();
-    vtkIdType count = 0;
-    const vtkIdType* ids = nullptr;
-    while (polys->GetNextCell(count, ids)) {
-        if (count != 3) throw ConfigError("", path + ": a membrane cell is not a triangle");
-        for (int k = 0; k < 3; ++k)
-            if (ids[k] < 0 || ids[k] >= n) throw ConfigError("", path + ": a membrane triangle names node " + std::to_string(ids[k]) + " of " + std::to_string(n));
-        m.triangles.push_back({static_cast<std::int32_t>(ids[0]), static_cast<std::int32_t>(ids[1]), static_cast<std::int32_t>(ids[2])});
+        m.triangles.push_back(t);
     }
     return m;
 }
-
 
 }  // namespace triaxlab::render

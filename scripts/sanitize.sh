@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# The test suite under the sanitizers (docs/robustness.md):
+#   asan  the engine, CLI, reader and headless-rendering tests built with AddressSanitizer and
+#         UndefinedBehaviorSanitizer (gcc, build-asan/); the first report fails its test.
+#   tsan  the desktop lab's engine-thread hand-off under ThreadSanitizer (gcc, build-tsan/):
+#         the GUI tests that run, pause, reset, save and shear on the engine thread while the
+#         window reads its published state, under Xvfb.
+# usage (from anywhere): bash scripts/sanitize.sh [asan|tsan|all] [--fast]
+#   --fast   leave out the tests that take minutes even without a sanitizer (the calibrations,
+#            the sweep with MPI); the whole asan run takes about 30 minutes on 2 cores, --fast 12.
+# The long acceptance tests of the diagnosis (triaxlab_hidden_effect_tests) are never run here.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+what=all fast=0
+for a in "$@"; do
+  case $a in
+    asan|tsan|all) what=$a ;;
+    --fast) fast=1 ;;
+    -h|--help) sed -n 2,12p "$0"; exit 0 ;;
+    *) echo "sanitize.sh: unknown argument '$a' (asan, tsan, all, --fast)" >&2; exit 2 ;;
+  esac
+done
+bash "$root/scripts/install-deps.sh"
+supp=$root/tests/sanitize
+status=0
+
+if [[ $what == asan || $what == all ]]; then
+  b=$root/build-asan
+  cmake -S "$root" -B "$b" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRIAXLAB_SANITIZE=ON -DTRIAXLAB_BUILD_RENDER=ON \
+    -DTRIAXLAB_BUILD_GUI=OFF -DTRIAXLAB_BUILD_PYTHON=OFF >"$root/build-asan-configure.log" 2>&1 ||
+    { cat "$root/build-asan-configure.log"; exit 1; }
+  cmake --build "$b" -j "$(nproc)"
+  exclude='hidden_effect|install_tree'
+  ((fast)) && exclude="$exclude|Calibration\\.|cli_diagnose_and_calibrate|cli_sweep_serial_resume_and_mpi|cli_run_seeds"
+  echo "asan: ctest -E '$exclude'"
+  start=$(date +%s)
+  ( cd "$b" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:check_initialization_order=1:strict_init_order=1 \
+      LSAN_OPTIONS=suppressions=$supp/lsan.supp:print_suppressions=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+      ctest -j "$(nproc)" -E "$exclude" --output-on-failure ) || status=1
+  echo "asan: $(( $(date +%s) - start )) s, $( ((status)) && echo 'FAILED' || echo 'clean')"
+fi
+
+if [[ $what == tsan || $what == all ]]; then
+  b=$root/build-tsan
+  flags="-fsanitize=thread -fno-omit-frame-pointer -g"
+  cmake -S "$root" -B "$b" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRIAXLAB_BUILD_GUI=ON -DTRIAXLAB_BUILD_PYTHON=OFF \
+    -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread \
+    -DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread >"$root/build-tsan-configure.log" 2>&1 ||
+    { cat "$root/build-tsan-configure.log"; exit 1; }
+  cmake --build "$b" -j "$(nproc)" --target triaxlab_gui_tests triaxlab_specimen_gui_tests triaxlab_compare_gui_tests triaxlab-cli
+  started_xvfb=0
+  if [ -z "${DISPLAY:-}" ]; then
+    export DISPLAY=:97
+    Xvfb :97 -screen 0 1600x1000x24 >/dev/null 2>&1 &
+    xvfb=$! started_xvfb=1
+    sleep 2
+  fi
+  # One engine thread and no OpenMP team: libgomp is not instrumented, so its barriers would
+  # be reported as races; the hand-off between the engine thread and the window is what is tested.
+  start=$(date +%s) tstatus=0
+  ( cd "$b" && TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp" \
+      TRIAXLAB_ENGINE_THREADS=1 OMP_NUM_THREADS=1 QT_QPA_PLATFORM=xcb \
+      ctest -j 1 -R 'gui_runs_a_small_specimen|gui_opens_shears_and_saves_a_specimen|gui_compare_measuredOverlayOnLivePlots' \
+      --output-on-failure ) || tstatus=1
+  ((started_xvfb)) && kill "$xvfb" 2>/dev/null || true
+  echo "tsan: $(( $(date +%s) - start )) s, $( ((tstatus)) && echo 'FAILED' || echo 'clean')"
+  ((tstatus)) && status=1
+fi
+exit $status
