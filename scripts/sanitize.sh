@@ -6,6 +6,7 @@
 #         the GUI tests that run, pause, reset, save and shear on the engine thread while the
 #         window reads its published state, under Xvfb.
 # usage (from anywhere): bash scripts/sanitize.sh [asan|tsan|all] [--fast]
+# JOBS=N sets the build and test parallelism (default: the number of cores).
 #   --fast   leave out the tests that take minutes even without a sanitizer (the calibrations,
 #            the sweep with MPI); the whole asan run takes about 30 minutes on 2 cores, --fast 12.
 # The long acceptance tests of the diagnosis (triaxlab_hidden_effect_tests) are never run here.
@@ -29,14 +30,14 @@ if [[ $what == asan || $what == all ]]; then
   cmake -S "$root" -B "$b" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRIAXLAB_SANITIZE=ON -DTRIAXLAB_BUILD_RENDER=ON \
     -DTRIAXLAB_BUILD_GUI=OFF -DTRIAXLAB_BUILD_PYTHON=OFF >"$root/build-asan-configure.log" 2>&1 ||
     { cat "$root/build-asan-configure.log"; exit 1; }
-  cmake --build "$b" -j "$(nproc)"
+  cmake --build "$b" -j "${JOBS:-$(nproc)}"
   exclude='hidden_effect|install_tree'
   ((fast)) && exclude="$exclude|Calibration\\.|cli_diagnose_and_calibrate|cli_sweep_serial_resume_and_mpi|cli_run_seeds"
   echo "asan: ctest -E '$exclude'"
   start=$(date +%s)
   ( cd "$b" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:check_initialization_order=1:strict_init_order=1 \
       LSAN_OPTIONS=suppressions=$supp/lsan.supp:print_suppressions=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      ctest -j "$(nproc)" -E "$exclude" --output-on-failure ) || status=1
+      ctest -j "${JOBS:-$(nproc)}" -E "$exclude" --output-on-failure ) || status=1
   echo "asan: $(( $(date +%s) - start )) s, $( ((status)) && echo 'FAILED' || echo 'clean')"
 fi
 
@@ -47,7 +48,7 @@ if [[ $what == tsan || $what == all ]]; then
     -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread \
     -DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread >"$root/build-tsan-configure.log" 2>&1 ||
     { cat "$root/build-tsan-configure.log"; exit 1; }
-  cmake --build "$b" -j "$(nproc)" --target triaxlab_gui_tests triaxlab_specimen_gui_tests triaxlab_compare_gui_tests triaxlab-cli
+  cmake --build "$b" -j "${JOBS:-$(nproc)}" --target triaxlab_gui_tests triaxlab_specimen_gui_tests triaxlab_compare_gui_tests triaxlab-cli
   started_xvfb=0
   if [ -z "${DISPLAY:-}" ]; then
     export DISPLAY=:97

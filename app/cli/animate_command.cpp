@@ -6,13 +6,17 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "triaxlab/io/files.h"
@@ -51,6 +55,20 @@ std::string framePattern(const fs::path& dir) {
     return escaped + "/frame_*.png";
 }
 
+// The width and height of a PNG file from its IHDR chunk; nothing when it is not a PNG.
+std::optional<std::pair<std::uint32_t, std::uint32_t>> pngSize(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    unsigned char head[24] = {};
+    if (!in.read(reinterpret_cast<char*>(head), sizeof head)) return std::nullopt;
+    static const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (std::memcmp(head, signature, 8) != 0 || std::memcmp(head + 12, "IHDR", 4) != 0) return std::nullopt;
+    auto word = [&](int at) {
+        return std::uint32_t(head[at]) << 24 | std::uint32_t(head[at + 1]) << 16 | std::uint32_t(head[at + 2]) << 8 | head[at + 3];
+    };
+    if (word(16) == 0 || word(20) == 0) return std::nullopt;
+    return std::pair{word(16), word(20)};
+}
+
 int runProcess(const std::vector<std::string>& args) {
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -69,9 +87,24 @@ int runProcess(const std::vector<std::string>& args) {
 int animateCommand(const AnimateOptions& o) {
     const fs::path dir(o.framesDir);
     std::size_t frames = 0;
+    std::pair<std::uint32_t, std::uint32_t> size{0, 0};
+    std::string first;
     for (const auto& e : fs::directory_iterator(dir)) {
         const std::string name = e.path().filename().string();
-        if (e.is_regular_file() && name.starts_with("frame_") && name.ends_with(".png")) ++frames;
+        if (!(e.is_regular_file() && name.starts_with("frame_") && name.ends_with(".png"))) continue;
+        ++frames;
+        // Every frame a PNG of one size, checked here so that a damaged frame is named (ffmpeg
+        // would stop with its own message half-way through the video).
+        const auto frameSize = pngSize(e.path());
+        if (!frameSize)
+            throw ConfigError::located("frames", e.path().string() + ": not a PNG image (a damaged frame? write the frames again)");
+        if (first.empty()) {
+            size = *frameSize, first = e.path().string();
+        } else if (*frameSize != size) {
+            throw ConfigError::located("frames", e.path().string() + ": " + std::to_string(frameSize->first) + "x" + std::to_string(frameSize->second) +
+                                                     " pixels, but " + first + " has " + std::to_string(size.first) + "x" + std::to_string(size.second) +
+                                                     " (the frames of one video have one size)");
+        }
     }
     if (frames == 0)
         throw ConfigError("frames", o.framesDir + " holds no frame_*.png (write them with triaxlab-cli run --snapshot-every N; "

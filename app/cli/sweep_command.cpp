@@ -259,6 +259,15 @@ int sweepCommand(const SweepOptions& options) {
     SweepProgress progress(static_cast<int>(cases.size()), skipped, workers, options.quiet);
     std::vector<std::unique_ptr<LocalSlot>> slots;
     for (int i = 0; i < localSlots; ++i) slots.push_back(std::make_unique<LocalSlot>());
+    // When storing a result fails (a full disk), the error leaves this function while other
+    // cases still run: their threads are joined first (a joinable std::thread would abort).
+    struct JoinOnExit {
+        std::vector<std::unique_ptr<LocalSlot>>& slots;
+        ~JoinOnExit() {
+            for (auto& slot : slots)
+                if (slot->thread.joinable()) slot->thread.join();
+        }
+    } joinOnExit{slots};
     int remoteActive = ranks - 1;
     auto running = [&] {
         int n = 0;

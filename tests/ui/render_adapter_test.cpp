@@ -7,6 +7,7 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataReader.h>
+#include <vtkXMLPolyDataWriter.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -342,6 +343,61 @@ TEST(StateIo, BinaryStateReadsBackBitForBitWithItsIds) {
     vtkDataArray* id = reader->GetOutput()->GetPointData()->GetArray("id");
     ASSERT_NE(id, nullptr);
     for (vtkIdType i = 0; i < id->GetNumberOfTuples(); ++i) ASSERT_EQ(id->GetTuple1(i), double(i));
+}
+
+// The lab reads states itself (io::readVtp), not with VTK: a state VTK re-writes, in the
+// encodings VTK writes uncompressed (ascii, or base64 with a UInt32 header), reads the same,
+// while compressed or appended data are refused by name instead of misread.
+TEST(StateIo, StatesRewrittenByVtkReadTheSameAndCompressedOnesAreRefused) {
+    Snapshot s = test::latticeSpecimen();
+    for (std::size_t i = 0; i < s.position.size(); ++i) s.velocity[i] = Vec3(1e-3 * double(i), -2e-7, 0.25);
+    const std::string dir = ::testing::TempDir() + "/triaxlab_vtk_rewritten";
+    std::filesystem::create_directories(dir);
+    const std::string path = dir + "/state.vtp";
+    io::writeParticlesVtp(path, s);
+    vtkNew<vtkXMLPolyDataReader> reader;
+    reader->SetFileName(path.c_str());
+    reader->Update();
+    auto rewrite = [&](const std::string& name, auto configure) {
+        vtkNew<vtkXMLPolyDataWriter> writer;
+        writer->SetInputData(reader->GetOutput());
+        writer->SetFileName((dir + "/" + name).c_str());
+        configure(writer.Get());
+        EXPECT_EQ(writer->Write(), 1) << name;
+        return dir + "/" + name;
+    };
+    const std::string ascii = rewrite("ascii.vtp", [](vtkXMLPolyDataWriter* w) { w->SetDataModeToAscii(); });
+    const std::string binary = rewrite("binary.vtp", [](vtkXMLPolyDataWriter* w) {
+        w->SetDataModeToBinary();
+        w->SetCompressorTypeToNone();
+        w->SetHeaderTypeToUInt32();
+    });
+    for (const std::string& file : {ascii, binary}) {
+        const Snapshot back = render::readSnapshotVtp(file);
+        ASSERT_EQ(back.position.size(), s.position.size()) << file;
+        for (std::size_t i = 0; i < s.position.size(); ++i) {
+            EXPECT_NEAR((back.position[i] - s.position[i]).norm(), 0.0, 1e-15) << file << " " << i;
+            EXPECT_NEAR((back.velocity[i] - s.velocity[i]).norm(), 0.0, 1e-15) << file << " " << i;
+            EXPECT_EQ(back.radius[i], s.radius[i]) << file << " " << i;
+        }
+        EXPECT_EQ(back.walls.radius, s.walls.radius) << file;
+    }
+    const std::string compressed = rewrite("compressed.vtp", [](vtkXMLPolyDataWriter* w) {
+        w->SetDataModeToBinary();
+        w->SetCompressorTypeToZLib();
+    });
+    const std::string appended = rewrite("appended.vtp", [](vtkXMLPolyDataWriter* w) {
+        w->SetDataModeToAppended();
+        w->SetCompressorTypeToNone();
+    });
+    for (const auto& [file, reason] : {std::pair{compressed, "compressed"}, std::pair{appended, "appended"}}) {
+        try {
+            (void)render::readSnapshotVtp(file);
+            ADD_FAILURE() << file << " was read";
+        } catch (const ConfigError& e) {
+            EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+        }
+    }
 }
 
 TEST(StateIo, MembraneTravelsWithTheParticleState) {

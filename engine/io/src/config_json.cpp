@@ -158,6 +158,8 @@ void checkStructure(const std::string& text, const std::string& source) {
             i = j;
             continue;
         } else if (c == ':') {
+            if (haveString && !stack.empty() && stack.back().object && lastString.empty())
+                throw ConfigError("", source + ":" + std::to_string(line) + ": an empty key \"\" (every field has a name)");
             if (haveString && !stack.empty() && stack.back().object && !stack.back().keys.insert(lastString).second)
                 throw ConfigError::located(lastString, source + ":" + std::to_string(line) + ": \"" + lastString +
                                                   "\" appears twice in one object (remove one: the reader does not pick one for you)");

@@ -174,7 +174,7 @@ VtpDocument readVtp(const std::string& path, const char* what, std::uintmax_t ma
     VtpDocument doc;
     std::vector<std::string> open;          // the elements open at this point
     std::size_t headerBytes = 4, pieces = 0;
-    bool sawFile = false;
+    bool sawFile = false, compressed = false;
     std::string text, raw;
     std::getline(in, text, '<');
     if (text.find_first_not_of(" \t\r\n") != std::string::npos || !in) throw ConfigError("", path + ": not a VTK XML file");
@@ -198,7 +198,7 @@ VtpDocument readVtp(const std::string& path, const char* what, std::uintmax_t ma
             if (const std::string* header = tag.attribute("header_type"); header && *header != "UInt32" && *header != "UInt64")
                 throw reader.refuse("header_type '" + *header + "'");
             headerBytes = tag.attribute("header_type") && *tag.attribute("header_type") == "UInt64" ? 8 : 4;
-            if (tag.attribute("compressor")) throw reader.refuse("compressed data (the lab writes it uncompressed)");
+            compressed = tag.attribute("compressor") != nullptr;   // VTK names one even for ascii files
         } else if (tag.element == "AppendedData") {
             throw reader.refuse("appended data (the lab writes ascii and base64 arrays)");
         } else if (tag.element == "Piece") {
@@ -211,6 +211,8 @@ VtpDocument readVtp(const std::string& path, const char* what, std::uintmax_t ma
                                                     : section == "Polys"     ? &doc.polys
                                                                              : nullptr;
             const std::string name = tag.attribute("Name") ? *tag.attribute("Name") : "";
+            if (compressed && tag.attribute("format") && *tag.attribute("format") == "binary")
+                throw reader.refuse("array '" + name + "': compressed data (the lab writes it uncompressed)");
             if (into || section == "Points") {
                 VtpArray array = reader.decode(tag, tag.selfClosing ? std::string() : text, headerBytes);
                 if (section == "Points") {

@@ -718,6 +718,7 @@ tc config calibrate_refuses_bad_config full 2 'missing_brace\.json:[45]:' calibr
 # ---------------------------------------------------------------------------------------------
 setc() { local name=$1 re=$2; shift 2; tc set "$name" "$(tier_of "$name")" 2 "$re" check "$T" "$@"; }
 setc no_equals '--set material\.friction.*path\.to\.field=value' --set material.friction
+setc not_utf8 'not valid UTF-8' --set "$(printf 'name=\227\377')"
 setc empty_path '--set =0\.3' --set =0.3
 setc empty_override '--set.*path\.to\.field=value' --set ''
 setc unknown_path 'material\.frictoin.*no such field' --set material.frictoin=0.3
@@ -854,6 +855,9 @@ opt animate_frames_is_file 'good\.csv' animate "$MEAS" --out "$W/a.mp4"
 opt animate_frames_missing 'no-frames' animate "$D/no-frames" --out "$W/a.mp4"
 opt animate_out_missing_folder 'nodir' animate "$D/frames" --out "$W/nodir/a.mp4"
 opt animate_out_unknown_format 'a\.txt' animate "$D/frames" --out "$W/a.txt"
+mkdir -p "$D/frames_mixed" && cp "$D/frames/frame_000000.png" "$D/frames_mixed/"
+"$CLI" snapshot "$STATE" --out "$D/frames_mixed/frame_000001.png" --size 80x48 >/dev/null 2>&1
+opt animate_frames_of_two_sizes 'frame_000001\.png: 80x48 pixels' animate "$D/frames_mixed" --out "$W/c.mp4"
 opt animate_garbage_frame 'frame_000000\.png|frames_bad' animate "$D/frames_bad" --out "$W/b.mp4"
 opt bench_sizes_zero '--sizes' bench --sizes 0
 opt bench_sizes_1e9 '--sizes' bench --sizes 1000000000
@@ -1138,6 +1142,23 @@ sed 's/PolyData/UnstructuredGrid/g' "$D/zero_spheres.vtp" >"$D/unstructured.vtp"
 stc unstructured 'unstructured\.vtp'
 printf '# vtk DataFile Version 3.0\nlegacy\nASCII\nDATASET POLYDATA\nPOINTS 1 float\n0 0 0\n' >"$D/legacy.vtp"
 stc legacy 'legacy\.vtp'
+# Found by fuzzing (tests/fuzz/corpus/state): files on which VTK's reader crashed or allocated
+# what a damaged size header said.
+cp "$SRC/tests/fuzz/corpus/state/crash-no-type-attribute.vtp" "$D/no_type.vtp"
+stc no_type "no_type\\.vtp.*'time' without a type"
+cp "$SRC/tests/fuzz/corpus/state/crash-binary-size-header.vtp" "$D/size_header.vtp"
+stc size_header 'size_header\.vtp.*base64'
+python3 - "$D/segments_3.vtp" "$D/huge_block.vtp" <<'PY'
+import base64, struct, sys
+# A binary radius array whose size header claims 2^40 bytes.
+block = base64.b64encode(struct.pack('<Q', 1 << 40) + struct.pack('<d', 0.001)).decode()
+with open(sys.argv[2], 'w') as f:
+    f.write('<?xml version="1.0"?>\n<VTKFile type="PolyData" version="1.0" byte_order="LittleEndian" header_type="UInt64">\n'
+            '<PolyData><Piece NumberOfPoints="1"><PointData>'
+            f'<DataArray type="Float64" Name="radius" format="binary">{block}</DataArray>'
+            '</PointData></Piece></PolyData></VTKFile>\n')
+PY
+stc huge_block 'huge_block\.vtp.*declares 1099511627776 bytes'
 # A damaged membrane file beside a good state: named, bad input (2).
 vtp withmem_particles
 printf '<?xml version="1.0"?>\n<VTKFile type="PolyData" version="0.1"><PolyData><Piece NumberOfPoints="0"></Piece></PolyData></VTKFile>\n' >"$D/withmem_membrane.vtp"
