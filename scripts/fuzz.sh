@@ -10,7 +10,8 @@
 # usage (from anywhere): bash scripts/fuzz.sh [--seconds S] [--jobs J] [--update-corpus] [TARGET...]
 #   --seconds S       time per target (default 600)
 #   --jobs J          targets fuzzed at once (default 1; each uses one core)
-#   --update-corpus   merge what the run found into tests/fuzz/corpus (the inputs that add coverage)
+#   --update-corpus   merge what the run found into tests/fuzz/corpus (the inputs that add coverage,
+#                     smallest first, up to 1 MiB per target)
 # CTest replays the committed corpora in an ordinary build (fuzz_corpus_<target>).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -31,34 +32,43 @@ for t in "${targets[@]}"; do
   [[ " ${all[*]} " == *" $t "* ]] || { echo "fuzz.sh: unknown target '$t' (one of: ${all[*]})" >&2; exit 2; }
 done
 [[ $seconds =~ ^[0-9]+$ && $seconds -ge 1 ]] || { echo "fuzz.sh: --seconds must be a positive whole number" >&2; exit 2; }
+[[ $jobs =~ ^[0-9]+$ && $jobs -ge 1 ]] || { echo "fuzz.sh: --jobs must be a positive whole number" >&2; exit 2; }
 
-bash "$root/scripts/install-deps.sh" clang libclang-rt-14-dev libomp-14-dev
+bash "$root/scripts/install-deps.sh" clang-14 libclang-rt-14-dev libomp-14-dev
 build=$root/build-fuzz
-CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRIAXLAB_FUZZ=ON \
+CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRIAXLAB_FUZZ=ON \
   -DTRIAXLAB_BUILD_RENDER=ON -DTRIAXLAB_BUILD_GUI=OFF -DTRIAXLAB_BUILD_PYTHON=OFF >"$root/build-fuzz-configure.log" 2>&1 ||
   { cat "$root/build-fuzz-configure.log"; exit 1; }
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
 
 mkdir -p "$build/findings"
+for t in "${targets[@]}"; do rm -f "$build/findings/$t-"*; done   # this run's findings only
+# ASan: no leak report (the readers keep static tables); stop at the first error.
+export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
 fuzz_one() {   # fuzz_one TARGET: fuzz it, then merge its new inputs
   local t=$1 work=$build/corpus/$1 log=$build/fuzz-$1.log
   mkdir -p "$work"
-  # ASan: no leak report (the readers keep static tables); stop at the first error.
-  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    "$build/tests/fuzz/fuzz_$t" "$work" "$root/tests/fuzz/corpus/$t" -max_total_time="$seconds" -timeout=10 \
-      -rss_limit_mb=4096 -max_len=131072 -print_final_stats=1 -artifact_prefix="$build/findings/$t-" >"$log" 2>&1 || true
+  "$build/tests/fuzz/fuzz_$t" "$work" "$root/tests/fuzz/corpus/$t" -max_total_time="$seconds" -timeout=10 \
+    -rss_limit_mb=4096 -max_len=131072 -print_final_stats=1 -artifact_prefix="$build/findings/$t-" >"$log" 2>&1 || true
   if ((update)); then
     local merged=$build/merged/$t
     rm -rf "$merged" && mkdir -p "$merged"
-    "$build/tests/fuzz/fuzz_$t" -merge=1 "$merged" "$root/tests/fuzz/corpus/$t" "$work" >>"$log" 2>&1
-    # Keep the seeds by their names and add the new inputs that brought coverage.
-    for f in "$merged"/*; do
-      [ -e "$f" ] || continue
-      cmp -s "$f" "$root/tests/fuzz/corpus/$t/$(basename "$f")" 2>/dev/null && continue
-      local known=0
-      for s in "$root/tests/fuzz/corpus/$t"/*; do cmp -s "$f" "$s" && { known=1; break; }; done
-      ((known)) || cp "$f" "$root/tests/fuzz/corpus/$t/found-$(basename "$f" | cut -c1-16)"
-    done
+    if ! "$build/tests/fuzz/fuzz_$t" -merge=1 -timeout=10 -rss_limit_mb=4096 "$merged" "$root/tests/fuzz/corpus/$t" "$work" >>"$log" 2>&1; then
+      echo "fuzz.sh: the corpus merge of $t failed (see $log); the corpus is left as it was" >&2
+      return 0
+    fi
+    # Keep the seeds by their names and add the new inputs that brought coverage (libFuzzer
+    # names them by their SHA-1), the smallest first, up to 1 MiB per target in the repository.
+    declare -A known=()
+    local f budget=$((1 << 20)) used
+    for f in "$root/tests/fuzz/corpus/$t"/*; do known[$(sha1sum <"$f" | cut -c1-40)]=1; done
+    used=$(du -sb "$root/tests/fuzz/corpus/$t" | cut -f1)
+    while read -r size f; do
+      [ -n "${known[$(basename "$f")]+x}" ] && continue
+      ((used + size > budget)) && break
+      cp "$f" "$root/tests/fuzz/corpus/$t/found-$(basename "$f" | cut -c1-16)"
+      used=$((used + size))
+    done < <(find "$merged" -type f -printf '%s %p\n' | sort -n)
   fi
 }
 running=0
@@ -76,9 +86,10 @@ report=$build/fuzz-report.md
   echo "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
   for t in "${targets[@]}"; do
     log=$build/fuzz-$t.log
+    [ -f "$log" ] || continue
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
     rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
-    line=$(grep -E '^#[0-9]+' "$log" | grep -E 'cov: ' | tail -1)
+    line=$(grep -E '^#[0-9]+.*DONE.*corp: ' "$log" | tail -1 || true)   # no DONE line after a finding
     cov=$(sed -n 's/.*cov: \([0-9]*\).*/\1/p' <<<"$line")
     ft=$(sed -n 's/.*ft: \([0-9]*\).*/\1/p' <<<"$line")
     corp=$(sed -n 's/.*corp: \([0-9]*\).*/\1/p' <<<"$line")

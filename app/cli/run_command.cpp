@@ -149,6 +149,11 @@ int compareCommand(const CompareOptions& o) {
         std::printf("%s, sigma3 %.0f kPa: error_q %.3f, error_ev %.3f; model vs lab: q_peak %.0f vs %.0f kPa, phi %.1f vs %.1f deg, psi %.1f vs %.1f deg\n",
                     set[i].name.c_str(), c.sigma3_kPa, c.errorQ, c.errorEv, c.model.q_peak_kPa, c.measured.q_peak_kPa,
                     c.model.phi_peak_deg, c.measured.phi_peak_deg, c.model.psi_max_deg, c.measured.psi_max_deg);
+        // Say when one curve is cut: the part beyond the shorter curve's end is not compared.
+        if (std::abs(c.modelEnd - c.measuredEnd) > 0.02 * std::max(c.modelEnd, c.measuredEnd))
+            std::printf("    compared on eps_a 0-%.2f %%: the lab curve goes to %.2f %%, the model's to %.2f %%%s\n", 100 * c.comparedTo,
+                        100 * c.measuredEnd, 100 * c.modelEnd,
+                        c.modelEnd < c.measuredEnd ? " (raise protocol.final_axial_strain_pct to compare the rest)" : "");
         for (const auto& f : c.fails) std::printf("    fails: %s\n", f.text.c_str());
     }
     std::printf("comparison in %s\n", o.json.c_str());

@@ -275,7 +275,15 @@ int sweepCommand(const SweepOptions& options) {
         return n;
     };
     auto record = [&](const json& packed, int fromRank) {
-        io::storeSweepCase(options.outDir, packed);
+        try {
+            io::storeSweepCase(options.outDir, packed);
+        } catch (const std::exception& e) {
+            // Said now: the cases still running are waited for (JoinOnExit) before the error ends the sweep.
+            if (const int others = running(); others > 0)
+                std::cerr << "error: " << e.what() << "\n[sweep] stopping: waiting for the " << others
+                          << " case(s) still running (their results cannot be stored either)" << std::endl;
+            throw;
+        }
         progress.caseDone(packed, running(), ranks > 1 ? fromRank : -1);
     };
     for (;;) {

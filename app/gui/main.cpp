@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <clocale>
 #include <cstring>
 #include <memory>
 #include <QCommandLineParser>
@@ -26,6 +27,9 @@ int main(int argc, char** argv) {
         }
     QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
     QApplication app(argc, argv);
+    // Qt sets the C locale from the environment; numbers in files are read and written with
+    // '.' whatever the user's language (a German LC_NUMERIC would read "0.5" as 0).
+    std::setlocale(LC_NUMERIC, "C");
     QApplication::setApplicationName("triaxlab");
     QCommandLineParser parser;
     parser.setApplicationDescription("DEM drained triaxial tests on sand: the desktop lab");

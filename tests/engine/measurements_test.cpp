@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "triaxlab/io/compare.h"
 #include "triaxlab/io/measurements.h"
 
 namespace triaxlab {
@@ -37,6 +38,34 @@ TEST(Measurements, KarlsruheDenseTestReadsWithItsMetadata) {
     EXPECT_LT(f.eps_v_end_pct, -5.0);          // and strong dilation
     EXPECT_GT(f.phi_peak_deg, 38.0);
     EXPECT_LT(f.phi_peak_deg, 42.0);
+}
+
+// The curves are compared up to the shorter one's end, and the comparison says where each ends
+// (compare prints it when they differ): a lab curve longer than the model's is not cut silently.
+TEST(Compare, SaysWhereTheComparedRangeEndsAndWhereEachCurveEnds) {
+    io::MeasuredTest lab;
+    lab.sigma3_kPa = 100;
+    TestCurve model;
+    for (int k = 0; k <= 40; ++k) {
+        const double e = 0.0025 * k;   // to 10 %
+        lab.axialStrain.push_back(e);
+        lab.deviatoricStress.push_back(2e5 * e / (0.01 + e));
+        lab.volumetricStrain.push_back(0.1 * e);
+        if (e <= 0.05 + 1e-12) {   // the model stops at 5 %
+            model.axialStrain.push_back(e);
+            model.deviatoricStress.push_back(2e5 * e / (0.01 + e));
+            model.volumetricStrain.push_back(0.1 * e);
+            model.confiningStress.push_back(1e5);
+        }
+    }
+    const io::TestComparison c = io::compareTest(model, lab);
+    EXPECT_DOUBLE_EQ(c.comparedTo, 0.05);
+    EXPECT_DOUBLE_EQ(c.modelEnd, 0.05);
+    EXPECT_DOUBLE_EQ(c.measuredEnd, 0.10);
+    EXPECT_NEAR(c.errorQ, 0.0, 1e-12);   // equal where both exist
+    const nlohmann::json j = io::comparisonJson({c});
+    EXPECT_DOUBLE_EQ(j["tests"][0]["compared_eps_a_to_pct"].get<double>(), 5.0);
+    EXPECT_DOUBLE_EQ(j["tests"][0]["measured_eps_a_end_pct"].get<double>(), 10.0);
 }
 
 TEST(Measurements, LabCsvRoundTrip) {

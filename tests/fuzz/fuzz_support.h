@@ -24,9 +24,19 @@ inline const std::filesystem::path& scratchFolder() {
         const std::filesystem::path base = std::filesystem::is_directory("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path();
         std::filesystem::path d = base / ("triaxlab-fuzz-" + std::to_string(::getpid()));
         std::filesystem::create_directories(d);
+        std::atexit([] {
+            std::error_code ignored;
+            std::filesystem::remove_all(scratchFolder(), ignored);
+        });
         return d;
     }();
     return dir;
+}
+
+/// Removes `name` from the scratch folder (a file an earlier input wrote).
+inline void removeScratchFile(const std::string& name) {
+    std::error_code ignored;
+    std::filesystem::remove(scratchFolder() / name, ignored);
 }
 
 /// Writes `bytes` to `name` in the scratch folder and returns its path.

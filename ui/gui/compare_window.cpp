@@ -24,6 +24,8 @@
 #include <QTableWidget>
 #include <QTextEdit>
 #include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
 #include <thread>
 
 #include "calibration_panel.h"
@@ -307,7 +309,7 @@ void CompareWindow::showComparison(const ComparisonResult& result) {
     const io::Evaluation& ev = result.evaluation;
     showCurves(result.measured, ev);
     const QStringList header{"sigma3 [kPa]", "error q", "error eps_v", "q_peak model / lab [kPa]", "E50 model / lab [MPa]",
-                             "phi model / lab [deg]", "psi_max model / lab [deg]", "eps_v end model / lab [%]", "fails"};
+                             "phi model / lab [deg]", "psi_max model / lab [deg]", "eps_v end model / lab [%]", "compared eps_a [%]", "fails"};
     m_errors->clear();
     m_errors->setColumnCount(header.size());
     m_errors->setHorizontalHeaderLabels(header);
@@ -326,7 +328,12 @@ void CompareWindow::showComparison(const ComparisonResult& result) {
         m_errors->setItem(r, 5, cell(pair(t.model.phi_peak_deg, t.measured.phi_peak_deg, 1)));
         m_errors->setItem(r, 6, cell(pair(t.model.psi_max_deg, t.measured.psi_max_deg, 1)));
         m_errors->setItem(r, 7, cell(pair(t.model.eps_v_end_pct, t.measured.eps_v_end_pct, 2)));
-        m_errors->setItem(r, 8, cell(fails.join("; ")));
+        // The longer curve is cut at the shorter one's end: say where each ends.
+        const bool cut = std::abs(t.modelEnd - t.measuredEnd) > 0.02 * std::max(t.modelEnd, t.measuredEnd);
+        m_errors->setItem(r, 8, cell(QString("0-%1").arg(100 * t.comparedTo, 0, 'f', 2) +
+                                     (cut ? QString(" (lab to %1, model to %2)").arg(100 * t.measuredEnd, 0, 'f', 2).arg(100 * t.modelEnd, 0, 'f', 2)
+                                          : QString())));
+        m_errors->setItem(r, 9, cell(fails.join("; ")));
     }
     m_errors->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     m_lastError = ev.error;

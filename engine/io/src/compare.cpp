@@ -58,6 +58,9 @@ TestComparison compareTest(const TestCurve& model, const MeasuredTest& measured,
     TestComparison c;
     c.sigma3_kPa = measured.sigma3_kPa;
     const double end = std::min(model.axialStrain.back(), measured.axialStrain.back());
+    c.comparedTo = end;
+    c.modelEnd = model.axialStrain.back();
+    c.measuredEnd = measured.axialStrain.back();
     std::vector<double> grid, qm, qx, vm, vx;
     for (int k = 0; k < o.gridPoints; ++k) {
         const double e = end * k / (o.gridPoints - 1);
@@ -130,6 +133,8 @@ nlohmann::json comparisonJson(const std::vector<TestComparison>& tests) {
             fails.push_back({{"what", f.what}, {"eps_a_from_pct", f.from_pct}, {"eps_a_to_pct", f.to_pct},
                              {"relative", f.relative}, {"text", f.text}});
         list.push_back({{"sigma3_kPa", t.sigma3_kPa}, {"error_q", t.errorQ}, {"error_ev", t.errorEv},
+                        {"compared_eps_a_to_pct", 100 * t.comparedTo}, {"model_eps_a_end_pct", 100 * t.modelEnd},
+                        {"measured_eps_a_end_pct", 100 * t.measuredEnd},
                         {"features", {{"model", features(t.model)}, {"measured", features(t.measured)}}}, {"fails", fails}});
         model.push_back({1e3 * t.sigma3_kPa, 1e3 * (t.model.q_peak_kPa + t.sigma3_kPa)});
         measured.push_back({1e3 * t.sigma3_kPa, 1e3 * (t.measured.q_peak_kPa + t.sigma3_kPa)});

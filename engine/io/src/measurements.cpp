@@ -2,6 +2,7 @@
 #include "triaxlab/io/files.h"
 
 #include <algorithm>
+#include <charconv>
 #include <optional>
 #include <cctype>
 #include <cmath>
@@ -30,15 +31,16 @@ std::string trim(const std::string& s) {
 }
 
 // The finite number that is the whole of `text` (spaces aside), if it is one.
+// std::from_chars, not std::stod: the decimal point is '.' whatever the C locale says (the
+// desktop lab's Qt sets it from the environment, and a German one would read "0.5" as 0).
 std::optional<double> wholeNumber(const std::string& text) {
-    std::size_t used = 0;
+    const std::string t = trim(text);
+    const char* first = t.data();
+    const char* last = t.data() + t.size();
+    if (first < last && *first == '+') ++first;
     double v = 0;
-    try {
-        v = std::stod(text, &used);
-    } catch (const std::exception&) {
-        return std::nullopt;
-    }
-    if (used == 0 || !trim(text.substr(used)).empty() || !std::isfinite(v)) return std::nullopt;
+    const auto [end, error] = std::from_chars(first, last, v);
+    if (error != std::errc() || end != last || first == last || !std::isfinite(v)) return std::nullopt;
     return v;
 }
 
@@ -317,9 +319,7 @@ MeasuredTest readMeasuredCsv(const std::string& path) {
             headerLine = number_;
             if (header.size() > kMaxColumns) fail(path, number_, std::to_string(header.size()) + " columns, more than " + std::to_string(kMaxColumns));
             if (std::all_of(header.begin(), header.end(), [](const std::string& h) {
-                    char* end = nullptr;
-                    std::strtod(h.c_str(), &end);
-                    return !h.empty() && end && *end == '\0';
+                    return wholeNumber(h).has_value();
                 }))
                 fail(path, number_, "the first line after the '#' lines holds numbers, not column names: a header such as eps_a_pct,q_kPa,eps_v_pct is missing");
             std::map<std::string, std::size_t> seen;

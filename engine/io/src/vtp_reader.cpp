@@ -1,6 +1,7 @@
 #include "triaxlab/io/vtp_reader.h"
 
 #include <cctype>
+#include <charconv>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -69,7 +70,9 @@ public:
     }
 
     // The values of one DataArray from the text that follows its tag.
-    VtpArray decode(const Tag& tag, const std::string& text, std::size_t headerBytes) const {
+    // `most`: the values the array may hold, so that memory stays in proportion to what the
+    // file describes (a 2-byte "0 " must not become 8 bytes of double without a bound).
+    VtpArray decode(const Tag& tag, const std::string& text, std::size_t headerBytes, std::size_t most) const {
         const std::string name = tag.attribute("Name") ? *tag.attribute("Name") : "";
         const std::string where = "array '" + name + "'";
         VtpArray array;
@@ -89,10 +92,13 @@ public:
             while (true) {
                 while (p < end && std::isspace(static_cast<unsigned char>(*p))) ++p;
                 if (p >= end) break;
-                char* stop = nullptr;
-                const double v = std::strtod(p, &stop);
-                if (stop == p || (stop < end && !std::isspace(static_cast<unsigned char>(*stop))))
+                // from_chars: '.' whatever the C locale (Qt sets it from the environment).
+                double v = 0;
+                const char* from = *p == '+' ? p + 1 : p;
+                const auto [stop, error] = std::from_chars(from, end, v);
+                if (error != std::errc() || stop == from || (stop < end && !std::isspace(static_cast<unsigned char>(*stop))))
                     throw refuse(where + ": '" + std::string(p, std::min<std::size_t>(20, static_cast<std::size_t>(end - p))) + "' is not a number");
+                if (array.values.size() >= most) throw refuse(where + ": more than the " + std::to_string(most) + " values it can have");
                 array.values.push_back(v);
                 p = stop;
             }
@@ -126,6 +132,7 @@ public:
             if (count > bytes.size() - headerBytes) throw refuse(where + ": declares " + std::to_string(count) + " bytes, more than its data hold");
             const std::size_t width = static_cast<std::size_t>(size->second);
             if (count % width) throw refuse(where + ": " + std::to_string(count) + " bytes are not whole " + *type + " values");
+            if (count / width > most) throw refuse(where + ": more than the " + std::to_string(most) + " values it can have");
             array.values.reserve(count / width);
             for (std::size_t at = headerBytes; at < headerBytes + count; at += width) {
                 std::uint64_t raw = 0;
@@ -174,13 +181,14 @@ VtpDocument readVtp(const std::string& path, const char* what, std::uintmax_t ma
     VtpDocument doc;
     std::vector<std::string> open;          // the elements open at this point
     std::size_t headerBytes = 4, pieces = 0;
-    bool sawFile = false, compressed = false;
-    std::string text, raw;
-    std::getline(in, text, '<');
-    if (text.find_first_not_of(" \t\r\n") != std::string::npos || !in) throw ConfigError("", path + ": not a VTK XML file");
+    bool sawFile = false, compressed = false, sawPoints = false;
+    std::string data, raw;
+    std::getline(in, data, '<');
+    if (data.size() >= 3 && data.compare(0, 3, "\xEF\xBB\xBF") == 0) data.erase(0, 3);   // a UTF-8 byte order mark
+    if (data.find_first_not_of(" \t\r\n") != std::string::npos || !in) throw ConfigError("", path + ": not a VTK XML file");
     while (std::getline(in, raw, '>')) {
         if (in.eof()) throw reader.refuse("a tag without its closing '>'");
-        std::getline(in, text, '<');
+        std::getline(in, data, '<');
         if (raw.starts_with("?") || raw.starts_with("!")) continue;   // declaration, comment
         const Tag tag = reader.parseTag(raw);
         if (tag.closing) {
@@ -211,12 +219,20 @@ VtpDocument readVtp(const std::string& path, const char* what, std::uintmax_t ma
                                                     : section == "Polys"     ? &doc.polys
                                                                              : nullptr;
             const std::string name = tag.attribute("Name") ? *tag.attribute("Name") : "";
+            // Text arrays (ParaView may add some to the field data) are not the lab's: skipped.
+            const bool isText = tag.attribute("type") && *tag.attribute("type") == "String";
             if (compressed && tag.attribute("format") && *tag.attribute("format") == "binary")
                 throw reader.refuse("array '" + name + "': compressed data (the lab writes it uncompressed)");
-            if (into || section == "Points") {
-                VtpArray array = reader.decode(tag, tag.selfClosing ? std::string() : text, headerBytes);
+            if ((into || section == "Points") && !isText) {
+                // Field data are a few values per file; point arrays and cells are bounded by
+                // the piece's points (at most 1000 components; a triangle mesh has fewer than 3
+                // cells per node, of 3 ids each).
+                const std::size_t most = section == "FieldData" ? 1000000 : 1000 * std::max<std::size_t>(doc.points, 1);
+                VtpArray array = reader.decode(tag, tag.selfClosing ? std::string() : data, headerBytes, most);
                 if (section == "Points") {
                     if (array.components != 3) throw reader.refuse("points with " + std::to_string(array.components) + " coordinates");
+                    if (sawPoints) throw reader.refuse("a second array of points");
+                    sawPoints = true;
                     doc.positions = std::move(array);
                 } else if (!into->emplace(name, std::move(array)).second) {
                     throw reader.refuse(section + ": array '" + name + "' given twice");

@@ -62,6 +62,8 @@ Snapshot readSnapshotVtp(const std::string& path) {
     const io::VtpArray* displacement = need("displacement", 3);
     const io::VtpArray* rotation = need("rotation", 3);
     const io::VtpArray* force = arrayOf(doc.pointData, "contact_force", 1, n);
+    if (!force && doc.pointData.count("contact_force"))
+        throw ConfigError("", path + ": point array 'contact_force' malformed (a damaged state file?)");
     Snapshot s;
     for (std::size_t i = 0; i < n; ++i) {
         s.position.push_back(tuple3(doc.positions, i));
@@ -88,7 +90,7 @@ Snapshot readSnapshotVtp(const std::string& path) {
     }
     if (const auto step = doc.fieldData.find("step"); step != doc.fieldData.end() && step->second.values.size() == 1) {
         const double v = step->second.values[0];
-        if (!(v >= 0 && v < 9e18)) throw ConfigError("", path + ": step is not a whole number of steps (a damaged state file?)");
+        if (!(v >= 0 && v < 9e18 && v == std::floor(v))) throw ConfigError("", path + ": step is not a whole number of steps (a damaged state file?)");
         s.step = static_cast<std::int64_t>(v);
     }
     if (const auto time = doc.fieldData.find("time"); time != doc.fieldData.end() && time->second.values.size() == 1) s.time = time->second.values[0];
@@ -107,7 +109,8 @@ Membrane readMembraneVtp(const std::string& path) {
         throw ConfigError("", path + ": field data 'membrane_grid' / 'node_radius' missing (write it with triaxlab-cli run)");
     Membrane m;
     const double rings = grid->second.values[0], columns = grid->second.values[1], radius = nodeRadius->second.values[0];
-    if (!(rings >= 2 && rings <= 1e5 && columns >= 3 && columns <= 1e5 && rings == std::floor(rings) && columns == std::floor(columns)) ||
+    if (!(rings >= 2 && rings <= 1e5 && columns >= 3 && columns <= 1e5 && rings * columns <= 1e8 && rings == std::floor(rings) &&
+          columns == std::floor(columns)) ||
         !(std::isfinite(radius) && radius > 0))
         throw ConfigError("", path + ": membrane_grid / node_radius out of range (a damaged file?)");
     m.rings = static_cast<int>(rings);

@@ -29,6 +29,9 @@ struct TestComparison {
     /// then (ev_model - ev_meas) / ev scale; errorQ and errorEv are the RMS of each half. Always
     /// 2 x gridPoints long, so the residual vectors of two models can be compared point by point.
     std::vector<double> residuals;
+    /// The strain range compared, [0, comparedTo], and where each curve ends [-]: the longer
+    /// curve is cut at the shorter one's end (said by `compare`, kept in the JSON).
+    double comparedTo = 0, modelEnd = 0, measuredEnd = 0;
 };
 
 struct ComparisonOptions {
