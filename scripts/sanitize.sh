@@ -31,7 +31,7 @@ if [[ $what == asan || $what == all ]]; then
     -DTRIAXLAB_BUILD_GUI=OFF -DTRIAXLAB_BUILD_PYTHON=OFF >"$root/build-asan-configure.log" 2>&1 ||
     { cat "$root/build-asan-configure.log"; exit 1; }
   cmake --build "$b" -j "${JOBS:-$(nproc)}"
-  exclude='hidden_effect|install_tree'
+  exclude='HiddenEffect|hidden_effect|install_tree'
   ((fast)) && exclude="$exclude|Calibration\\.|cli_diagnose_and_calibrate|cli_sweep_serial_resume_and_mpi|cli_run_seeds"
   echo "asan: ctest -E '$exclude'"
   start=$(date +%s)
