@@ -150,7 +150,7 @@ int compareCommand(const CompareOptions& o) {
                     set[i].name.c_str(), c.sigma3_kPa, c.errorQ, c.errorEv, c.model.q_peak_kPa, c.measured.q_peak_kPa,
                     c.model.phi_peak_deg, c.measured.phi_peak_deg, c.model.psi_max_deg, c.measured.psi_max_deg);
         // Say when one curve is cut: the part beyond the shorter curve's end is not compared.
-        if (std::abs(c.modelEnd - c.measuredEnd) > 0.02 * std::max(c.modelEnd, c.measuredEnd))
+        if (c.longerCurveCut())
             std::printf("    compared on eps_a 0-%.2f %%: the lab curve goes to %.2f %%, the model's to %.2f %%%s\n", 100 * c.comparedTo,
                         100 * c.measuredEnd, 100 * c.modelEnd,
                         c.modelEnd < c.measuredEnd ? " (raise protocol.final_axial_strain_pct to compare the rest)" : "");

@@ -329,9 +329,8 @@ void CompareWindow::showComparison(const ComparisonResult& result) {
         m_errors->setItem(r, 6, cell(pair(t.model.psi_max_deg, t.measured.psi_max_deg, 1)));
         m_errors->setItem(r, 7, cell(pair(t.model.eps_v_end_pct, t.measured.eps_v_end_pct, 2)));
         // The longer curve is cut at the shorter one's end: say where each ends.
-        const bool cut = std::abs(t.modelEnd - t.measuredEnd) > 0.02 * std::max(t.modelEnd, t.measuredEnd);
         m_errors->setItem(r, 8, cell(QString("0-%1").arg(100 * t.comparedTo, 0, 'f', 2) +
-                                     (cut ? QString(" (lab to %1, model to %2)").arg(100 * t.measuredEnd, 0, 'f', 2).arg(100 * t.modelEnd, 0, 'f', 2)
+                                     (t.longerCurveCut() ? QString(" (lab to %1, model to %2)").arg(100 * t.measuredEnd, 0, 'f', 2).arg(100 * t.modelEnd, 0, 'f', 2)
                                           : QString())));
         m_errors->setItem(r, 9, cell(fails.join("; ")));
     }

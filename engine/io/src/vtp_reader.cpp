@@ -134,10 +134,11 @@ public:
             if (count % width) throw refuse(where + ": " + std::to_string(count) + " bytes are not whole " + *type + " values");
             if (count / width > most) throw refuse(where + ": more than the " + std::to_string(most) + " values it can have");
             array.values.reserve(count / width);
+            const Kind kind = (*type)[0] == 'F' ? Kind::Float : (*type)[0] == 'U' ? Kind::Unsigned : Kind::Signed;
             for (std::size_t at = headerBytes; at < headerBytes + count; at += width) {
                 std::uint64_t raw = 0;
                 for (std::size_t k = 0; k < width; ++k) raw |= std::uint64_t(bytes[at + k]) << (8 * k);
-                array.values.push_back(value(*type, raw, width));
+                array.values.push_back(value(kind, raw, width));
             }
         } else {
             throw refuse(where + ": format '" + format + "' (the lab writes ascii and uncompressed binary arrays)");
@@ -149,19 +150,23 @@ public:
         return array;
     }
 
-    static double value(const std::string& type, std::uint64_t raw, std::size_t width) {
-        if (type == "Float64") {
+    // What a binary value is, decided once per array (the type names are Float32/64, UInt8..64,
+    // Int8..64).
+    enum class Kind { Float, Unsigned, Signed };
+
+    static double value(Kind kind, std::uint64_t raw, std::size_t width) {
+        if (kind == Kind::Float && width == 8) {
             double d;
             std::memcpy(&d, &raw, 8);
             return d;
         }
-        if (type == "Float32") {
+        if (kind == Kind::Float) {
             const auto bits = static_cast<std::uint32_t>(raw);
             float f;
             std::memcpy(&f, &bits, 4);
             return f;
         }
-        if (type[0] == 'U') return static_cast<double>(raw);
+        if (kind == Kind::Unsigned) return static_cast<double>(raw);
         const unsigned shift = static_cast<unsigned>(64 - 8 * width);   // sign-extend
         return static_cast<double>(static_cast<std::int64_t>(raw << shift) >> shift);
     }

@@ -1,6 +1,8 @@
 #pragma once
 // Model against measurement: both curves resampled on a common axial-strain grid, normalised
 // errors per curve and per test, features side by side, and where the model fails.
+#include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -32,6 +34,8 @@ struct TestComparison {
     /// The strain range compared, [0, comparedTo], and where each curve ends [-]: the longer
     /// curve is cut at the shorter one's end (said by `compare`, kept in the JSON).
     double comparedTo = 0, modelEnd = 0, measuredEnd = 0;
+    /// Whether the curves end more than 2 % apart, so that the longer one was cut.
+    bool longerCurveCut() const { return std::abs(modelEnd - measuredEnd) > 0.02 * std::max(modelEnd, measuredEnd); }
 };
 
 struct ComparisonOptions {
