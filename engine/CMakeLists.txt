@@ -11,6 +11,7 @@ add_library(triaxlab_engine
   src/neighbour_list.cpp
   src/walls.cpp
   src/world.cpp
+  src/hertz_batch.cpp
   src/specimen_state.cpp
   src/triaxial_test.cpp
   src/version.cpp
@@ -25,6 +26,9 @@ add_custom_target(triaxlab_version_header
 add_dependencies(triaxlab_engine triaxlab_version_header)
 target_link_libraries(triaxlab_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX Threads::Threads PRIVATE triaxlab_warnings)
 target_compile_options(triaxlab_engine PRIVATE $<$<CONFIG:Release>:-O3>)
+# The batch kernel runs square roots and divisions in SIMD lanes for every pair and selects the
+# results, which errno and trapping floating-point exceptions (neither used here) would forbid.
+set_source_files_properties(src/hertz_batch.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 
 # Input/output around the engine: JSON configs, CSV/VTK/summary writers, the series runner.
 add_library(triaxlab_io

@@ -1,6 +1,7 @@
 find_package(GTest REQUIRED)
 add_executable(triaxlab_tests
   engine/analysis_test.cpp
+  engine/batch_kernel_test.cpp
   engine/config_test.cpp
   engine/contact_laws_test.cpp
   engine/contact_effects_test.cpp

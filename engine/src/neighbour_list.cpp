@@ -9,21 +9,40 @@ void NeighbourList::clearHistory() { std::fill(m_history.begin(), m_history.end(
 
 void NeighbourList::assign(std::size_t spheres, const std::vector<std::int32_t>& first, const std::vector<std::int32_t>& second,
                            const std::vector<PairHistory>& history) {
-    m_start.assign(spheres + 1, 0);
-    for (std::int32_t i : first) ++m_start[static_cast<std::size_t>(i) + 1];
-    for (std::size_t i = 0; i < spheres; ++i) m_start[i + 1] += m_start[i];
+    m_spheres = spheres;
+    m_first = first;
     m_second = second;
     m_history = history;
     m_runStart.assign(1, 0);   // no slabs until the next build
     m_runs.clear();
 }
 
+std::vector<std::int64_t> NeighbourList::orderByFirst(std::size_t spheres) const {
+    // A counting sort by first: stable, so each sphere's pairs keep their list order.
+    std::vector<std::int64_t> start(spheres + 1, 0);
+    for (std::int32_t i : m_first) ++start[static_cast<std::size_t>(i) + 1];
+    for (std::size_t i = 0; i < spheres; ++i) start[i + 1] += start[i];
+    std::vector<std::int64_t> order(m_first.size());
+    for (std::size_t k = 0; k < m_first.size(); ++k) order[start[m_first[k]]++] = static_cast<std::int64_t>(k);
+    return order;
+}
+
 void NeighbourList::build(const ParticleStore& p, double skin, int threads) {
     const std::int64_t n = static_cast<std::int64_t>(p.size());
     ++m_builds;
-    std::vector<std::int64_t> oldStart = std::move(m_start);
-    std::vector<std::int32_t> oldSecond = std::move(m_second);
-    std::vector<PairHistory> oldHistory = std::move(m_history);
+    // The old pairs by first sphere, to carry their history to the new list.
+    const bool haveOld = static_cast<std::int64_t>(m_spheres) == n && !m_first.empty();
+    std::vector<std::int64_t> oldStart, oldOrder;
+    if (haveOld) {
+        oldOrder = orderByFirst(static_cast<std::size_t>(n));
+        oldStart.assign(n + 1, 0);
+        for (std::int32_t i : m_first) ++oldStart[i + 1];
+        for (std::int64_t i = 0; i < n; ++i) oldStart[i + 1] += oldStart[i];
+    }
+    const std::vector<std::int32_t> oldSecond = std::move(m_second);
+    const std::vector<PairHistory> oldHistory = std::move(m_history);
+    m_first.clear();
+    m_spheres = static_cast<std::size_t>(n);
 
     // Sorted grid with cells as wide as the largest possible pair distance.
     Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
@@ -98,24 +117,24 @@ void NeighbourList::build(const ParticleStore& p, double skin, int threads) {
             }
         }
     };
-    m_start.assign(n + 1, 0);
+    // First in rows by i (CSR), then copied into the schedule's order below.
+    std::vector<std::int64_t> start(n + 1, 0);
 #pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
     for (std::int64_t i = 0; i < n; ++i) {
         std::int64_t count = 0;
         visit(i, [&](std::int32_t) { ++count; });
-        m_start[i + 1] = count;
+        start[i + 1] = count;
     }
-    for (std::int64_t i = 0; i < n; ++i) m_start[i + 1] += m_start[i];
-    m_second.resize(m_start[n]);
-    m_history.assign(m_start[n], PairHistory{});
+    for (std::int64_t i = 0; i < n; ++i) start[i + 1] += start[i];
+    std::vector<std::int32_t> rowSecond(start[n]);
+    std::vector<PairHistory> rowHistory(start[n]);
     std::vector<std::int32_t> lowerCount(n, 0);   // partners in the slab below, first in each row
-    const bool haveOld = static_cast<std::int64_t>(oldStart.size()) == n + 1;
 #pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
     for (std::int64_t i = 0; i < n; ++i) {
-        std::int64_t k = m_start[i];
-        visit(i, [&](std::int32_t j) { m_second[k++] = j; });
+        std::int64_t k = start[i];
+        visit(i, [&](std::int32_t j) { rowSecond[k++] = j; });
         const std::int32_t si = slabOf[i];
-        auto rowBegin = m_second.begin() + m_start[i], rowEnd = m_second.begin() + m_start[i + 1];
+        auto rowBegin = rowSecond.begin() + start[i], rowEnd = rowSecond.begin() + start[i + 1];
         std::sort(rowBegin, rowEnd, [&](std::int32_t a, std::int32_t b) {
             const bool la = slabOf[a] < si, lb = slabOf[b] < si;
             return la != lb ? la : a < b;
@@ -123,10 +142,10 @@ void NeighbourList::build(const ParticleStore& p, double skin, int threads) {
         lowerCount[i] = static_cast<std::int32_t>(std::count_if(rowBegin, rowEnd, [&](std::int32_t j) { return slabOf[j] < si; }));
         if (!haveOld) continue;
         // Carry the history of surviving pairs (rows are short: a linear search each).
-        for (std::int64_t q = m_start[i]; q < m_start[i + 1]; ++q)
+        for (std::int64_t q = start[i]; q < start[i + 1]; ++q)
             for (std::int64_t o = oldStart[i]; o < oldStart[i + 1]; ++o)
-                if (oldSecond[o] == m_second[q]) {
-                    m_history[q] = oldHistory[o];
+                if (oldSecond[oldOrder[o]] == rowSecond[q]) {
+                    rowHistory[q] = oldHistory[oldOrder[o]];
                     break;
                 }
     }
@@ -144,16 +163,28 @@ void NeighbourList::build(const ParticleStore& p, double skin, int threads) {
     m_runs.clear();
     m_runs.reserve(static_cast<std::size_t>(n) + 1);
     m_runStart.assign(slabs + 1, 0);
+    m_first.resize(start[n]);
+    m_second.resize(start[n]);
+    m_history.resize(start[n]);
+    std::int64_t next = 0;   // the pairs are stored in the order they are worked on
+    auto addRun = [&](std::int32_t i, std::int64_t b, std::int64_t e) {
+        m_runs.push_back({i, next, next + (e - b)});
+        for (std::int64_t q = b; q < e; ++q, ++next) {
+            m_first[next] = i;
+            m_second[next] = rowSecond[q];
+            m_history[next] = rowHistory[q];
+        }
+    };
     for (int s = 0; s < slabs; ++s) {
         for (std::int64_t q = slabCount[s]; q < slabCount[s + 1]; ++q) {
             const std::int32_t i = bySlab[q];
-            const std::int64_t b = m_start[i] + lowerCount[i], e = m_start[i + 1];
-            if (b < e) m_runs.push_back({i, b, e});
+            const std::int64_t b = start[i] + lowerCount[i], e = start[i + 1];
+            if (b < e) addRun(i, b, e);
         }
         if (s + 1 < slabs)
             for (std::int64_t q = slabCount[s + 1]; q < slabCount[s + 2]; ++q) {
                 const std::int32_t i = bySlab[q];
-                if (lowerCount[i] > 0) m_runs.push_back({i, m_start[i], m_start[i] + lowerCount[i]});
+                if (lowerCount[i] > 0) addRun(i, start[i], start[i] + lowerCount[i]);
             }
         m_runStart[s + 1] = static_cast<std::int64_t>(m_runs.size());
     }

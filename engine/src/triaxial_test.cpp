@@ -704,15 +704,13 @@ std::shared_ptr<const Snapshot> TriaxialTest::snapshot() const {
     s->contactForce = m_world.contactForcePerParticle();
     const auto& nl = m_world.neighbours();
     const auto& forces = m_world.pairForces();
-    if (forces.size() == nl.pairCount()) {
-        for (std::size_t i = 0; i + 1 < nl.start().size(); ++i)
-            for (std::int64_t k = nl.start()[i]; k < nl.start()[i + 1]; ++k) {
-                const double f = forces[k].norm();
-                if (f <= 0) continue;
-                s->contactPairs.push_back({static_cast<std::int32_t>(i), nl.second()[k]});
-                s->contactPairForce.push_back(f);
-            }
-    }
+    if (forces.size() == nl.pairCount())
+        for (const std::int64_t k : nl.orderByFirst(p.size())) {
+            const double f = forces[k].norm();
+            if (f <= 0) continue;
+            s->contactPairs.push_back({nl.first()[k], nl.second()[k]});
+            s->contactPairForce.push_back(f);
+        }
     s->walls = m_world.walls();
     s->latest = measure();
     m_snapshot = s;

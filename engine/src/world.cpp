@@ -1,5 +1,7 @@
 #include "triaxlab/world.h"
 
+#include "hertz_batch.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -55,6 +57,15 @@ inline void projectKeepLength(Vec3& v, const Vec3& n) {
 // A pair that remembers nothing: no springs, no plastic overlap, no bridge.
 inline bool isClear(const PairHistory& h) {
     return h.shear.isZero(0) && h.rolling.isZero(0) && h.maxOverlap == 0 && h.bridgeVolume == 0;
+}
+
+// A pair that remembers more than its tangential spring.
+inline bool holdsMoreThanShear(const PairHistory& h) {
+    return !h.rolling.isZero(0) || h.maxOverlap != 0 || h.bridgeVolume != 0;
+}
+
+bool anyHoldsMoreThanShear(const std::vector<PairHistory>& history) {
+    return std::any_of(history.begin(), history.end(), holdsMoreThanShear);
 }
 }  // namespace
 
@@ -135,21 +146,21 @@ WorldState World::state() const {
     s.bridgeVolume = m_bridgeVolume;
     s.stepCount = m_stepCount;
     s.particleContacts = m_particleContacts;
-    // The contacts that carry force or history; pairs merely within the skin are found again.
-    const auto& start = m_neighbours.start();
+    // The contacts that carry force or history, ascending by first sphere; pairs merely within
+    // the skin are found again.
+    const auto& first = m_neighbours.first();
     const auto& second = m_neighbours.second();
     const auto& history = m_neighbours.history();
     const auto& p = m_particles;
-    for (std::size_t i = 0; i + 1 < start.size(); ++i)
-        for (std::int64_t k = start[i]; k < start[i + 1]; ++k) {
-            const std::int32_t j = second[k];
-            const double reach = p.radius[i] + p.radius[j];
-            const PairHistory& h = history[k];
-            if (isClear(h) && (p.position[j] - p.position[i]).squaredNorm() >= reach * reach) continue;
-            s.pairFirst.push_back(static_cast<std::int32_t>(i));
-            s.pairSecond.push_back(j);
-            s.pairHistory.push_back(h);
-        }
+    for (const std::int64_t k : m_neighbours.orderByFirst(p.size())) {
+        const std::int32_t i = first[k], j = second[k];
+        const double reach = p.radius[i] + p.radius[j];
+        const PairHistory& h = history[k];
+        if (isClear(h) && (p.position[j] - p.position[i]).squaredNorm() >= reach * reach) continue;
+        s.pairFirst.push_back(i);
+        s.pairSecond.push_back(j);
+        s.pairHistory.push_back(h);
+    }
     const std::size_t n = p.size();
     const bool haveWalls = m_wallForce.size() == n;
     s.platenShearBottom = m_platenShearBottom.size() == n ? m_platenShearBottom : std::vector<Vec3>(n, Vec3::Zero());
@@ -177,6 +188,7 @@ void World::restart(const WorldState& s) {
     m_stepCount = s.stepCount;
     m_particleContacts = s.particleContacts;
     m_neighbours.assign(n, s.pairFirst, s.pairSecond, s.pairHistory);
+    m_historyBeyondShear = anyHoldsMoreThanShear(s.pairHistory);
     m_platenShearBottom = s.platenShearBottom;
     m_platenShearTop = s.platenShearTop;
     m_wallForce = s.wallForce;
@@ -266,6 +278,7 @@ void World::updateNeighbours() {
     m_threads = threadsInUse();
     m_neighbours.build(m_particles, m_skin, m_threads);
     if (m_dropHistory) m_neighbours.clearHistory();
+    m_historyBeyondShear = anyHoldsMoreThanShear(m_neighbours.history());
     m_positionAtBuild = m_particles.position;
     m_radiusAtBuild = m_particles.radius;
     m_maxDisplacement2 = 0;
@@ -326,6 +339,8 @@ void World::computeForces() {
         else next(std::false_type{});
     };
     const bool torque = m_settings.rolling != RollingMode::Blocked;
+    if (m_settings.rolling == RollingMode::Spring || m_settings.capillary || std::holds_alternative<ThorntonNormal>(m_normalLaw))
+        m_historyBeyondShear = true;   // pairs may keep more than their tangential springs
 #pragma omp parallel num_threads(m_threads)
     {
         std::visit([&](const auto& law) { wallForces(law); }, m_wallLaw);
@@ -392,6 +407,10 @@ void World::pairForces(const Normal& law, bool record) {
     const CapillaryBridge capillary = m_capillary;
     const double newBridge = m_bridgeVolume;
     const int slabs = m_neighbours.slabCount();
+    if constexpr (std::is_same_v<Normal, HertzNormal> && !Capillary && !Torque) {
+        batchPairForces(law, Friction, record);
+        return;
+    }
     // Static blocks of slabs: each thread keeps the same stretch of the specimen in both
     // colours and from step to step (its spheres stay in its core's cache); the particle
     // loops' static blocks cover about the same spheres (they are stored in z order).
@@ -502,6 +521,88 @@ void World::pairForces(const Normal& law, bool record) {
                 }
                 force[i] += fi;
                 if constexpr (Torque) torque[i] += ti;
+            }
+            m_slabContacts[s] = contacts;
+        }
+    }
+}
+
+void World::batchPairForces(const HertzNormal& law, bool friction, bool record) {
+    // Inside the parallel region of computeForces, as pairForces: the same slabs in the same
+    // colours, each slab's runs taken in chunks of contiguous pairs. The batch kernel computes
+    // a chunk's forces in SIMD lanes (hertz_batch.h); they are then summed into the spheres
+    // run by run, in the list's order, as pairForces sums them.
+    constexpr std::int64_t kChunk = 512;
+    auto& p = m_particles;
+    const auto& runs = m_neighbours.runs();
+    const auto& runStart = m_neighbours.runStart();
+    const auto& second = m_neighbours.second();
+    auto& history = m_neighbours.history();
+    Vec3* const force = p.force.data();
+    Vec3* const pairForce = record ? m_pairForce.data() : nullptr;
+    thread_local std::vector<double> out;
+    thread_local std::vector<double> touching;
+    // The spheres' packed rows for the AVX2 kernel: this step's positions and velocities.
+    const std::int64_t n = static_cast<std::int64_t>(p.size());
+    double* packedPosition = nullptr;
+    double* packedVelocity = nullptr;
+    if (detail::batchUsesPackedRows()) {
+#pragma omp single
+        if (m_packedRows.size() < static_cast<std::size_t>(8 * n + 8)) m_packedRows.assign(static_cast<std::size_t>(8 * n + 8), 0.0);
+        // 32-byte aligned: one row is one aligned load.
+        const auto base = reinterpret_cast<std::uintptr_t>(m_packedRows.data());
+        packedPosition = reinterpret_cast<double*>((base + 31) & ~std::uintptr_t(31));
+        packedVelocity = packedPosition + 4 * n;
+#pragma omp for schedule(static)
+        for (std::int64_t b = 0; b < n; b += 1024)
+            detail::packSpheres(p.position.data()->data(), p.velocity.data()->data(), p.radius.data(), p.mass.data(), packedPosition,
+                                packedVelocity, b, std::min(n, b + 1024));
+    }
+    detail::HertzBatch batch{packedPosition, packedVelocity, p.position.data()->data(), p.velocity.data()->data(), p.radius.data(), p.mass.data(),
+                             m_neighbours.first().data(), second.data(), history.data(),
+                             4.0 / 3.0 * law.effectiveModulus, 2.0 * law.effectiveModulus, 8.0 * law.effectiveShear,
+                             m_dt, m_settings.friction, m_settings.viscousFactor, friction,
+                             nullptr, nullptr, nullptr, nullptr};
+    const bool clearOpen = m_historyBeyondShear;
+    const int slabs = m_neighbours.slabCount();
+    for (int colour = 0; colour < 2; ++colour) {
+#pragma omp for schedule(static)
+        for (int s = colour; s < slabs; s += 2) {
+            std::int64_t contacts = 0;
+            for (std::int64_t r0 = runStart[s]; r0 < runStart[s + 1];) {
+                // A chunk: whole runs, about kChunk pairs (one long run alone).
+                std::int64_t r1 = r0 + 1;
+                while (r1 < runStart[s + 1] && runs[r1].end - runs[r0].begin <= kChunk) ++r1;
+                const std::int64_t begin = runs[r0].begin, end = runs[r1 - 1].end;
+                const std::size_t size = static_cast<std::size_t>(end - begin);
+                if (out.size() < 3 * size) {
+                    out.resize(3 * std::max<std::size_t>(size, kChunk));
+                    touching.resize(std::max<std::size_t>(size, kChunk));
+                }
+                batch.fx = out.data();
+                batch.fy = out.data() + size;
+                batch.fz = out.data() + 2 * size;
+                batch.touching = touching.data();
+                contacts += detail::hertzBatch(batch, begin, end);
+                if (clearOpen) {
+                    // Some pair may still hold state of another model (a rolling moment, a
+                    // plastic overlap, a bridge): an open pair forgets it, as in pairForces.
+                    for (std::int64_t k = begin; k < end; ++k)
+                        if (touching[static_cast<std::size_t>(k - begin)] == 0 && !isClear(history[k])) history[k] = PairHistory{};
+                }
+                // An open pair's force is zero: summed without a branch to mispredict.
+                for (std::int64_t r = r0; r < r1; ++r) {
+                    Vec3 fi = Vec3::Zero();
+                    for (std::int64_t k = runs[r].begin; k < runs[r].end; ++k) {
+                        const std::size_t q = static_cast<std::size_t>(k - begin);
+                        const Vec3 f(batch.fx[q], batch.fy[q], batch.fz[q]);
+                        fi += f;
+                        force[second[k]] -= f;
+                        if (pairForce) pairForce[k] = f;
+                    }
+                    force[runs[r].i] += fi;
+                }
+                r0 = r1;
             }
             m_slabContacts[s] = contacts;
         }
@@ -677,49 +778,46 @@ void World::evaluatePairForces() const {
     // The state between recorded steps: the normal law at the current overlaps plus the
     // stored tangential springs and bridges (no damping, no history update).
     const auto& p = m_particles;
-    const auto& start = m_neighbours.start();
+    const auto& first = m_neighbours.first();
     const auto& second = m_neighbours.second();
     const auto& history = m_neighbours.history();
     m_pairForce.assign(second.size(), Vec3::Zero());
     std::visit([&](const auto& law) {
-        for (std::size_t i = 0; i + 1 < start.size(); ++i)
-            for (std::int64_t k = start[i]; k < start[i + 1]; ++k) {
-                const std::int32_t j = second[k];
-                const Vec3 d = p.position[j] - p.position[i];
-                const double reach = p.radius[i] + p.radius[j];
-                const double dist = d.norm();
-                const PairHistory& h = history[k];
-                const double rb = CapillaryBridge::bridgeRadius(p.radius[i], p.radius[j]);
-                if (dist >= reach || dist <= 0) {
-                    if (m_settings.capillary && h.bridgeVolume > 0 && dist > 0 && dist - reach <= m_capillary.ruptureDistance(h.bridgeVolume))
-                        m_pairForce[k] = (m_capillary.force(dist - reach, rb, h.bridgeVolume) / dist) * d;
-                    continue;
-                }
-                const Vec3 nrm = d / dist;
-                const double overlap = reach - dist, rStar = p.radius[i] * p.radius[j] / reach;
-                PairHistory state = h;   // a copy: evaluating leaves the contact's plastic state as it is
-                const NormalResponse resp = normalResponse(law, overlap, rStar, state);
-                Vec3 f = -resp.force * nrm + h.shear;
-                if (m_settings.capillary && h.bridgeVolume > 0) f += m_capillary.force(0.0, rb, h.bridgeVolume) * nrm;
-                m_pairForce[k] = f;
+        for (std::size_t k = 0; k < second.size(); ++k) {
+            const std::int32_t i = first[k], j = second[k];
+            const Vec3 d = p.position[j] - p.position[i];
+            const double reach = p.radius[i] + p.radius[j];
+            const double dist = d.norm();
+            const PairHistory& h = history[k];
+            const double rb = CapillaryBridge::bridgeRadius(p.radius[i], p.radius[j]);
+            if (dist >= reach || dist <= 0) {
+                if (m_settings.capillary && h.bridgeVolume > 0 && dist > 0 && dist - reach <= m_capillary.ruptureDistance(h.bridgeVolume))
+                    m_pairForce[k] = (m_capillary.force(dist - reach, rb, h.bridgeVolume) / dist) * d;
+                continue;
             }
+            const Vec3 nrm = d / dist;
+            const double overlap = reach - dist, rStar = p.radius[i] * p.radius[j] / reach;
+            PairHistory state = h;   // a copy: evaluating leaves the contact's plastic state as it is
+            const NormalResponse resp = normalResponse(law, overlap, rStar, state);
+            Vec3 f = -resp.force * nrm + h.shear;
+            if (m_settings.capillary && h.bridgeVolume > 0) f += m_capillary.force(0.0, rb, h.bridgeVolume) * nrm;
+            m_pairForce[k] = f;
+        }
     }, m_normalLaw);
     m_pairForceStep = m_stepCount;
 }
 
 std::vector<double> World::contactForcePerParticle() const {
     std::vector<double> f(m_particles.size(), 0.0);
-    const auto& start = m_neighbours.start();
+    const auto& first = m_neighbours.first();
     const auto& second = m_neighbours.second();
     const auto& forces = pairForces();
-    if (forces.size() == second.size()) {
-        for (std::size_t i = 0; i + 1 < start.size(); ++i)
-            for (std::int64_t k = start[i]; k < start[i + 1]; ++k) {
-                const double m = forces[k].norm();
-                f[i] += m;
-                f[second[k]] += m;
-            }
-    }
+    if (forces.size() == second.size())
+        for (std::size_t k = 0; k < second.size(); ++k) {
+            const double m = forces[k].norm();
+            f[first[k]] += m;
+            f[second[k]] += m;
+        }
     for (std::size_t i = 0; i < f.size() && i < m_wallForce.size(); ++i) f[i] += m_wallForce[i];
     return f;
 }
@@ -734,14 +832,12 @@ double World::contactForceSum() const {
 void World::particleStress(double out[6]) const {
     Eigen::Matrix3d sigma = Eigen::Matrix3d::Zero();
     const auto& p = m_particles;
-    const auto& start = m_neighbours.start();
+    const auto& first = m_neighbours.first();
     const auto& second = m_neighbours.second();
     const auto& forces = pairForces();
-    if (forces.size() == second.size()) {
-        for (std::size_t i = 0; i + 1 < start.size(); ++i)
-            for (std::int64_t k = start[i]; k < start[i + 1]; ++k)
-                sigma -= forces[k] * (p.position[second[k]] - p.position[i]).transpose();  // f on j = -f on i
-    }
+    if (forces.size() == second.size())
+        for (std::size_t k = 0; k < second.size(); ++k)
+            sigma -= forces[k] * (p.position[second[k]] - p.position[first[k]]).transpose();  // f on j = -f on i
     if (m_bottomF.size() == p.size()) {
         for (std::size_t i = 0; i < p.size(); ++i) {
             const Vec3& x = p.position[i];
@@ -800,19 +896,19 @@ double World::wetContacts(double waterVolume) {
     // Equal shares over the touching pairs: the pair list is current (steps ran since the last
     // change), and the Verlet criterion keeps every touching pair in it.
     auto& history = m_neighbours.history();
-    const auto& start = m_neighbours.start();
+    const auto& first = m_neighbours.first();
     const auto& second = m_neighbours.second();
     const auto& p = m_particles;
     std::vector<std::int64_t> touching;
-    for (std::size_t i = 0; i + 1 < start.size(); ++i)
-        for (std::int64_t k = start[i]; k < start[i + 1]; ++k) {
-            const std::int32_t j = second[k];
-            const double reach = p.radius[i] + p.radius[j];
-            if ((p.position[j] - p.position[i]).squaredNorm() < reach * reach) touching.push_back(k);
-        }
+    for (std::size_t k = 0; k < second.size(); ++k) {
+        const std::int32_t i = first[k], j = second[k];
+        const double reach = p.radius[i] + p.radius[j];
+        if ((p.position[j] - p.position[i]).squaredNorm() < reach * reach) touching.push_back(static_cast<std::int64_t>(k));
+    }
     if (touching.empty() || !(waterVolume > 0)) return 0.0;
     m_bridgeVolume = waterVolume / static_cast<double>(touching.size());
     for (std::int64_t k : touching) history[k].bridgeVolume = m_bridgeVolume;
+    m_historyBeyondShear = true;
     m_settings.capillary = true;
     // Pairs up to the rupture gap must stay in the list (a 5 % margin keeps the strict
     // `gap < skin` of the list build clear of a bridge at its rupture gap).
@@ -848,7 +944,7 @@ std::size_t World::memoryBytes() const {
                           &m_platenShearBottom, &m_platenShearTop, &m_lateralNormal, &m_pairForce})
         b += bytesOf(*v);
     for (const std::vector<double>* v : std::initializer_list<const std::vector<double>*>{&p.radius, &p.mass, &p.inertia, &p.fullRadius, &m_radiusAtBuild, &m_wallForce, &m_bottomF, &m_topF,
-                          &m_bottomK, &m_topK, &m_lateralF, &m_lateralK, &m_lateralArm})
+                          &m_bottomK, &m_topK, &m_lateralF, &m_lateralK, &m_lateralArm, &m_packedRows})
         b += bytesOf(*v);
     b += bytesOf(m_segmentOf) + bytesOf(m_nearWall) + bytesOf(m_wallCandidates);
     b += m_neighbours.memoryBytes();

@@ -41,6 +41,25 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalStates) {
     EXPECT_EQ(hashes[0], hashes[1]);
 }
 
+TEST(Determinism, TheSimdBatchKernelKeepsOneAndTwoThreadsIdentical) {
+    // Rotation blocked, dry Hertz-Mindlin: the batch kernel (hertz_batch.h) does the pairs.
+    SimulationConfig c = test::smallSpecimen();
+    c.contact.rolling = "blocked";
+    c.protocol.preparationFriction = 0.25;
+    c.boundary.lateral = "segmented";
+    std::uint64_t hashes[2];
+    for (int threads : {1, 2}) {
+        TriaxialTest t(c);
+        t.world().setThreads(threads, 1);
+        while (t.stage() == Stage::Generation || t.stage() == Stage::Consolidation) t.advance(100000, true);
+        ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
+        t.advance(3000);
+        ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
+        hashes[threads - 1] = hashState(t.world());
+    }
+    EXPECT_EQ(hashes[0], hashes[1]);
+}
+
 TEST(Determinism, ContactYieldAndLiquidBridgesKeepOneAndTwoThreadsIdentical) {
     SimulationConfig c = test::smallSpecimen();
     c.contact.yieldPressure = 3e7;     // plastic state in every loaded contact

@@ -183,6 +183,7 @@ private:
     void controlWalls();
     template <class Normal, bool Friction, bool Spring, bool Capillary, bool Torque>
     void pairForces(const Normal& law, bool record);
+    void batchPairForces(const HertzNormal& law, bool friction, bool record);
     template <class WallLaw>
     void wallForces(const WallLaw& law);
     template <class WallLaw>
@@ -197,6 +198,9 @@ private:
     CapillaryBridge m_capillary;
     MembraneCoupling m_membraneCoupling;
     bool m_rebuiltThisStep = false;
+    /// Some pair may hold a rolling moment, a plastic overlap or a bridge (the batch kernel,
+    /// which keeps only tangential springs, then clears them from pairs that open).
+    bool m_historyBeyondShear = false;
     double m_bridgeVolume = 0;
     StepSettings m_settings;
     StepProfile m_profile;
@@ -219,6 +223,7 @@ private:
     mutable std::int64_t m_pairForceStep = -1;   ///< step count they belong to
     bool m_recordNext = false;
     std::vector<std::int64_t> m_slabContacts;
+    std::vector<double> m_packedRows;   ///< the batch kernel's packed sphere rows (hertz_batch.h)
     // Spheres that may touch a wall before the next rebuild (ascending), and the walls then.
     std::vector<std::int32_t> m_wallCandidates;
     std::vector<std::uint8_t> m_nearWall;

@@ -1,0 +1,61 @@
+#pragma once
+// The force loop's batch kernel for the commonest contact of a triaxial test: Hertz-Mindlin
+// spheres with Coulomb friction and its tangential spring, rotation blocked, dry (World::step
+// when the particle law is HertzNormal, no torque and no liquid bridges).
+//
+// The pair loop of World::pairForces works pair by pair: each contact is a dependent chain of
+// two square roots and three divisions, with no independent work for the core to overlap.
+// This kernel computes the forces of a stretch of the list four pairs at a time, into a small
+// buffer; the caller then sums the buffer into the spheres in the list's order, exactly as the
+// pair loop does, so the results stay independent of the thread count.
+//
+// Two versions, chosen at run time: on a CPU with AVX2 and FMA, four pairs per instruction
+// from the spheres' packed rows (x, y, z, R and vx, vy, vz, m: one 32-byte load per sphere,
+// turned into lanes by a 4 x 4 transpose, as molecular dynamics kernels do); elsewhere, or
+// with TRIAXLAB_SIMD=off in the environment, the same arithmetic in portable code that the
+// compiler vectorises where it can.
+#include <cstdint>
+
+#include "triaxlab/neighbour_list.h"
+
+namespace triaxlab::detail {
+
+/// What the batch reads and writes. Positions and velocities are the spheres' Vec3 arrays
+/// seen as 3 doubles per sphere.
+struct HertzBatch {
+    const double* packedPosition;   ///< x, y, z, R per sphere [m], 32-byte aligned
+    const double* packedVelocity;   ///< vx, vy, vz [m/s], m [kg] per sphere, 32-byte aligned
+    const double* position;
+    const double* velocity;
+    const double* radius;
+    const double* mass;
+    const std::int32_t* first;
+    const std::int32_t* second;
+    PairHistory* history;
+    double forceFactor;        ///< 4/3 E* [Pa]: Fn = forceFactor a overlap
+    double normalFactor;       ///< 2 E* [Pa]: kn = normalFactor a
+    double tangentialFactor;   ///< 8 G* [Pa]: kt = tangentialFactor a
+    double timeStep;           ///< [s]
+    double friction;           ///< mu [-]
+    double viscous;            ///< 2 sqrt(5/6) beta [-], 0 = no dashpots
+    bool withFriction;
+    // Outputs, per pair of the stretch (index k - begin).
+    double* fx;
+    double* fy;
+    double* fz;
+    double* touching;   ///< 1 touching, 0 open (a double: one lane width for the whole loop)
+};
+
+/// Forces on the first sphere of the pairs [begin, end) into the outputs; updates the
+/// tangential springs of the touching pairs and zeroes those of the open ones (the caller
+/// clears the rest of an open pair's history). Returns the number of touching pairs.
+std::int64_t hertzBatch(const HertzBatch& batch, std::int64_t begin, std::int64_t end);
+
+/// Whether hertzBatch runs the AVX2 version (the CPU has AVX2 and FMA, and TRIAXLAB_SIMD is
+/// not "off"); then it reads the packed rows, which packSpheres fills.
+bool batchUsesPackedRows();
+/// Fills the packed rows of the spheres [begin, end).
+void packSpheres(const double* position, const double* velocity, const double* radius, const double* mass,
+                 double* packedPosition, double* packedVelocity, std::int64_t begin, std::int64_t end);
+
+}  // namespace triaxlab::detail
