@@ -29,6 +29,9 @@ target_compile_definitions(triaxlab_tests PRIVATE TRIAXLAB_DATA="${PROJECT_SOURC
   TRIAXLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)
 gtest_discover_tests(triaxlab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+# The batch kernel's portable version too (the AVX2 one runs above where the CPU has it).
+add_test(NAME batch_kernel_portable COMMAND triaxlab_tests --gtest_filter=BatchKernel.*:Determinism.TheSimd*)
+set_tests_properties(batch_kernel_portable PROPERTIES ENVIRONMENT "TRIAXLAB_SIMD=off" TIMEOUT 600)
 
 # The diagnosis's acceptance tests (issue 4): synth, diagnose and calibrate --add for each effect
 # of the catalogue, 10-20 minutes each on one core.

@@ -244,11 +244,27 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
             _mm256_store_pd(h0 + 2 * kHistoryStride, s2);
             _mm256_store_pd(h0 + 3 * kHistoryStride, rest);
         }
-        _mm256_storeu_pd(b.fx + q, _mm256_mul_pd(on, f0));
-        _mm256_storeu_pd(b.fy + q, _mm256_mul_pd(on, f1));
-        _mm256_storeu_pd(b.fz + q, _mm256_mul_pd(on, f2));
+        f0 = _mm256_mul_pd(on, f0);
+        f1 = _mm256_mul_pd(on, f1);
+        f2 = _mm256_mul_pd(on, f2);
+        _mm256_storeu_pd(b.fx + q, f0);
+        _mm256_storeu_pd(b.fy + q, f1);
+        _mm256_storeu_pd(b.fz + q, f2);
         _mm256_storeu_pd(b.touching + q, on);
         contacts += __builtin_popcount(static_cast<unsigned>(touchBits));
+        // Each pair's force into its spheres' rows, pair after pair (two pairs of the four may
+        // share a sphere): the same sums in the same order for any number of threads.
+        __m256d pad = zero;
+        transpose(f0, f1, f2, pad);   // f0..pad: the rows (fx, fy, fz, 0) of the four pairs
+        double* F = b.packedForce;
+        const __m256d rows[4] = {f0, f1, f2, pad};
+        const std::int32_t is[4] = {i0, i1, i2, i3}, js[4] = {j0, j1, j2, j3};
+        for (int lane = 0; lane < 4; ++lane) {
+            double* fi = F + 4 * is[lane];
+            double* fj = F + 4 * js[lane];
+            _mm256_store_pd(fi, _mm256_add_pd(_mm256_load_pd(fi), rows[lane]));
+            _mm256_store_pd(fj, _mm256_sub_pd(_mm256_load_pd(fj), rows[lane]));
+        }
     }
     // The last pairs of the stretch (fewer than four) in portable code.
     if (k < end) {
@@ -259,6 +275,17 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
         tail.fz += q;
         tail.touching += q;
         contacts += kernel<Friction, Viscous>(tail, k, end);
+        for (std::int64_t t = k; t < end; ++t) {
+            const std::int64_t u = t - begin;
+            double* fi = b.packedForce + 4 * first[t];
+            double* fj = b.packedForce + 4 * second[t];
+            fi[0] += b.fx[u];
+            fi[1] += b.fy[u];
+            fi[2] += b.fz[u];
+            fj[0] -= b.fx[u];
+            fj[1] -= b.fy[u];
+            fj[2] -= b.fz[u];
+        }
     }
     return contacts;
 }
@@ -295,11 +322,16 @@ bool batchUsesPackedRows() {
     return packed;
 }
 
-void packSpheres(const double* position, const double* velocity, const double* radius, const double* mass,
-                 double* packedPosition, double* packedVelocity, std::int64_t begin, std::int64_t end) {
+void packSpheres(const double* position, const double* velocity, const double* radius, const double* mass, const double* force,
+                 double* packedPosition, double* packedVelocity, double* packedForce, std::int64_t begin, std::int64_t end) {
     for (std::int64_t i = begin; i < end; ++i) {
         double* p = packedPosition + 4 * i;
         double* v = packedVelocity + 4 * i;
+        double* f = packedForce + 4 * i;
+        f[0] = force[3 * i];
+        f[1] = force[3 * i + 1];
+        f[2] = force[3 * i + 2];
+        f[3] = 0;
         p[0] = position[3 * i];
         p[1] = position[3 * i + 1];
         p[2] = position[3 * i + 2];

@@ -25,6 +25,7 @@ namespace triaxlab::detail {
 struct HertzBatch {
     const double* packedPosition;   ///< x, y, z, R per sphere [m], 32-byte aligned
     const double* packedVelocity;   ///< vx, vy, vz [m/s], m [kg] per sphere, 32-byte aligned
+    double* packedForce;            ///< fx, fy, fz [N], 0 per sphere, 32-byte aligned: the AVX2 version adds each pair's force here
     const double* position;
     const double* velocity;
     const double* radius;
@@ -48,14 +49,16 @@ struct HertzBatch {
 
 /// Forces on the first sphere of the pairs [begin, end) into the outputs; updates the
 /// tangential springs of the touching pairs and zeroes those of the open ones (the caller
-/// clears the rest of an open pair's history). Returns the number of touching pairs.
+/// clears the rest of an open pair's history). The AVX2 version also adds each pair's force
+/// to its two spheres' packed rows, pair after pair; the portable one leaves that to the
+/// caller. Returns the number of touching pairs.
 std::int64_t hertzBatch(const HertzBatch& batch, std::int64_t begin, std::int64_t end);
 
 /// Whether hertzBatch runs the AVX2 version (the CPU has AVX2 and FMA, and TRIAXLAB_SIMD is
 /// not "off"); then it reads the packed rows, which packSpheres fills.
 bool batchUsesPackedRows();
-/// Fills the packed rows of the spheres [begin, end).
-void packSpheres(const double* position, const double* velocity, const double* radius, const double* mass,
-                 double* packedPosition, double* packedVelocity, std::int64_t begin, std::int64_t end);
+/// Fills the packed rows of the spheres [begin, end), the forces with `force` (the walls').
+void packSpheres(const double* position, const double* velocity, const double* radius, const double* mass, const double* force,
+                 double* packedPosition, double* packedVelocity, double* packedForce, std::int64_t begin, std::int64_t end);
 
 }  // namespace triaxlab::detail

@@ -188,6 +188,7 @@ void World::restart(const WorldState& s) {
     m_stepCount = s.stepCount;
     m_particleContacts = s.particleContacts;
     m_neighbours.assign(n, s.pairFirst, s.pairSecond, s.pairHistory);
+    m_spinsZero = false;
     m_historyBeyondShear = anyHoldsMoreThanShear(s.pairHistory);
     m_platenShearBottom = s.platenShearBottom;
     m_platenShearTop = s.platenShearTop;
@@ -542,23 +543,28 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
     Vec3* const pairForce = record ? m_pairForce.data() : nullptr;
     thread_local std::vector<double> out;
     thread_local std::vector<double> touching;
-    // The spheres' packed rows for the AVX2 kernel: this step's positions and velocities.
+    // The spheres' packed rows for the AVX2 kernel: this step's positions and velocities, and
+    // the forces, which start from the walls' and are copied back to the spheres at the end.
     const std::int64_t n = static_cast<std::int64_t>(p.size());
+    const bool packed = detail::batchUsesPackedRows();
     double* packedPosition = nullptr;
     double* packedVelocity = nullptr;
-    if (detail::batchUsesPackedRows()) {
+    double* packedForce = nullptr;
+    constexpr std::int64_t kPackBlock = 1024;
+    if (packed) {
 #pragma omp single
-        if (m_packedRows.size() < static_cast<std::size_t>(8 * n + 8)) m_packedRows.assign(static_cast<std::size_t>(8 * n + 8), 0.0);
+        if (m_packedRows.size() < static_cast<std::size_t>(12 * n + 4)) m_packedRows.assign(static_cast<std::size_t>(12 * n + 4), 0.0);
         // 32-byte aligned: one row is one aligned load.
         const auto base = reinterpret_cast<std::uintptr_t>(m_packedRows.data());
         packedPosition = reinterpret_cast<double*>((base + 31) & ~std::uintptr_t(31));
         packedVelocity = packedPosition + 4 * n;
+        packedForce = packedVelocity + 4 * n;
 #pragma omp for schedule(static)
-        for (std::int64_t b = 0; b < n; b += 1024)
-            detail::packSpheres(p.position.data()->data(), p.velocity.data()->data(), p.radius.data(), p.mass.data(), packedPosition,
-                                packedVelocity, b, std::min(n, b + 1024));
+        for (std::int64_t b = 0; b < n; b += kPackBlock)
+            detail::packSpheres(p.position.data()->data(), p.velocity.data()->data(), p.radius.data(), p.mass.data(), p.force.data()->data(),
+                                packedPosition, packedVelocity, packedForce, b, std::min(n, b + kPackBlock));
     }
-    detail::HertzBatch batch{packedPosition, packedVelocity, p.position.data()->data(), p.velocity.data()->data(), p.radius.data(), p.mass.data(),
+    detail::HertzBatch batch{packedPosition, packedVelocity, packedForce, p.position.data()->data(), p.velocity.data()->data(), p.radius.data(), p.mass.data(),
                              m_neighbours.first().data(), second.data(), history.data(),
                              4.0 / 3.0 * law.effectiveModulus, 2.0 * law.effectiveModulus, 8.0 * law.effectiveShear,
                              m_dt, m_settings.friction, m_settings.viscousFactor, friction,
@@ -590,22 +596,34 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
                     for (std::int64_t k = begin; k < end; ++k)
                         if (touching[static_cast<std::size_t>(k - begin)] == 0 && !isClear(history[k])) history[k] = PairHistory{};
                 }
-                // An open pair's force is zero: summed without a branch to mispredict.
-                for (std::int64_t r = r0; r < r1; ++r) {
-                    Vec3 fi = Vec3::Zero();
-                    for (std::int64_t k = runs[r].begin; k < runs[r].end; ++k) {
+                if (pairForce)
+                    for (std::int64_t k = begin; k < end; ++k) {
                         const std::size_t q = static_cast<std::size_t>(k - begin);
-                        const Vec3 f(batch.fx[q], batch.fy[q], batch.fz[q]);
-                        fi += f;
-                        force[second[k]] -= f;
-                        if (pairForce) pairForce[k] = f;
+                        pairForce[k] = Vec3(batch.fx[q], batch.fy[q], batch.fz[q]);
                     }
-                    force[runs[r].i] += fi;
+                if (!packed) {
+                    // The portable kernel leaves the sums to this loop. An open pair's force is
+                    // zero: summed without a branch to mispredict.
+                    for (std::int64_t r = r0; r < r1; ++r) {
+                        Vec3 fi = Vec3::Zero();
+                        for (std::int64_t k = runs[r].begin; k < runs[r].end; ++k) {
+                            const std::size_t q = static_cast<std::size_t>(k - begin);
+                            const Vec3 f(batch.fx[q], batch.fy[q], batch.fz[q]);
+                            fi += f;
+                            force[second[k]] -= f;
+                        }
+                        force[runs[r].i] += fi;
+                    }
                 }
                 r0 = r1;
             }
             m_slabContacts[s] = contacts;
         }
+    }
+    if (packed) {
+        // The sums back to the spheres (the loops above end with a barrier: all are done).
+#pragma omp for schedule(static)
+        for (std::int64_t i = 0; i < n; ++i) force[i] = Vec3(packedForce[4 * i], packedForce[4 * i + 1], packedForce[4 * i + 2]);
     }
 }
 
@@ -733,28 +751,56 @@ void World::integrate() {
     double maxDisp2 = m_maxDisplacement2;
     int unstable = 0;
     std::int64_t badParticle = -1;
+    // Raw rows (x, y, z per sphere) and no branches: the loop runs at memory speed.
+    const double* const force = p.force.data()->data();
+    double* const velocity = p.velocity.data()->data();
+    double* const position = p.position.data()->data();
+    const double* const atBuild = m_positionAtBuild.data()->data();
+    const double* const mass = p.mass.data();
+    const double* const radius = p.radius.data();
+    // sign(v) with sign(0) = 0, as a factor.
+    auto sign = [](double v) { return static_cast<double>((v > 0) - (v < 0)); };
 #pragma omp parallel for schedule(static) num_threads(m_threads) reduction(max : maxDisp2) reduction(+ : unstable)
     for (std::int64_t i = 0; i < n; ++i) {
-        // Cundall local damping per degree of freedom: F - alpha |F| sign(v).
-        Vec3 f = p.force[i];
-        const Vec3& v0 = p.velocity[i];
-        for (int c = 0; c < 3; ++c) f[c] -= alpha * std::abs(f[c]) * (v0[c] > 0 ? 1.0 : (v0[c] < 0 ? -1.0 : 0.0));
-        p.velocity[i] += f * (dt / p.mass[i]);
-        p.position[i] += p.velocity[i] * dt;
-        if (rotate) {
-            Vec3 t = p.torque[i];
-            const Vec3& w0 = p.angularVelocity[i];
-            for (int c = 0; c < 3; ++c) t[c] -= alpha * std::abs(t[c]) * (w0[c] > 0 ? 1.0 : (w0[c] < 0 ? -1.0 : 0.0));
-            p.angularVelocity[i] += t * (dt / p.inertia[i]);
-            p.rotation[i] += p.angularVelocity[i] * dt;
-        } else {
-            p.angularVelocity[i].setZero();
+        const double scale = dt / mass[i];
+        double speed2 = 0, disp2 = 0;
+        for (int c = 0; c < 3; ++c) {
+            const std::int64_t k = 3 * i + c;
+            // Cundall local damping per degree of freedom: F - alpha |F| sign(v).
+            const double f = force[k] - alpha * std::abs(force[k]) * sign(velocity[k]);
+            const double v = velocity[k] + f * scale;
+            velocity[k] = v;
+            position[k] += v * dt;
+            speed2 += v * v;
+            const double d = position[k] - atBuild[k];
+            disp2 += d * d;
         }
-        maxDisp2 = std::max(maxDisp2, (p.position[i] - m_positionAtBuild[i]).squaredNorm());
+        maxDisp2 = std::max(maxDisp2, disp2);
         // An explicit step that moves a sphere by a tenth of its radius has lost accuracy;
         // NaN fails the comparison too.
-        const double step2 = p.velocity[i].squaredNorm() * dt * dt;
-        if (!(step2 < 0.01 * p.radius[i] * p.radius[i])) ++unstable;
+        const double step2 = speed2 * dt * dt;
+        unstable += !(step2 < 0.01 * radius[i] * radius[i]);
+    }
+    if (rotate) {
+        const double* const torque = p.torque.data()->data();
+        double* const spin = p.angularVelocity.data()->data();
+        double* const turned = p.rotation.data()->data();
+        const double* const inertia = p.inertia.data();
+#pragma omp parallel for schedule(static) num_threads(m_threads)
+        for (std::int64_t i = 0; i < n; ++i) {
+            const double scale = dt / inertia[i];
+            for (int c = 0; c < 3; ++c) {
+                const std::int64_t k = 3 * i + c;
+                const double t = torque[k] - alpha * std::abs(torque[k]) * sign(spin[k]);
+                spin[k] += t * scale;
+                turned[k] += spin[k] * dt;
+            }
+        }
+        m_spinsZero = false;
+    } else if (!m_spinsZero) {
+        // Rotation blocked: no sphere spins (once set, they stay zero while it is blocked).
+        for (Vec3& w : p.angularVelocity) w.setZero();
+        m_spinsZero = true;
     }
     m_maxDisplacement2 = maxDisp2;
     if (m_walls.membrane.active()) integrateMembrane(m_walls.membrane, dt, alpha);

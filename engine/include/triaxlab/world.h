@@ -201,6 +201,9 @@ private:
     /// Some pair may hold a rolling moment, a plastic overlap or a bridge (the batch kernel,
     /// which keeps only tangential springs, then clears them from pairs that open).
     bool m_historyBeyondShear = false;
+    /// Every angular velocity is zero (set by a step with rotation blocked; the next rotating
+    /// step or a restart clears it).
+    bool m_spinsZero = false;
     double m_bridgeVolume = 0;
     StepSettings m_settings;
     StepProfile m_profile;
