@@ -148,8 +148,17 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
     const __m256d forceFactor = _mm256_set1_pd(b.forceFactor), normalFactor = _mm256_set1_pd(b.normalFactor);
     const __m256d tangentialFactor = _mm256_set1_pd(b.tangentialFactor), dt = _mm256_set1_pd(b.timeStep);
     const __m256d mu = _mm256_set1_pd(b.friction), viscous = _mm256_set1_pd(b.viscous);
-    std::int64_t contacts = 0, k = begin;
-    for (; k + 4 <= end; k += 4) {
+    const std::int64_t groups = (end - begin) / 4, last = begin + 4 * groups;
+    // Two passes over the stretch, each a short loop body whose iterations the core overlaps
+    // (one long body would leave it waiting on each pair's chain of roots and divisions):
+    // first the geometry and the normal force, into the scratch rows; then the springs, the
+    // forces and their sums. Scratch row r of pair q is at scratch[r * stride + q].
+    const std::int64_t stride = b.scratchStride;
+    double* __restrict w = b.scratch;
+    enum Row { On, Nx, Ny, Nz, Fn, Cap, Kdt, Tx, Ty, Tz, DampT };
+    auto row = [&](Row r, std::int64_t q) { return w + r * stride + q; };
+    std::int64_t contacts = 0;
+    for (std::int64_t k = begin; k < last; k += 4) {
         const std::int32_t i0 = first[k], i1 = first[k + 1], i2 = first[k + 2], i3 = first[k + 3];
         const std::int32_t j0 = second[k], j1 = second[k + 1], j2 = second[k + 2], j3 = second[k + 3];
         __m256d xi = _mm256_load_pd(P + 4 * i0), yi = _mm256_load_pd(P + 4 * i1), zi = _mm256_load_pd(P + 4 * i2),
@@ -162,15 +171,7 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
         const __m256d dist2 = _mm256_fmadd_pd(dx, dx, _mm256_fmadd_pd(dy, dy, _mm256_mul_pd(dz, dz)));
         const __m256d reach = _mm256_add_pd(ri, rj);
         const __m256d touch = _mm256_cmp_pd(dist2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ);
-        const int touchBits = _mm256_movemask_pd(touch);
-        const std::int64_t q = k - begin;
-        if (touchBits == 0 && !Friction) {   // nothing touches: zero forces, nothing to update
-            _mm256_storeu_pd(b.fx + q, zero);
-            _mm256_storeu_pd(b.fy + q, zero);
-            _mm256_storeu_pd(b.fz + q, zero);
-            _mm256_storeu_pd(b.touching + q, zero);
-            continue;
-        }
+        contacts += __builtin_popcount(static_cast<unsigned>(_mm256_movemask_pd(touch)));
         const __m256d on = _mm256_and_pd(touch, one);
         const __m256d dist = _mm256_sqrt_pd(dist2);
         const __m256d inv = _mm256_div_pd(one, dist);
@@ -187,17 +188,35 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
         transpose(vxj, vyj, vzj, mj);
         const __m256d vx = _mm256_sub_pd(vxj, vxi), vy = _mm256_sub_pd(vyj, vyi), vz = _mm256_sub_pd(vzj, vzi);
         const __m256d vn = _mm256_fmadd_pd(vx, nx, _mm256_fmadd_pd(vy, ny, _mm256_mul_pd(vz, nz)));
-        __m256d fn = fHertz, dampT = zero;
+        __m256d fn = fHertz;
         if constexpr (Viscous) {
             const __m256d mStar = _mm256_div_pd(_mm256_mul_pd(mi, mj), _mm256_add_pd(mi, mj));
             const __m256d damp = _mm256_mul_pd(viscous, _mm256_sqrt_pd(_mm256_mul_pd(_mm256_mul_pd(normalFactor, a), mStar)));
-            dampT = _mm256_mul_pd(viscous, _mm256_sqrt_pd(_mm256_mul_pd(_mm256_mul_pd(tangentialFactor, a), mStar)));
+            _mm256_store_pd(row(DampT, k - begin),
+                            _mm256_mul_pd(viscous, _mm256_sqrt_pd(_mm256_mul_pd(_mm256_mul_pd(tangentialFactor, a), mStar))));
             fn = _mm256_max_pd(zero, _mm256_fnmadd_pd(damp, vn, fn));
         }
-        __m256d f0 = _mm256_mul_pd(fn, nx), f1 = _mm256_mul_pd(fn, ny), f2 = _mm256_mul_pd(fn, nz);   // minus the force on i
-        f0 = _mm256_sub_pd(zero, f0);
-        f1 = _mm256_sub_pd(zero, f1);
-        f2 = _mm256_sub_pd(zero, f2);
+        const std::int64_t q = k - begin;
+        _mm256_store_pd(row(On, q), on);
+        _mm256_store_pd(row(Nx, q), nx);
+        _mm256_store_pd(row(Ny, q), ny);
+        _mm256_store_pd(row(Nz, q), nz);
+        _mm256_store_pd(row(Fn, q), fn);
+        if constexpr (Friction) {
+            _mm256_store_pd(row(Cap, q), _mm256_mul_pd(mu, fHertz));
+            _mm256_store_pd(row(Kdt, q), _mm256_mul_pd(_mm256_mul_pd(tangentialFactor, a), dt));
+            _mm256_store_pd(row(Tx, q), _mm256_fnmadd_pd(vn, nx, vx));
+            _mm256_store_pd(row(Ty, q), _mm256_fnmadd_pd(vn, ny, vy));
+            _mm256_store_pd(row(Tz, q), _mm256_fnmadd_pd(vn, nz, vz));
+        }
+    }
+    for (std::int64_t k = begin; k < last; k += 4) {
+        const std::int64_t q = k - begin;
+        const __m256d on = _mm256_load_pd(row(On, q));
+        const __m256d nx = _mm256_load_pd(row(Nx, q)), ny = _mm256_load_pd(row(Ny, q)), nz = _mm256_load_pd(row(Nz, q));
+        const __m256d fn = _mm256_load_pd(row(Fn, q));
+        __m256d f0 = _mm256_sub_pd(zero, _mm256_mul_pd(fn, nx)), f1 = _mm256_sub_pd(zero, _mm256_mul_pd(fn, ny)),
+                f2 = _mm256_sub_pd(zero, _mm256_mul_pd(fn, nz));   // on i
         if constexpr (Friction) {
             double* h0 = history + kHistoryStride * k;
             __m256d s0 = _mm256_load_pd(h0), s1 = _mm256_load_pd(h0 + kHistoryStride), s2 = _mm256_load_pd(h0 + 2 * kHistoryStride),
@@ -211,15 +230,12 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
             const __m256d after = _mm256_fmadd_pd(s0, s0, _mm256_fmadd_pd(s1, s1, _mm256_mul_pd(s2, s2)));
             const __m256d turnable = _mm256_and_pd(_mm256_cmp_pd(before, zero, _CMP_GT_OQ), _mm256_cmp_pd(after, zero, _CMP_GT_OQ));
             const __m256d keep = select(turnable, _mm256_sqrt_pd(_mm256_div_pd(before, after)), one);
-            s0 = _mm256_mul_pd(s0, keep);
-            s1 = _mm256_mul_pd(s1, keep);
-            s2 = _mm256_mul_pd(s2, keep);
-            const __m256d tx = _mm256_fnmadd_pd(vn, nx, vx), ty = _mm256_fnmadd_pd(vn, ny, vy), tz = _mm256_fnmadd_pd(vn, nz, vz);
-            const __m256d kdt = _mm256_mul_pd(_mm256_mul_pd(tangentialFactor, a), dt);
-            s0 = _mm256_fmadd_pd(kdt, tx, s0);
-            s1 = _mm256_fmadd_pd(kdt, ty, s1);
-            s2 = _mm256_fmadd_pd(kdt, tz, s2);
-            const __m256d cap = _mm256_mul_pd(mu, fHertz);
+            const __m256d tx = _mm256_load_pd(row(Tx, q)), ty = _mm256_load_pd(row(Ty, q)), tz = _mm256_load_pd(row(Tz, q));
+            const __m256d kdt = _mm256_load_pd(row(Kdt, q));
+            s0 = _mm256_fmadd_pd(kdt, tx, _mm256_mul_pd(s0, keep));
+            s1 = _mm256_fmadd_pd(kdt, ty, _mm256_mul_pd(s1, keep));
+            s2 = _mm256_fmadd_pd(kdt, tz, _mm256_mul_pd(s2, keep));
+            const __m256d cap = _mm256_load_pd(row(Cap, q));
             const __m256d len2 = _mm256_fmadd_pd(s0, s0, _mm256_fmadd_pd(s1, s1, _mm256_mul_pd(s2, s2)));
             const __m256d slip = _mm256_cmp_pd(len2, _mm256_mul_pd(cap, cap), _CMP_GT_OQ);
             const __m256d scale = select(slip, _mm256_div_pd(cap, _mm256_sqrt_pd(len2)), one);
@@ -227,7 +243,7 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
             s1 = _mm256_mul_pd(s1, scale);
             s2 = _mm256_mul_pd(s2, scale);
             if constexpr (Viscous) {
-                const __m256d d = _mm256_andnot_pd(slip, dampT);
+                const __m256d d = _mm256_andnot_pd(slip, _mm256_load_pd(row(DampT, q)));
                 f0 = _mm256_fmadd_pd(d, tx, f0);
                 f1 = _mm256_fmadd_pd(d, ty, f1);
                 f2 = _mm256_fmadd_pd(d, tz, f2);
@@ -251,21 +267,20 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
         _mm256_storeu_pd(b.fy + q, f1);
         _mm256_storeu_pd(b.fz + q, f2);
         _mm256_storeu_pd(b.touching + q, on);
-        contacts += __builtin_popcount(static_cast<unsigned>(touchBits));
         // Each pair's force into its spheres' rows, pair after pair (two pairs of the four may
         // share a sphere): the same sums in the same order for any number of threads.
         __m256d pad = zero;
         transpose(f0, f1, f2, pad);   // f0..pad: the rows (fx, fy, fz, 0) of the four pairs
         double* F = b.packedForce;
         const __m256d rows[4] = {f0, f1, f2, pad};
-        const std::int32_t is[4] = {i0, i1, i2, i3}, js[4] = {j0, j1, j2, j3};
         for (int lane = 0; lane < 4; ++lane) {
-            double* fi = F + 4 * is[lane];
-            double* fj = F + 4 * js[lane];
+            double* fi = F + 4 * first[k + lane];
+            double* fj = F + 4 * second[k + lane];
             _mm256_store_pd(fi, _mm256_add_pd(_mm256_load_pd(fi), rows[lane]));
             _mm256_store_pd(fj, _mm256_sub_pd(_mm256_load_pd(fj), rows[lane]));
         }
     }
+    const std::int64_t k = last;
     // The last pairs of the stretch (fewer than four) in portable code.
     if (k < end) {
         HertzBatch tail = b;

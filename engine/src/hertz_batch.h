@@ -40,6 +40,8 @@ struct HertzBatch {
     double friction;           ///< mu [-]
     double viscous;            ///< 2 sqrt(5/6) beta [-], 0 = no dashpots
     bool withFriction;
+    double* scratch;              ///< the AVX2 version's work rows: 11 x scratchStride doubles, 32-byte aligned
+    std::int64_t scratchStride;   ///< at least the stretch's pairs, a multiple of 4
     // Outputs, per pair of the stretch (index k - begin).
     double* fx;
     double* fy;

@@ -533,7 +533,7 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
     // colours, each slab's runs taken in chunks of contiguous pairs. The batch kernel computes
     // a chunk's forces in SIMD lanes (hertz_batch.h); they are then summed into the spheres
     // run by run, in the list's order, as pairForces sums them.
-    constexpr std::int64_t kChunk = 512;
+    constexpr std::int64_t kChunk = 256;   // its work rows stay in the core's first-level cache
     auto& p = m_particles;
     const auto& runs = m_neighbours.runs();
     const auto& runStart = m_neighbours.runStart();
@@ -543,6 +543,7 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
     Vec3* const pairForce = record ? m_pairForce.data() : nullptr;
     thread_local std::vector<double> out;
     thread_local std::vector<double> touching;
+    thread_local std::vector<double> scratch;
     // The spheres' packed rows for the AVX2 kernel: this step's positions and velocities, and
     // the forces, which start from the walls' and are copied back to the spheres at the end.
     const std::int64_t n = static_cast<std::int64_t>(p.size());
@@ -568,7 +569,7 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
                              m_neighbours.first().data(), second.data(), history.data(),
                              4.0 / 3.0 * law.effectiveModulus, 2.0 * law.effectiveModulus, 8.0 * law.effectiveShear,
                              m_dt, m_settings.friction, m_settings.viscousFactor, friction,
-                             nullptr, nullptr, nullptr, nullptr};
+                             nullptr, 0, nullptr, nullptr, nullptr, nullptr};
     const bool clearOpen = m_historyBeyondShear;
     const int slabs = m_neighbours.slabCount();
     for (int colour = 0; colour < 2; ++colour) {
@@ -589,6 +590,9 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
                 batch.fy = out.data() + size;
                 batch.fz = out.data() + 2 * size;
                 batch.touching = touching.data();
+                batch.scratchStride = (static_cast<std::int64_t>(size) + 3) / 4 * 4;
+                if (scratch.size() < static_cast<std::size_t>(11 * batch.scratchStride + 4)) scratch.resize(static_cast<std::size_t>(11 * batch.scratchStride + 4));
+                batch.scratch = reinterpret_cast<double*>((reinterpret_cast<std::uintptr_t>(scratch.data()) + 31) & ~std::uintptr_t(31));
                 contacts += detail::hertzBatch(batch, begin, end);
                 if (clearOpen) {
                     // Some pair may still hold state of another model (a rolling moment, a
