@@ -82,6 +82,7 @@ long peakResidentBytes() {
 int benchCommand(const BenchOptions& options) {
     if (!options.json.empty()) io::checkOutputFile(options.json, "--json");
     nlohmann::json runs = nlohmann::json::array();
+    std::printf("batch kernel of this machine: %s (dry Hertz-Mindlin, rotation blocked; others pair by pair)\n", batchKernel());
     std::printf("%10s %14s %9s %8s %14s %9s %6s %6s %6s %6s %8s %7s\n", "particles", "kernel", "rolling", "threads",
                 "p-steps/s", "contacts", "nbr%", "force%", "integ%", "walls%", "B/part", "steps");
     for (long n : options.sizes) {
@@ -126,6 +127,8 @@ int benchCommand(const BenchOptions& options) {
                                     {"particle_steps_per_s", rate}, {"contacts_per_particle", cpp}, {"steps", steps},
                                     {"seconds", secs}, {"pairs_in_list", world.neighbours().pairCount()},
                                     {"rebuilds", after.rebuilds - before.rebuilds},
+                                    // Which force loop did the pairs: the batch kernel (its version) or the pair-by-pair loop.
+                                    {"pair_loop", after.batchSteps - before.batchSteps == steps ? std::string("batch ") + batchKernel() : std::string("pair by pair")},
                                     {"world_bytes_per_particle", bytes}, {"peak_rss_bytes", peakResidentBytes()},
                                     {"share", {{"neighbours", nbr / total}, {"forces", force / total},
                                                {"integrate", integ / total}, {"walls", walls / total}}}});

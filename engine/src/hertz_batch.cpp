@@ -1,5 +1,7 @@
 #include "hertz_batch.h"
 
+#include "triaxlab/world.h"
+
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
@@ -44,7 +46,7 @@ template <bool Friction, bool Viscous>
         const double ri = r[i], rj = r[j];
         const double dist2 = dx * dx + dy * dy + dz * dz;
         const double reach = ri + rj;
-        const bool touch = dist2 < reach * reach;
+        const bool touch = !(dist2 >= reach * reach);   // a NaN distance counts as touching, as in the pair loop
         // 1 for a touching pair, 0 for an open one: a factor rather than a select, so that the
         // stores below stay unconditional (a select there becomes a branch and no SIMD on AVX2).
         const double on = touch ? 1.0 : 0.0;
@@ -170,7 +172,7 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
         const __m256d dx = _mm256_sub_pd(xj, xi), dy = _mm256_sub_pd(yj, yi), dz = _mm256_sub_pd(zj, zi);
         const __m256d dist2 = _mm256_fmadd_pd(dx, dx, _mm256_fmadd_pd(dy, dy, _mm256_mul_pd(dz, dz)));
         const __m256d reach = _mm256_add_pd(ri, rj);
-        const __m256d touch = _mm256_cmp_pd(dist2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ);
+        const __m256d touch = _mm256_cmp_pd(dist2, _mm256_mul_pd(reach, reach), _CMP_NGE_UQ);   // NaN touches, as in the pair loop
         contacts += __builtin_popcount(static_cast<unsigned>(_mm256_movemask_pd(touch)));
         const __m256d on = _mm256_and_pd(touch, one);
         const __m256d dist = _mm256_sqrt_pd(dist2);
@@ -315,7 +317,11 @@ bool detectPackedRows() {
 bool detectPackedRows() { return false; }
 #endif
 
+#ifdef TRIAXLAB_HAVE_AVX2_KERNEL
 #define TRIAXLAB_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define TRIAXLAB_BATCH_CLONES
+#endif
 
 TRIAXLAB_BATCH_CLONES std::int64_t frictionless(const HertzBatch& b, std::int64_t begin, std::int64_t end) {
     return kernel<false, false>(b, begin, end);
@@ -336,6 +342,14 @@ bool batchUsesPackedRows() {
     static const bool packed = detectPackedRows();
     return packed;
 }
+
+}  // namespace triaxlab::detail
+
+namespace triaxlab {
+const char* batchKernel() { return detail::batchUsesPackedRows() ? "avx2" : "portable"; }
+}  // namespace triaxlab
+
+namespace triaxlab::detail {
 
 void packSpheres(const double* position, const double* velocity, const double* radius, const double* mass, const double* force,
                  double* packedPosition, double* packedVelocity, double* packedForce, std::int64_t begin, std::int64_t end) {

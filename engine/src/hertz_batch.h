@@ -5,9 +5,9 @@
 //
 // The pair loop of World::pairForces works pair by pair: each contact is a dependent chain of
 // two square roots and three divisions, with no independent work for the core to overlap.
-// This kernel computes the forces of a stretch of the list four pairs at a time, into a small
-// buffer; the caller then sums the buffer into the spheres in the list's order, exactly as the
-// pair loop does, so the results stay independent of the thread count.
+// This kernel computes the forces of a stretch of the list four pairs at a time and sums them
+// into the spheres pair after pair, in the list's order, so the results stay independent of
+// the thread count (not of the CPU: the two versions below round differently).
 //
 // Two versions, chosen at run time: on a CPU with AVX2 and FMA, four pairs per instruction
 // from the spheres' packed rows (x, y, z, R and vx, vy, vz, m: one 32-byte load per sphere,

@@ -17,7 +17,8 @@ void NeighbourList::assign(std::size_t spheres, const std::vector<std::int32_t>&
     m_runs.clear();
 }
 
-std::vector<std::int64_t> NeighbourList::orderByFirst(std::size_t spheres) const {
+std::vector<std::int64_t> NeighbourList::orderByFirst() const {
+    const std::size_t spheres = m_spheres;
     // A counting sort by first: stable, so each sphere's pairs keep their list order.
     std::vector<std::int64_t> start(spheres + 1, 0);
     for (std::int32_t i : m_first) ++start[static_cast<std::size_t>(i) + 1];
@@ -34,7 +35,7 @@ void NeighbourList::build(const ParticleStore& p, double skin, int threads) {
     const bool haveOld = static_cast<std::int64_t>(m_spheres) == n && !m_first.empty();
     std::vector<std::int64_t> oldStart, oldOrder;
     if (haveOld) {
-        oldOrder = orderByFirst(static_cast<std::size_t>(n));
+        oldOrder = orderByFirst();
         oldStart.assign(n + 1, 0);
         for (std::int32_t i : m_first) ++oldStart[i + 1];
         for (std::int64_t i = 0; i < n; ++i) oldStart[i + 1] += oldStart[i];

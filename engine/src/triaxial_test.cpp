@@ -705,7 +705,7 @@ std::shared_ptr<const Snapshot> TriaxialTest::snapshot() const {
     const auto& nl = m_world.neighbours();
     const auto& forces = m_world.pairForces();
     if (forces.size() == nl.pairCount())
-        for (const std::int64_t k : nl.orderByFirst(p.size())) {
+        for (const std::int64_t k : nl.orderByFirst()) {
             const double f = forces[k].norm();
             if (f <= 0) continue;
             s->contactPairs.push_back({nl.first()[k], nl.second()[k]});

@@ -152,7 +152,7 @@ WorldState World::state() const {
     const auto& second = m_neighbours.second();
     const auto& history = m_neighbours.history();
     const auto& p = m_particles;
-    for (const std::int64_t k : m_neighbours.orderByFirst(p.size())) {
+    for (const std::int64_t k : m_neighbours.orderByFirst()) {
         const std::int32_t i = first[k], j = second[k];
         const double reach = p.radius[i] + p.radius[j];
         const PairHistory& h = history[k];
@@ -342,6 +342,7 @@ void World::computeForces() {
     const bool torque = m_settings.rolling != RollingMode::Blocked;
     if (m_settings.rolling == RollingMode::Spring || m_settings.capillary || std::holds_alternative<ThorntonNormal>(m_normalLaw))
         m_historyBeyondShear = true;   // pairs may keep more than their tangential springs
+    if (std::holds_alternative<HertzNormal>(m_normalLaw) && !m_settings.capillary && !torque) ++m_profile.batchSteps;   // pairForces's batch case
 #pragma omp parallel num_threads(m_threads)
     {
         std::visit([&](const auto& law) { wallForces(law); }, m_wallLaw);
@@ -570,7 +571,10 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
                              4.0 / 3.0 * law.effectiveModulus, 2.0 * law.effectiveModulus, 8.0 * law.effectiveShear,
                              m_dt, m_settings.friction, m_settings.viscousFactor, friction,
                              nullptr, 0, nullptr, nullptr, nullptr, nullptr};
-    const bool clearOpen = m_historyBeyondShear;
+    // Open pairs forget their history, as in pairForces: the frictional kernels zero the
+    // springs themselves; the rest (a frictionless kernel's springs, left from an earlier
+    // frictional stage, or another model's state) is cleared below.
+    const bool clearOpen = m_historyBeyondShear || !friction;
     const int slabs = m_neighbours.slabCount();
     for (int colour = 0; colour < 2; ++colour) {
 #pragma omp for schedule(static)

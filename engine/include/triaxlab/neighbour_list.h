@@ -46,7 +46,7 @@ public:
     const std::vector<std::int32_t>& second() const { return m_second; }      ///< j of each pair
     /// The pair indices ordered by first, then in list order (for a sphere: its partners in
     /// the slab below, then the others, each sorted by j): the order of a WorldState.
-    std::vector<std::int64_t> orderByFirst(std::size_t spheres) const;
+    std::vector<std::int64_t> orderByFirst() const;
     std::vector<PairHistory>& history() { return m_history; }
     const std::vector<PairHistory>& history() const { return m_history; }
     /// The pairs (first[k], second[k]) with their history, as the list of `spheres` spheres

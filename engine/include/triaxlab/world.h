@@ -24,6 +24,7 @@ struct StepProfile {
     double integrate = 0, walls = 0;
     std::int64_t steps = 0;
     std::int64_t rebuilds = 0;
+    std::int64_t batchSteps = 0;   ///< steps whose pairs the batch kernel did (batchKernel())
     double total() const { return neighbours + contacts + assemble + integrate + walls; }
 };
 
@@ -72,6 +73,11 @@ struct WorldState {
     /// Lateral contact slots per sphere.
     static constexpr int kWallSlots = 3;
 };
+
+/// The batch kernel that does the pairs of dry Hertz-Mindlin contacts with rotation blocked
+/// on this machine: "avx2" (four pairs per instruction) or "portable" (no AVX2, or
+/// TRIAXLAB_SIMD=off in the environment); docs/speed.md.
+const char* batchKernel();
 
 class World {
 public:
