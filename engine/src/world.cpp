@@ -342,11 +342,15 @@ void World::computeForces() {
     const bool torque = m_settings.rolling != RollingMode::Blocked;
     if (m_settings.rolling == RollingMode::Spring || m_settings.capillary || std::holds_alternative<ThorntonNormal>(m_normalLaw))
         m_historyBeyondShear = true;   // pairs may keep more than their tangential springs
-    if (std::holds_alternative<HertzNormal>(m_normalLaw) && !m_settings.capillary && !torque) ++m_profile.batchSteps;   // pairForces's batch case
+    // Dry Hertz-Mindlin contacts with rotation blocked go to the batch kernel (hertz_batch.h),
+    // every other model to the pair-by-pair loop.
+    const HertzNormal* const batchLaw = m_settings.capillary || torque ? nullptr : std::get_if<HertzNormal>(&m_normalLaw);
+    if (batchLaw) ++m_profile.batchSteps;
 #pragma omp parallel num_threads(m_threads)
     {
         std::visit([&](const auto& law) { wallForces(law); }, m_wallLaw);
-        std::visit([&](const auto& law) {
+        if (batchLaw) batchPairForces(*batchLaw, m_settings.friction > 0, record);
+        else std::visit([&](const auto& law) {
             flag(m_settings.friction > 0, [&](auto friction) {
                 flag(m_settings.rolling == RollingMode::Spring, [&](auto spring) {
                     flag(m_settings.capillary, [&](auto capillary) {
@@ -409,10 +413,6 @@ void World::pairForces(const Normal& law, bool record) {
     const CapillaryBridge capillary = m_capillary;
     const double newBridge = m_bridgeVolume;
     const int slabs = m_neighbours.slabCount();
-    if constexpr (std::is_same_v<Normal, HertzNormal> && !Capillary && !Torque) {
-        batchPairForces(law, Friction, record);
-        return;
-    }
     // Static blocks of slabs: each thread keeps the same stretch of the specimen in both
     // colours and from step to step (its spheres stay in its core's cache); the particle
     // loops' static blocks cover about the same spheres (they are stored in z order).
