@@ -135,6 +135,16 @@ TRIAXLAB_AVX2 inline void transpose(__m256d& a0, __m256d& a1, __m256d& a2, __m25
     a3 = _mm256_permute2f128_pd(t1, t3, 0x31);
 }
 
+// Four 32-byte rows (aligned) as four columns: a gets the first elements of the rows, ...
+TRIAXLAB_AVX2 inline void columns(const double* r0, const double* r1, const double* r2, const double* r3, __m256d& a, __m256d& b,
+                                  __m256d& c, __m256d& d) {
+    a = _mm256_load_pd(r0);
+    b = _mm256_load_pd(r1);
+    c = _mm256_load_pd(r2);
+    d = _mm256_load_pd(r3);
+    transpose(a, b, c, d);
+}
+
 TRIAXLAB_AVX2 inline __m256d select(__m256d mask, __m256d yes, __m256d no) { return _mm256_blendv_pd(no, yes, mask); }
 
 // The kernel above, four pairs per instruction. A pair's history line starts with its spring
@@ -163,12 +173,9 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
     for (std::int64_t k = begin; k < last; k += 4) {
         const std::int32_t i0 = first[k], i1 = first[k + 1], i2 = first[k + 2], i3 = first[k + 3];
         const std::int32_t j0 = second[k], j1 = second[k + 1], j2 = second[k + 2], j3 = second[k + 3];
-        __m256d xi = _mm256_load_pd(P + 4 * i0), yi = _mm256_load_pd(P + 4 * i1), zi = _mm256_load_pd(P + 4 * i2),
-                ri = _mm256_load_pd(P + 4 * i3);
-        transpose(xi, yi, zi, ri);
-        __m256d xj = _mm256_load_pd(P + 4 * j0), yj = _mm256_load_pd(P + 4 * j1), zj = _mm256_load_pd(P + 4 * j2),
-                rj = _mm256_load_pd(P + 4 * j3);
-        transpose(xj, yj, zj, rj);
+        __m256d xi, yi, zi, ri, xj, yj, zj, rj;
+        columns(P + 4 * i0, P + 4 * i1, P + 4 * i2, P + 4 * i3, xi, yi, zi, ri);
+        columns(P + 4 * j0, P + 4 * j1, P + 4 * j2, P + 4 * j3, xj, yj, zj, rj);
         const __m256d dx = _mm256_sub_pd(xj, xi), dy = _mm256_sub_pd(yj, yi), dz = _mm256_sub_pd(zj, zi);
         const __m256d dist2 = _mm256_fmadd_pd(dx, dx, _mm256_fmadd_pd(dy, dy, _mm256_mul_pd(dz, dz)));
         const __m256d reach = _mm256_add_pd(ri, rj);
@@ -182,12 +189,9 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
         const __m256d rStar = _mm256_mul_pd(_mm256_mul_pd(ri, rj), _mm256_div_pd(one, reach));
         const __m256d a = _mm256_sqrt_pd(_mm256_mul_pd(rStar, overlap));
         const __m256d fHertz = _mm256_mul_pd(_mm256_mul_pd(forceFactor, a), overlap);
-        __m256d vxi = _mm256_load_pd(V + 4 * i0), vyi = _mm256_load_pd(V + 4 * i1), vzi = _mm256_load_pd(V + 4 * i2),
-                mi = _mm256_load_pd(V + 4 * i3);
-        transpose(vxi, vyi, vzi, mi);
-        __m256d vxj = _mm256_load_pd(V + 4 * j0), vyj = _mm256_load_pd(V + 4 * j1), vzj = _mm256_load_pd(V + 4 * j2),
-                mj = _mm256_load_pd(V + 4 * j3);
-        transpose(vxj, vyj, vzj, mj);
+        __m256d vxi, vyi, vzi, mi, vxj, vyj, vzj, mj;
+        columns(V + 4 * i0, V + 4 * i1, V + 4 * i2, V + 4 * i3, vxi, vyi, vzi, mi);
+        columns(V + 4 * j0, V + 4 * j1, V + 4 * j2, V + 4 * j3, vxj, vyj, vzj, mj);
         const __m256d vx = _mm256_sub_pd(vxj, vxi), vy = _mm256_sub_pd(vyj, vyi), vz = _mm256_sub_pd(vzj, vzi);
         const __m256d vn = _mm256_fmadd_pd(vx, nx, _mm256_fmadd_pd(vy, ny, _mm256_mul_pd(vz, nz)));
         __m256d fn = fHertz;
@@ -221,9 +225,8 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
                 f2 = _mm256_sub_pd(zero, _mm256_mul_pd(fn, nz));   // on i
         if constexpr (Friction) {
             double* h0 = history + kHistoryStride * k;
-            __m256d s0 = _mm256_load_pd(h0), s1 = _mm256_load_pd(h0 + kHistoryStride), s2 = _mm256_load_pd(h0 + 2 * kHistoryStride),
-                    rest = _mm256_load_pd(h0 + 3 * kHistoryStride);
-            transpose(s0, s1, s2, rest);   // s0..s2: the springs' x, y, z; rest: their rolling x
+            __m256d s0, s1, s2, rest;   // the springs' x, y, z; rest: their rolling x
+            columns(h0, h0 + kHistoryStride, h0 + 2 * kHistoryStride, h0 + 3 * kHistoryStride, s0, s1, s2, rest);
             const __m256d before = _mm256_fmadd_pd(s0, s0, _mm256_fmadd_pd(s1, s1, _mm256_mul_pd(s2, s2)));
             const __m256d sn = _mm256_fmadd_pd(s0, nx, _mm256_fmadd_pd(s1, ny, _mm256_mul_pd(s2, nz)));
             s0 = _mm256_fnmadd_pd(sn, nx, s0);
