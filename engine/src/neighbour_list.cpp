@@ -17,14 +17,18 @@ void NeighbourList::assign(std::size_t spheres, const std::vector<std::int32_t>&
     m_runs.clear();
 }
 
-std::vector<std::int64_t> NeighbourList::orderByFirst() const {
-    const std::size_t spheres = m_spheres;
-    // A counting sort by first: stable, so each sphere's pairs keep their list order.
-    std::vector<std::int64_t> start(spheres + 1, 0);
+std::vector<std::int64_t> NeighbourList::rowStarts() const {
+    std::vector<std::int64_t> start(m_spheres + 1, 0);
     for (std::int32_t i : m_first) ++start[static_cast<std::size_t>(i) + 1];
-    for (std::size_t i = 0; i < spheres; ++i) start[i + 1] += start[i];
+    for (std::size_t i = 0; i < m_spheres; ++i) start[i + 1] += start[i];
+    return start;
+}
+
+std::vector<std::int64_t> NeighbourList::orderByFirst() const {
+    // A counting sort by first: stable, so each sphere's pairs keep their list order.
+    std::vector<std::int64_t> next = rowStarts();
     std::vector<std::int64_t> order(m_first.size());
-    for (std::size_t k = 0; k < m_first.size(); ++k) order[start[m_first[k]]++] = static_cast<std::int64_t>(k);
+    for (std::size_t k = 0; k < m_first.size(); ++k) order[next[m_first[k]]++] = static_cast<std::int64_t>(k);
     return order;
 }
 
@@ -36,9 +40,7 @@ void NeighbourList::build(const ParticleStore& p, double skin, int threads) {
     std::vector<std::int64_t> oldStart, oldOrder;
     if (haveOld) {
         oldOrder = orderByFirst();
-        oldStart.assign(n + 1, 0);
-        for (std::int32_t i : m_first) ++oldStart[i + 1];
-        for (std::int64_t i = 0; i < n; ++i) oldStart[i + 1] += oldStart[i];
+        oldStart = rowStarts();
     }
     const std::vector<std::int32_t> oldSecond = std::move(m_second);
     const std::vector<PairHistory> oldHistory = std::move(m_history);

@@ -71,6 +71,9 @@ public:
     const std::vector<PairRun>& runs() const { return m_runs; }
 
 private:
+    /// Offsets of each sphere's pairs in orderByFirst() (CSR by first sphere).
+    std::vector<std::int64_t> rowStarts() const;
+
     std::size_t m_spheres = 0;   ///< spheres the pairs refer to
     std::vector<std::int32_t> m_first, m_second;
     std::vector<PairHistory> m_history;
