@@ -2,6 +2,7 @@
 
 #include "triaxlab/world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
@@ -339,11 +340,67 @@ TRIAXLAB_BATCH_CLONES std::int64_t frictionalViscous(const HertzBatch& b, std::i
     return kernel<true, true>(b, begin, end);
 }
 
+#ifdef TRIAXLAB_HAVE_AVX2_KERNEL
+// World::integrate on the packed rows: one sphere per instruction, lane 3 (its mass in the
+// velocity row, its radius in the position row) carried through unchanged. AVX2 without FMA,
+// so that no multiply and add are fused: the same roundings as the scalar loop.
+__attribute__((target("avx2"))) PackedStepCheck avx2Integrate(const PackedStep& s, std::int64_t begin, std::int64_t end) {
+    const double dtScalar = s.timeStep;
+    const __m256d dt = _mm256_set1_pd(dtScalar), alpha = _mm256_set1_pd(s.localDamping);
+    const __m256d zero = _mm256_setzero_pd(), signBit = _mm256_set1_pd(-0.0);
+    PackedStepCheck check;
+    for (std::int64_t i = begin; i < end; ++i) {
+        const __m256d F = _mm256_load_pd(s.packedForce + 4 * i);
+        const __m256d V = _mm256_load_pd(s.packedVelocity + 4 * i);
+        const __m256d X = _mm256_load_pd(s.packedPosition + 4 * i);
+        const __m256d scale = _mm256_div_pd(dt, _mm256_permute4x64_pd(V, 0xFF));   // dt / m
+        // F - alpha |F| sign(v), sign(0) = 0: subtracting or adding alpha |F| is exact as
+        // multiplying it by -1 or 1 is.
+        const __m256d t = _mm256_mul_pd(alpha, _mm256_andnot_pd(signBit, F));
+        const __m256d up = _mm256_and_pd(t, _mm256_cmp_pd(V, zero, _CMP_GT_OQ));
+        const __m256d down = _mm256_and_pd(t, _mm256_cmp_pd(V, zero, _CMP_LT_OQ));
+        const __m256d f = _mm256_add_pd(_mm256_sub_pd(F, up), down);
+        const __m256d v = _mm256_add_pd(V, _mm256_mul_pd(f, scale));              // lane 3: m + 0
+        const __m256d move = _mm256_blend_pd(_mm256_mul_pd(v, dt), zero, 0b1000);
+        const __m256d x = _mm256_add_pd(X, move);                                   // lane 3: R + 0
+        alignas(32) double vv[4], xx[4];
+        _mm256_store_pd(vv, v);
+        _mm256_store_pd(xx, x);
+        double* const pv = s.velocity + 3 * i;
+        double* const px = s.position + 3 * i;
+        double* const pf = s.force + 3 * i;
+        const double* const x0 = s.positionAtBuild + 3 * i;
+        double speed2 = 0, disp2 = 0;
+        for (int c = 0; c < 3; ++c) {
+            pv[c] = vv[c];
+            px[c] = xx[c];
+            pf[c] = s.packedForce[4 * i + c];
+            speed2 += vv[c] * vv[c];
+            const double d = xx[c] - x0[c];
+            disp2 += d * d;
+        }
+        check.maxDisplacement2 = std::max(check.maxDisplacement2, disp2);
+        const double step2 = speed2 * dtScalar * dtScalar;
+        check.unstable += !(step2 < 0.01 * xx[3] * xx[3]);
+    }
+    return check;
+}
+#endif
+
 }  // namespace
 
 bool batchUsesPackedRows() {
     static const bool packed = detectPackedRows();
     return packed;
+}
+
+PackedStepCheck integratePacked(const PackedStep& step, std::int64_t begin, std::int64_t end) {
+#ifdef TRIAXLAB_HAVE_AVX2_KERNEL
+    return avx2Integrate(step, begin, end);
+#else
+    (void)step, (void)begin, (void)end;
+    return {};   // never called: no packed rows without the AVX2 kernel
+#endif
 }
 
 }  // namespace triaxlab::detail
@@ -353,27 +410,6 @@ const char* batchKernel() { return detail::batchUsesPackedRows() ? "avx2" : "por
 }  // namespace triaxlab
 
 namespace triaxlab::detail {
-
-void packSpheres(const double* position, const double* velocity, const double* radius, const double* mass, const double* force,
-                 double* packedPosition, double* packedVelocity, double* packedForce, std::int64_t begin, std::int64_t end) {
-    for (std::int64_t i = begin; i < end; ++i) {
-        double* p = packedPosition + 4 * i;
-        double* v = packedVelocity + 4 * i;
-        double* f = packedForce + 4 * i;
-        f[0] = force[3 * i];
-        f[1] = force[3 * i + 1];
-        f[2] = force[3 * i + 2];
-        f[3] = 0;
-        p[0] = position[3 * i];
-        p[1] = position[3 * i + 1];
-        p[2] = position[3 * i + 2];
-        p[3] = radius[i];
-        v[0] = velocity[3 * i];
-        v[1] = velocity[3 * i + 1];
-        v[2] = velocity[3 * i + 2];
-        v[3] = mass[i];
-    }
-}
 
 std::int64_t hertzBatch(const HertzBatch& b, std::int64_t begin, std::int64_t end) {
 #ifdef TRIAXLAB_HAVE_AVX2_KERNEL

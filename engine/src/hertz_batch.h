@@ -59,8 +59,40 @@ std::int64_t hertzBatch(const HertzBatch& batch, std::int64_t begin, std::int64_
 /// Whether hertzBatch runs the AVX2 version (the CPU has AVX2 and FMA, and TRIAXLAB_SIMD is
 /// not "off"); then it reads the packed rows, which packSpheres fills.
 bool batchUsesPackedRows();
-/// Fills the packed rows of the spheres [begin, end), the forces with `force` (the walls').
-void packSpheres(const double* position, const double* velocity, const double* radius, const double* mass, const double* force,
-                 double* packedPosition, double* packedVelocity, double* packedForce, std::int64_t begin, std::int64_t end);
+
+/// The packed rows of one sphere: its position and radius, its velocity and mass, and its
+/// force row set to `force` (the walls' force on it, the pairs' are added by the kernel).
+inline void packSphere(const double* position, const double* velocity, double radius, double mass, const double* force,
+                       double* packedPosition, double* packedVelocity, double* packedForce, std::int64_t i) {
+    double* p = packedPosition + 4 * i;
+    double* v = packedVelocity + 4 * i;
+    double* f = packedForce + 4 * i;
+    p[0] = position[3 * i], p[1] = position[3 * i + 1], p[2] = position[3 * i + 2], p[3] = radius;
+    v[0] = velocity[3 * i], v[1] = velocity[3 * i + 1], v[2] = velocity[3 * i + 2], v[3] = mass;
+    f[0] = force[0], f[1] = force[1], f[2] = force[2], f[3] = 0;
+}
+
+/// One explicit step of translation for the spheres [begin, end) from their packed rows,
+/// with Cundall's local damping (World::integrate's arithmetic, operation for operation, so
+/// the result is the same bit for bit): new velocities and positions, and the step's forces,
+/// go to the spheres' Vec3 arrays. Only with packed rows (batchUsesPackedRows).
+struct PackedStep {
+    const double* packedPosition;   ///< x, y, z, R per sphere [m]
+    const double* packedVelocity;   ///< vx, vy, vz [m/s], m [kg] per sphere
+    const double* packedForce;      ///< fx, fy, fz [N], 0 per sphere
+    const double* positionAtBuild;  ///< 3 doubles per sphere [m]
+    double* position;               ///< 3 doubles per sphere, written
+    double* velocity;
+    double* force;
+    double timeStep;      ///< [s]
+    double localDamping;  ///< alpha [-]
+};
+/// What integratePacked found: the largest squared travel since the list was built [m^2] and
+/// the spheres that moved more than a tenth of their radius in the step (or became NaN).
+struct PackedStepCheck {
+    double maxDisplacement2 = 0;
+    int unstable = 0;
+};
+PackedStepCheck integratePacked(const PackedStep& step, std::int64_t begin, std::int64_t end);
 
 }  // namespace triaxlab::detail

@@ -189,6 +189,7 @@ void World::restart(const WorldState& s) {
     m_particleContacts = s.particleContacts;
     m_neighbours.assign(n, s.pairFirst, s.pairSecond, s.pairHistory);
     m_spinsZero = false;
+    m_torquesZero = false;
     m_historyBeyondShear = anyHoldsMoreThanShear(s.pairHistory);
     m_platenShearBottom = s.platenShearBottom;
     m_platenShearTop = s.platenShearTop;
@@ -346,9 +347,17 @@ void World::computeForces() {
     // every other model to the pair-by-pair loop.
     const HertzNormal* const batchLaw = m_settings.capillary || torque ? nullptr : std::get_if<HertzNormal>(&m_normalLaw);
     if (batchLaw) ++m_profile.batchSteps;
+    // The AVX2 batch kernel reads the spheres' packed rows, filled by the wall loop; the step's
+    // integration then reads them too, unless the membrane adds its forces in between.
+    const bool packed = batchLaw && detail::batchUsesPackedRows();
+    m_integratePacked = packed && !m_walls.membrane.active();
+    if (packed) {
+        const std::size_t n = m_particles.size();
+        if (m_packedRows.size() < 12 * n + 4) m_packedRows.assign(12 * n + 4, 0.0);
+    }
 #pragma omp parallel num_threads(m_threads)
     {
-        std::visit([&](const auto& law) { wallForces(law); }, m_wallLaw);
+        std::visit([&](const auto& law) { wallForces(law, packed); }, m_wallLaw);
         if (batchLaw) batchPairForces(*batchLaw, m_settings.friction > 0, record);
         else std::visit([&](const auto& law) {
             flag(m_settings.friction > 0, [&](auto friction) {
@@ -370,21 +379,39 @@ void World::computeForces() {
 }
 
 template <class WallLaw>
-void World::wallForces(const WallLaw& law) {
-    // Inside the parallel region of computeForces: every sphere starts from its wall forces.
+void World::wallForces(const WallLaw& law, bool packed) {
+    // Inside the parallel region of computeForces: every sphere starts from its wall forces,
+    // in its force or, for the AVX2 batch kernel, in its packed rows (filled here in the same
+    // pass; rotation is blocked then, and the torques are zeroed once).
     auto& p = m_particles;
     const std::int64_t n = static_cast<std::int64_t>(p.size());
     // The membrane adds its contacts to the wall force of any sphere (it bulges past the
     // candidates' cylinder): every sphere's starts from zero then.
     const bool membrane = m_walls.membrane.active();
+    const bool zeroTorques = !packed || !m_torquesZero;
+    const PackedRows rows = packedRows();
 #pragma omp for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
         Vec3 f = Vec3::Zero(), t = Vec3::Zero();
         if (m_nearWall[i]) wallContacts(law, i, f, t);
         else if (membrane) m_wallForce[i] = 0;
-        p.force[i] = f;
-        p.torque[i] = t;
+        if (packed)
+            detail::packSphere(p.position.data()->data(), p.velocity.data()->data(), p.radius[i], p.mass[i], f.data(), rows.position,
+                               rows.velocity, rows.force, i);
+        else p.force[i] = f;
+        if (zeroTorques) p.torque[i] = packed ? Vec3::Zero() : t;
     }
+#pragma omp single nowait
+    m_torquesZero = packed;
+}
+
+World::PackedRows World::packedRows() {
+    if (m_packedRows.empty()) return {};
+    // 32-byte aligned: one row is one aligned load.
+    const std::int64_t n = static_cast<std::int64_t>(m_particles.size());
+    const auto base = reinterpret_cast<std::uintptr_t>(m_packedRows.data());
+    double* const position = reinterpret_cast<double*>((base + 31) & ~std::uintptr_t(31));
+    return {position, position + 4 * n, position + 8 * n};
 }
 
 namespace {
@@ -545,27 +572,14 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
     thread_local std::vector<double> out;
     thread_local std::vector<double> touching;
     thread_local std::vector<double> scratch;
-    // The spheres' packed rows for the AVX2 kernel: this step's positions and velocities, and
-    // the forces, which start from the walls' and are copied back to the spheres at the end.
+    // The spheres' packed rows for the AVX2 kernel (filled by wallForces): this step's
+    // positions and velocities, and the forces, which start from the walls'.
     const std::int64_t n = static_cast<std::int64_t>(p.size());
     const bool packed = detail::batchUsesPackedRows();
-    double* packedPosition = nullptr;
-    double* packedVelocity = nullptr;
-    double* packedForce = nullptr;
-    constexpr std::int64_t kPackBlock = 1024;
-    if (packed) {
-#pragma omp single
-        if (m_packedRows.size() < static_cast<std::size_t>(12 * n + 4)) m_packedRows.assign(static_cast<std::size_t>(12 * n + 4), 0.0);
-        // 32-byte aligned: one row is one aligned load.
-        const auto base = reinterpret_cast<std::uintptr_t>(m_packedRows.data());
-        packedPosition = reinterpret_cast<double*>((base + 31) & ~std::uintptr_t(31));
-        packedVelocity = packedPosition + 4 * n;
-        packedForce = packedVelocity + 4 * n;
-#pragma omp for schedule(static)
-        for (std::int64_t b = 0; b < n; b += kPackBlock)
-            detail::packSpheres(p.position.data()->data(), p.velocity.data()->data(), p.radius.data(), p.mass.data(), p.force.data()->data(),
-                                packedPosition, packedVelocity, packedForce, b, std::min(n, b + kPackBlock));
-    }
+    const PackedRows rows = packed ? packedRows() : PackedRows{};
+    double* const packedPosition = rows.position;
+    double* const packedVelocity = rows.velocity;
+    double* const packedForce = rows.force;
     detail::HertzBatch batch{packedPosition, packedVelocity, packedForce, p.position.data()->data(), p.velocity.data()->data(), p.radius.data(), p.mass.data(),
                              m_neighbours.first().data(), second.data(), history.data(),
                              4.0 / 3.0 * law.effectiveModulus, 2.0 * law.effectiveModulus, 8.0 * law.effectiveShear,
@@ -628,8 +642,9 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
             m_slabContacts[s] = contacts;
         }
     }
-    if (packed) {
-        // The sums back to the spheres (the loops above end with a barrier: all are done).
+    if (packed && !m_integratePacked) {
+        // The sums back to the spheres (the loops above end with a barrier: all are done),
+        // for the membrane to add its forces; otherwise integrate takes them from the rows.
 #pragma omp for schedule(static)
         for (std::int64_t i = 0; i < n; ++i) force[i] = Vec3(packedForce[4 * i], packedForce[4 * i + 1], packedForce[4 * i + 2]);
     }
@@ -768,6 +783,18 @@ void World::integrate() {
     const double* const radius = p.radius.data();
     // sign(v) with sign(0) = 0, as a factor.
     auto sign = [](double v) { return static_cast<double>((v > 0) - (v < 0)); };
+    if (m_integratePacked && !rotate) {
+        // After the AVX2 batch kernel: from its packed rows, the same arithmetic.
+        const PackedRows rows = packedRows();
+        const detail::PackedStep packedStep{rows.position, rows.velocity, rows.force, atBuild, position, velocity, p.force.data()->data(), dt, alpha};
+        constexpr std::int64_t kBlock = 1024;
+#pragma omp parallel for schedule(static) num_threads(m_threads) reduction(max : maxDisp2) reduction(+ : unstable)
+        for (std::int64_t b = 0; b < n; b += kBlock) {
+            const detail::PackedStepCheck check = detail::integratePacked(packedStep, b, std::min(n, b + kBlock));
+            maxDisp2 = std::max(maxDisp2, check.maxDisplacement2);
+            unstable += check.unstable;
+        }
+    } else
 #pragma omp parallel for schedule(static) num_threads(m_threads) reduction(max : maxDisp2) reduction(+ : unstable)
     for (std::int64_t i = 0; i < n; ++i) {
         const double scale = dt / mass[i];

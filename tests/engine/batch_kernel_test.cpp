@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <numbers>
 #include <utility>
 
 #include "test_support.h"
@@ -113,6 +114,54 @@ TEST(BatchKernel, WithViscousDashpotsStepsAsThePairLoopDoes) { expectBatchEquals
 // Friction off after a frictional stretch (the preparation search does this): the springs the
 // frictionless kernel does not update are still forgotten when their pairs open.
 TEST(BatchKernel, FrictionlessAfterFrictionStepsAsThePairLoopDoes) { expectBatchEqualsPairLoop(1.0, 0.0); }
+
+// After the batch kernel the step integrates from its packed rows (hertz_batch.h,
+// integratePacked), with the same arithmetic as the scalar loop of the pair-by-pair path.
+// Spheres that touch only the lateral wall get the same wall forces on both paths, so the two
+// worlds must stay equal bit for bit: spheres fly out along their own rays (never meeting),
+// are pushed back by the wall, with local damping on, components of both signs and zero.
+TEST(BatchKernel, IntegratesAfterTheKernelAsThePairLoopDoesBitForBit) {
+    SimulationConfig c = test::contactConfig();
+    c.boundary.wallContact = "linear";
+    SimulationConfig pairLoop = c;
+    pairLoop.contact.yieldPressure = 1e30;   // the pair-by-pair loop and its integration
+    World batch(c), loop(pairLoop);
+    for (World* w : {&batch, &loop}) {
+        for (int level = 0; level < 3; ++level)
+            for (int ray = 0; ray < 8; ++ray) {
+                const double angle = ray * std::numbers::pi / 4;
+                const Vec3 out(std::cos(angle), std::sin(angle), 0);
+                w->particles().add(Vec3(0, 0, 0.008 + 0.007 * level) + 0.003 * out, 5e-4);
+                w->particles().velocity.back() = (0.3 + 0.1 * level) * out;
+            }
+        w->walls().setup(0.006, 0.0, 0.03, 1);
+        w->walls().platenMode = WallMode::Velocity;
+        w->walls().lateralMode = WallMode::Velocity;
+        w->walls().radialVelocity = {0.0};
+        w->settings().localDamping = 0.7;
+        w->settings().rolling = RollingMode::Blocked;
+        w->setTimeStep(1e-6);
+    }
+    double pushed = 0;
+    for (int step = 0; step < 10000; ++step) {
+        batch.step();
+        loop.step();
+        pushed = std::max(pushed, batch.walls().segmentForce[0]);
+    }
+    EXPECT_EQ(batch.profile().batchSteps, 10000);
+    EXPECT_EQ(loop.profile().batchSteps, 0);
+    EXPECT_GT(pushed, 0);   // the wall pushed the spheres back
+    const auto& a = batch.particles();
+    const auto& b = loop.particles();
+    int inward = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(a.position[i], b.position[i]) << "sphere " << i;
+        EXPECT_EQ(a.velocity[i], b.velocity[i]) << "sphere " << i;
+        EXPECT_EQ(a.force[i], b.force[i]) << "sphere " << i;
+        inward += a.velocity[i].head<2>().dot(a.position[i].head<2>()) < 0;
+    }
+    EXPECT_GT(inward, 0);   // some bounced
+}
 
 TEST(BatchKernel, RunsTheVersionTheMachineAndEnvironmentAllow) {
     const char* simd = std::getenv("TRIAXLAB_SIMD");
