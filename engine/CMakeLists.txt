@@ -13,7 +13,7 @@ add_library(triaxlab_engine
   src/world.cpp
   src/hertz_batch.cpp
   src/specimen_state.cpp
-  src/triaxial_test.cpp
+  src/triaxial_protocol.cpp
   src/version.cpp
 )
 target_include_directories(triaxlab_engine PUBLIC include PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)

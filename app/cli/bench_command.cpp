@@ -15,7 +15,7 @@
 
 #include "commands.h"
 #include "triaxlab/io/files.h"
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab::cli {
 namespace {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab::cli {
 

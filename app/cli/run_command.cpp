@@ -131,10 +131,10 @@ int compareCommand(const CompareOptions& o) {
     const io::Comparison comparison = io::compareToMeasurements(config, set, o.cores);
     if (comparison.measuredState) std::printf("the model started shearing at each test's measured e0\n");
     const std::vector<io::TestComparison>& tests = comparison.tests;
-    const std::vector<TestCurve>& curves = comparison.model;
     io::writeFileAtomically(o.json, io::comparisonJson(tests).dump(2) + "\n");
     if (!o.plot.empty()) {
 #ifdef TRIAXLAB_HAVE_PLOTS
+        const std::vector<TestCurve>& curves = comparison.model;
         char title[200];
         std::snprintf(title, sizeof title, "%s against %zu measured tests: error %.3f", config.name.c_str(), set.size(), io::overallError(tests));
         if (!writeComparisonPlot(o.plot, title, set, curves, tests)) throw std::runtime_error(o.plot + ": cannot write the plot");

@@ -345,15 +345,20 @@ void World::computeForces() {
         m_historyBeyondShear = true;   // pairs may keep more than their tangential springs
     // Dry Hertz-Mindlin contacts with rotation blocked go to the batch kernel (hertz_batch.h),
     // every other model to the pair-by-pair loop.
-    const HertzNormal* const batchLaw = m_settings.capillary || torque ? nullptr : std::get_if<HertzNormal>(&m_normalLaw);
+    // Dry Hertz-Mindlin contacts go to the batch kernel with rotation blocked, and with free
+    // rotation where its AVX2 version runs.
+    const bool simd = detail::batchUsesPackedRows();
+    const bool batchRotation = !torque || (m_settings.rolling == RollingMode::Free && simd);
+    const HertzNormal* const batchLaw = m_settings.capillary || !batchRotation ? nullptr : std::get_if<HertzNormal>(&m_normalLaw);
     if (batchLaw) ++m_profile.batchSteps;
     // The AVX2 batch kernel reads the spheres' packed rows, filled by the wall loop; the step's
     // integration then reads them too, unless the membrane adds its forces in between.
-    const bool packed = batchLaw && detail::batchUsesPackedRows();
+    const bool packed = batchLaw && simd;
+    m_packedTorque = packed && torque;
     m_integratePacked = packed && !m_walls.membrane.active();
     if (packed) {
         const std::size_t n = m_particles.size();
-        if (m_packedRows.size() < 12 * n + 4) m_packedRows.assign(12 * n + 4, 0.0);
+        if (m_packedRows.size() < 4 * kPackedRows * n + 4) m_packedRows.assign(4 * kPackedRows * n + 4, 0.0);
     }
 #pragma omp parallel num_threads(m_threads)
     {
@@ -388,7 +393,8 @@ void World::wallForces(const WallLaw& law, bool packed) {
     // The membrane adds its contacts to the wall force of any sphere (it bulges past the
     // candidates' cylinder): every sphere's starts from zero then.
     const bool membrane = m_walls.membrane.active();
-    const bool zeroTorques = !packed || !m_torquesZero;
+    const bool packedTorque = packed && m_packedTorque;
+    const bool zeroTorques = !packed || (!packedTorque && !m_torquesZero);
     const PackedRows rows = packedRows();
 #pragma omp for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
@@ -399,10 +405,11 @@ void World::wallForces(const WallLaw& law, bool packed) {
             detail::packSphere(p.position.data()->data(), p.velocity.data()->data(), p.radius[i], p.mass[i], f.data(), rows.position,
                                rows.velocity, rows.force, i);
         else p.force[i] = f;
-        if (zeroTorques) p.torque[i] = packed ? Vec3::Zero() : t;
+        if (packedTorque) detail::packSpin(p.angularVelocity.data()->data(), p.inertia[i], t.data(), rows.spin, rows.torque, i);
+        else if (zeroTorques) p.torque[i] = packed ? Vec3::Zero() : t;
     }
 #pragma omp single nowait
-    m_torquesZero = packed;
+    m_torquesZero = packed && !packedTorque;
 }
 
 World::PackedRows World::packedRows() {
@@ -411,7 +418,7 @@ World::PackedRows World::packedRows() {
     const std::int64_t n = static_cast<std::int64_t>(m_particles.size());
     const auto base = reinterpret_cast<std::uintptr_t>(m_packedRows.data());
     double* const position = reinterpret_cast<double*>((base + 31) & ~std::uintptr_t(31));
-    return {position, position + 4 * n, position + 8 * n};
+    return {position, position + 4 * n, position + 8 * n, position + 12 * n, position + 16 * n};
 }
 
 namespace {
@@ -580,10 +587,11 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
     double* const packedPosition = rows.position;
     double* const packedVelocity = rows.velocity;
     double* const packedForce = rows.force;
-    detail::HertzBatch batch{packedPosition, packedVelocity, packedForce, p.position.data()->data(), p.velocity.data()->data(), p.radius.data(), p.mass.data(),
+    detail::HertzBatch batch{packedPosition, packedVelocity, packedForce, rows.spin, rows.torque,
+                             p.position.data()->data(), p.velocity.data()->data(), p.radius.data(), p.mass.data(),
                              m_neighbours.first().data(), second.data(), history.data(),
                              4.0 / 3.0 * law.effectiveModulus, 2.0 * law.effectiveModulus, 8.0 * law.effectiveShear,
-                             m_dt, m_settings.friction, m_settings.viscousFactor, friction,
+                             m_dt, m_settings.friction, m_settings.viscousFactor, friction, packed && m_packedTorque,
                              nullptr, 0, nullptr, nullptr, nullptr, nullptr};
     // Open pairs forget their history, as in pairForces: the frictional kernels zero the
     // springs themselves; the rest (a frictionless kernel's springs, left from an earlier
@@ -599,17 +607,18 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
                 std::int64_t r1 = r0 + 1;
                 while (r1 < runStart[s + 1] && runs[r1].end - runs[r0].begin <= kChunk) ++r1;
                 const std::int64_t begin = runs[r0].begin, end = runs[r1 - 1].end;
-                const std::size_t size = static_cast<std::size_t>(end - begin);
-                if (out.size() < 3 * size) {
-                    out.resize(3 * std::max<std::size_t>(size, kChunk));
-                    touching.resize(std::max<std::size_t>(size, kChunk));
+                // The AVX2 kernel writes its outputs in groups of four.
+                const std::size_t size = static_cast<std::size_t>(end - begin), size4 = (size + 3) / 4 * 4;
+                if (out.size() < 3 * size4) {
+                    out.resize(3 * std::max<std::size_t>(size4, kChunk));
+                    touching.resize(std::max<std::size_t>(size4, kChunk));
                 }
                 batch.fx = out.data();
-                batch.fy = out.data() + size;
-                batch.fz = out.data() + 2 * size;
+                batch.fy = out.data() + size4;
+                batch.fz = out.data() + 2 * size4;
                 batch.touching = touching.data();
-                batch.scratchStride = (static_cast<std::int64_t>(size) + 3) / 4 * 4;
-                if (scratch.size() < static_cast<std::size_t>(11 * batch.scratchStride + 4)) scratch.resize(static_cast<std::size_t>(11 * batch.scratchStride + 4));
+                batch.scratchStride = static_cast<std::int64_t>(size4);
+                if (scratch.size() < static_cast<std::size_t>(13 * batch.scratchStride + 4)) scratch.resize(static_cast<std::size_t>(13 * batch.scratchStride + 4));
                 batch.scratch = reinterpret_cast<double*>((reinterpret_cast<std::uintptr_t>(scratch.data()) + 31) & ~std::uintptr_t(31));
                 contacts += detail::hertzBatch(batch, begin, end);
                 if (clearOpen) {
@@ -646,7 +655,10 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
         // The sums back to the spheres (the loops above end with a barrier: all are done),
         // for the membrane to add its forces; otherwise integrate takes them from the rows.
 #pragma omp for schedule(static)
-        for (std::int64_t i = 0; i < n; ++i) force[i] = Vec3(packedForce[4 * i], packedForce[4 * i + 1], packedForce[4 * i + 2]);
+        for (std::int64_t i = 0; i < n; ++i) {
+            force[i] = Vec3(packedForce[4 * i], packedForce[4 * i + 1], packedForce[4 * i + 2]);
+            if (m_packedTorque) p.torque[i] = Vec3(rows.torque[4 * i], rows.torque[4 * i + 1], rows.torque[4 * i + 2]);
+        }
     }
 }
 
@@ -783,10 +795,18 @@ void World::integrate() {
     const double* const radius = p.radius.data();
     // sign(v) with sign(0) = 0, as a factor.
     auto sign = [](double v) { return static_cast<double>((v > 0) - (v < 0)); };
-    if (m_integratePacked && !rotate) {
+    const bool packedRotation = m_integratePacked && m_packedTorque && rotate;
+    if (m_integratePacked && (!rotate || packedRotation)) {
         // After the AVX2 batch kernel: from its packed rows, the same arithmetic.
         const PackedRows rows = packedRows();
-        const detail::PackedStep packedStep{rows.position, rows.velocity, rows.force, atBuild, position, velocity, p.force.data()->data(), dt, alpha};
+        detail::PackedStep packedStep{rows.position, rows.velocity, rows.force, atBuild, position, velocity, p.force.data()->data(), dt, alpha};
+        if (packedRotation) {
+            packedStep.packedSpin = rows.spin;
+            packedStep.packedTorque = rows.torque;
+            packedStep.spin = p.angularVelocity.data()->data();
+            packedStep.rotation = p.rotation.data()->data();
+            packedStep.torque = p.torque.data()->data();
+        }
         constexpr std::int64_t kBlock = 1024;
 #pragma omp parallel for schedule(static) num_threads(m_threads) reduction(max : maxDisp2) reduction(+ : unstable)
         for (std::int64_t b = 0; b < n; b += kBlock) {
@@ -816,7 +836,7 @@ void World::integrate() {
         const double step2 = speed2 * dt * dt;
         unstable += !(step2 < 0.01 * radius[i] * radius[i]);
     }
-    if (rotate) {
+    if (rotate && !packedRotation) {   // (after a batch step, done above from the packed rows)
         const double* const torque = p.torque.data()->data();
         double* const spin = p.angularVelocity.data()->data();
         double* const turned = p.rotation.data()->data();
@@ -831,6 +851,8 @@ void World::integrate() {
                 turned[k] += spin[k] * dt;
             }
         }
+    }
+    if (rotate) {
         m_spinsZero = false;
     } else if (!m_spinsZero) {
         // Rotation blocked: no sphere spins (once set, they stay zero while it is blocked).

@@ -10,10 +10,11 @@
 #include <cstring>
 #include <map>
 #include <numbers>
+#include <string>
 #include <utility>
 
 #include "test_support.h"
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab {
 namespace {
@@ -23,10 +24,10 @@ struct Sheared {
     WorldState state;
 };
 
-Sheared shearedSpecimen(double restitution) {
+Sheared shearedSpecimen(double restitution, const std::string& rolling) {
     Sheared s;
     s.config = test::smallSpecimen();
-    s.config.contact.rolling = "blocked";
+    s.config.contact.rolling = rolling;
     s.config.protocol.preparationFriction = 0.25;
     s.config.contact.restitution = restitution;
     TriaxialTest t(s.config);
@@ -59,8 +60,8 @@ int openPairsWithSprings(const WorldState& s) {
     return count;
 }
 
-void expectBatchEqualsPairLoop(double restitution, double friction) {
-    const Sheared s = shearedSpecimen(restitution);
+void expectBatchEqualsPairLoop(double restitution, double friction, const std::string& rolling = "blocked") {
+    const Sheared s = shearedSpecimen(restitution, rolling);
     SimulationConfig pairLoop = s.config;
     pairLoop.contact.yieldPressure = 1e30;   // Thornton, never yielding: Hertz by the pair loop
     World batch(s.config), loop(pairLoop);
@@ -78,7 +79,9 @@ void expectBatchEqualsPairLoop(double restitution, double friction) {
         loop.step();
     }
     ASSERT_FALSE(batch.instability().detected) << batch.instability().message;
-    EXPECT_EQ(batch.profile().batchSteps, 200);   // the batch kernel did the batch world's pairs
+    // The batch kernel did the batch world's pairs (free rotation: in its AVX2 version only).
+    const bool batched = rolling == "blocked" || std::string(batchKernel()) == "avx2";
+    EXPECT_EQ(batch.profile().batchSteps, batched ? 200 : 0);
     EXPECT_EQ(loop.profile().batchSteps, 0);
     forceBatch = batch.contactForceSum();
     forceLoop = loop.contactForceSum();
@@ -88,6 +91,14 @@ void expectBatchEqualsPairLoop(double restitution, double friction) {
     // Rounding differs (fused multiply-adds, the order of a sum of three): 1e-16 of a radius
     // per step, grown by the packing's chaos over 200 steps, stays far below 1e-9.
     EXPECT_LT(largestGap(batch, loop), 1e-9);
+    // The spins too (zero with rotation blocked).
+    double spinGap = 0, spin = 0;
+    for (std::size_t i = 0; i < batch.particles().size(); ++i) {
+        spinGap = std::max(spinGap, (batch.particles().angularVelocity[i] - loop.particles().angularVelocity[i]).norm());
+        spin = std::max(spin, loop.particles().angularVelocity[i].norm());
+    }
+    if (rolling == "free") EXPECT_GT(spin, 0);
+    EXPECT_LE(spinGap, 1e-9 * spin);
     // The springs too: the largest difference of the stored tangential force of the same pair.
     const WorldState a = batch.state(), b = loop.state();
     std::map<std::pair<int, int>, Vec3> springs;
@@ -114,6 +125,12 @@ TEST(BatchKernel, WithViscousDashpotsStepsAsThePairLoopDoes) { expectBatchEquals
 // Friction off after a frictional stretch (the preparation search does this): the springs the
 // frictionless kernel does not update are still forgotten when their pairs open.
 TEST(BatchKernel, FrictionlessAfterFrictionStepsAsThePairLoopDoes) { expectBatchEqualsPairLoop(1.0, 0.0); }
+
+// Free rotation: the spins in the contact velocity, the torques of the tangential forces, and
+// the rotation's integration from the packed rows (the AVX2 version; the portable one leaves
+// free rotation to the pair loop, and the test then compares the pair loop with itself).
+TEST(BatchKernel, WithFreeRotationStepsAsThePairLoopDoes) { expectBatchEqualsPairLoop(1.0, 0.25, "free"); }
+TEST(BatchKernel, WithFreeRotationAndDashpotsStepsAsThePairLoopDoes) { expectBatchEqualsPairLoop(0.5, 0.25, "free"); }
 
 // After the batch kernel the step integrates from its packed rows (hertz_batch.h,
 // integratePacked), with the same arithmetic as the scalar loop of the pair-by-pair path.

@@ -8,7 +8,7 @@
 #include <cstdio>
 
 #include "test_support.h"
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab {
 namespace {

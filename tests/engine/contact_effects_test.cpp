@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "test_support.h"
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab {
 namespace {

@@ -5,7 +5,7 @@
 #include <cstring>
 
 #include "test_support.h"
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab {
 namespace {
@@ -42,22 +42,26 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalStates) {
 }
 
 TEST(Determinism, TheSimdBatchKernelKeepsOneAndTwoThreadsIdentical) {
-    // Rotation blocked, dry Hertz-Mindlin: the batch kernel (hertz_batch.h) does the pairs.
-    SimulationConfig c = test::smallSpecimen();
-    c.contact.rolling = "blocked";
-    c.protocol.preparationFriction = 0.25;
-    c.boundary.lateral = "segmented";
-    std::uint64_t hashes[2];
-    for (int threads : {1, 2}) {
-        TriaxialTest t(c);
-        t.world().setThreads(threads, 1);
-        while (t.stage() == Stage::Generation || t.stage() == Stage::Consolidation) t.advance(100000, true);
-        ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
-        t.advance(3000);
-        ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
-        hashes[threads - 1] = hashState(t.world());
+    // Dry Hertz-Mindlin, rotation blocked or free: the batch kernel (hertz_batch.h) does the
+    // pairs (free rotation in its AVX2 version), the torques too.
+    for (const char* rolling : {"blocked", "free"}) {
+        SimulationConfig c = test::smallSpecimen();
+        c.contact.rolling = rolling;
+        c.protocol.preparationFriction = 0.25;
+        c.boundary.lateral = "segmented";
+        std::uint64_t hashes[2];
+        for (int threads : {1, 2}) {
+            TriaxialTest t(c);
+            t.world().setThreads(threads, 1);
+            while (t.stage() == Stage::Generation || t.stage() == Stage::Consolidation) t.advance(100000, true);
+            ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
+            t.advance(3000);
+            ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
+            EXPECT_GT(t.world().profile().batchSteps, 0) << rolling;
+            hashes[threads - 1] = hashState(t.world());
+        }
+        EXPECT_EQ(hashes[0], hashes[1]) << rolling;
     }
-    EXPECT_EQ(hashes[0], hashes[1]);
 }
 
 TEST(Determinism, ContactYieldAndLiquidBridgesKeepOneAndTwoThreadsIdentical) {

@@ -8,7 +8,7 @@
 #include "test_support.h"
 #include "triaxlab/grain_size.h"
 #include "triaxlab/specimen_state.h"
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "test_support.h"
 #include "triaxlab/membrane.h"
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab {
 namespace {

@@ -9,7 +9,7 @@
 
 #include "test_support.h"
 #include "triaxlab/specimen_state.h"
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab {
 namespace {

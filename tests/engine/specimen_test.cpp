@@ -12,7 +12,7 @@
 #include "test_support.h"
 #include "triaxlab/io/config_json.h"
 #include "triaxlab/io/specimen_file.h"
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab {
 namespace {

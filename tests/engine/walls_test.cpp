@@ -6,7 +6,7 @@
 
 #include "test_support.h"
 #include "triaxlab/io/config_json.h"
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab {
 namespace {

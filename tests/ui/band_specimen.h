@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab::test {
 

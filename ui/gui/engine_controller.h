@@ -10,7 +10,7 @@
 #include <mutex>
 #include <vector>
 
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab::gui {
 

@@ -8,7 +8,7 @@
 #include <memory>
 #include <vector>
 
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 class QLabel;
 namespace QtCharts { class QChartView; class QLineSeries; class QChart; }

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "sweep_plots.h"
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab::plots {
 

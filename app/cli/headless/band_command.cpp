@@ -8,7 +8,7 @@
 #include "../commands.h"
 #include "triaxlab/render/state_io.h"
 #include "triaxlab/shear_band.h"
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab::cli {
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "triaxlab/render/scene_options.h"
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab::cli {
 

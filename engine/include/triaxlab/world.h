@@ -201,7 +201,10 @@ private:
         double* position = nullptr;   ///< x, y, z, R
         double* velocity = nullptr;   ///< vx, vy, vz, m
         double* force = nullptr;      ///< fx, fy, fz, 0
+        double* spin = nullptr;       ///< wx, wy, wz, I (used with free rotation)
+        double* torque = nullptr;     ///< tx, ty, tz, 0 (used with free rotation)
     };
+    static constexpr std::size_t kPackedRows = 5;   ///< rows per sphere in m_packedRows
     PackedRows packedRows();
     template <class WallLaw>
     void wallContacts(const WallLaw& law, std::int64_t i, Vec3& force, Vec3& torque);
@@ -225,6 +228,8 @@ private:
     bool m_torquesZero = false;
     /// This step's forces are in the packed rows, and integrate reads them there.
     bool m_integratePacked = false;
+    /// This step's batch kernel works with free rotation: spins and torques in packed rows too.
+    bool m_packedTorque = false;
     double m_bridgeVolume = 0;
     StepSettings m_settings;
     StepProfile m_profile;

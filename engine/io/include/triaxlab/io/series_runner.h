@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "triaxlab/analysis.h"
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab::io {
 

@@ -1,5 +1,5 @@
 #pragma once
-// Specimen files: a consolidated specimen with its full contact state (triaxial_test.h:
+// Specimen files: a consolidated specimen with its full contact state (triaxial_protocol.h:
 // Specimen), saved at the start of shearing and sheared again later, as often as wanted
 // (YADE's O.save / O.load, a LIGGGHTS restart file). The format (docs/specimens.md):
 //
@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab::io {
 

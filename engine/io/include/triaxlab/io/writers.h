@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab::io {
 

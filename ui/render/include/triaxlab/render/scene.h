@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "triaxlab/render/scene_options.h"
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 class vtkRenderer;
 

@@ -7,7 +7,7 @@
 #include "triaxlab/local_strain.h"
 #include "triaxlab/render/scene_options.h"
 #include "triaxlab/shear_band.h"
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 class vtkPolyData;
 

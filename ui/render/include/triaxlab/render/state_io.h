@@ -3,7 +3,7 @@
 // the walls in its field data) back into a Snapshot.
 #include <string>
 
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 namespace triaxlab::render {
 

@@ -1,4 +1,4 @@
-#include "triaxlab/triaxial_test.h"
+#include "triaxlab/triaxial_protocol.h"
 
 #include <algorithm>
 #include <cmath>
