@@ -154,7 +154,7 @@ TRIAXLAB_AVX2 inline __m256d select(__m256d mask, __m256d yes, __m256d no) { ret
 // spring (x, y, z) and the first rolling component, which is written back as it was read.
 // The last group of a stretch may be short: its missing lanes repeat the stretch's last pair,
 // count as open, and are neither stored nor summed.
-template <bool Friction, bool Viscous, bool Torque>
+template <bool Friction, bool Viscous, bool Torque, bool Spring>
 TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, std::int64_t end) {
     const double* __restrict P = b.packedPosition;
     const double* __restrict V = b.packedVelocity;
@@ -172,7 +172,9 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
     // forces and their sums. Scratch row r of pair q is at scratch[r * stride + q].
     const std::int64_t stride = b.scratchStride;
     double* __restrict w = b.scratch;
-    enum Row { On, Nx, Ny, Nz, Fn, Cap, Kdt, Tx, Ty, Tz, DampT, ArmI, ArmJ };
+    enum Row { On, Nx, Ny, Nz, Fn, Cap, Kdt, Tx, Ty, Tz, DampT, ArmI, ArmJ, RStar };
+    static_assert(!Spring || (Friction && Torque), "the rolling spring comes with friction and torques");
+    const __m256d rollingRatio = _mm256_set1_pd(b.friction > 0 ? b.rollingFriction / b.friction : 0.0);   // mu_r / mu
     auto row = [&](Row r, std::int64_t q) { return w + r * stride + q; };
     // Lane l of the group at k: pair k + l, or the stretch's last pair past its end.
     auto pair = [&](std::int64_t k, int lane) { return std::min(k + lane, end - 1); };
@@ -216,6 +218,7 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
             vz = _mm256_sub_pd(vz, _mm256_fmsub_pd(sx, ny, _mm256_mul_pd(sy, nx)));
             _mm256_store_pd(row(ArmI, q), armI);
             _mm256_store_pd(row(ArmJ, q), armJ);
+            if constexpr (Spring) _mm256_store_pd(row(RStar, q), rStar);
         }
         const __m256d vn = _mm256_fmadd_pd(vx, nx, _mm256_fmadd_pd(vy, ny, _mm256_mul_pd(vz, nz)));
         __m256d fn = fHertz;
@@ -249,6 +252,7 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
         const __m256d fn = _mm256_load_pd(row(Fn, q));
         __m256d f0 = _mm256_sub_pd(zero, _mm256_mul_pd(fn, nx)), f1 = _mm256_sub_pd(zero, _mm256_mul_pd(fn, ny)),
                 f2 = _mm256_sub_pd(zero, _mm256_mul_pd(fn, nz));   // on i
+        [[maybe_unused]] __m256d moment[3];   // the rolling spring's moment on j
         if constexpr (Friction) {
             double* h[4];
             for (int lane = 0; lane < 4; ++lane) h[lane] = history + kHistoryStride * pair(k, lane);
@@ -286,6 +290,49 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
             s0 = _mm256_mul_pd(on, s0);   // an open pair's spring is zero
             s1 = _mm256_mul_pd(on, s1);
             s2 = _mm256_mul_pd(on, s2);
+            if constexpr (Spring) {
+                // The rolling spring (World::pairForces, RollingMode::Spring): the moment on j,
+                // turned into the tangent plane keeping its length, loaded by the relative
+                // rolling, capped at mu_r R* Fn. Its x is `rest`, y and z open the line's second half.
+                __m256d r1, r2, more0, more1;   // rolling y, z; the plastic overlap and the bridge, kept
+                columns(h[0] + 4, h[1] + 4, h[2] + 4, h[3] + 4, r1, r2, more0, more1);
+                __m256d r0 = rest;
+                const __m256d mBefore = _mm256_fmadd_pd(r0, r0, _mm256_fmadd_pd(r1, r1, _mm256_mul_pd(r2, r2)));
+                const __m256d mn = _mm256_fmadd_pd(r0, nx, _mm256_fmadd_pd(r1, ny, _mm256_mul_pd(r2, nz)));
+                r0 = _mm256_fnmadd_pd(mn, nx, r0);
+                r1 = _mm256_fnmadd_pd(mn, ny, r1);
+                r2 = _mm256_fnmadd_pd(mn, nz, r2);
+                const __m256d mAfter = _mm256_fmadd_pd(r0, r0, _mm256_fmadd_pd(r1, r1, _mm256_mul_pd(r2, r2)));
+                const __m256d mTurnable = _mm256_and_pd(_mm256_cmp_pd(mBefore, zero, _CMP_GT_OQ), _mm256_cmp_pd(mAfter, zero, _CMP_GT_OQ));
+                const __m256d mKeep = select(mTurnable, _mm256_sqrt_pd(_mm256_div_pd(mBefore, mAfter)), one);
+                const std::int32_t i0 = first[pair(k, 0)], i1 = first[pair(k, 1)], i2 = first[pair(k, 2)], i3 = first[pair(k, 3)];
+                const std::int32_t j0 = second[pair(k, 0)], j1 = second[pair(k, 1)], j2 = second[pair(k, 2)], j3 = second[pair(k, 3)];
+                __m256d wxi, wyi, wzi, Ii, wxj, wyj, wzj, Ij;
+                columns(W + 4 * i0, W + 4 * i1, W + 4 * i2, W + 4 * i3, wxi, wyi, wzi, Ii);
+                columns(W + 4 * j0, W + 4 * j1, W + 4 * j2, W + 4 * j3, wxj, wyj, wzj, Ij);
+                // The relative rotation of the step, without its twist about n.
+                __m256d d0 = _mm256_sub_pd(wxj, wxi), d1 = _mm256_sub_pd(wyj, wyi), d2 = _mm256_sub_pd(wzj, wzi);
+                const __m256d dn = _mm256_fmadd_pd(d0, nx, _mm256_fmadd_pd(d1, ny, _mm256_mul_pd(d2, nz)));
+                d0 = _mm256_fnmadd_pd(dn, nx, d0);
+                d1 = _mm256_fnmadd_pd(dn, ny, d1);
+                d2 = _mm256_fnmadd_pd(dn, nz, d2);
+                const __m256d rs = _mm256_load_pd(row(RStar, q));
+                const __m256d kr = _mm256_mul_pd(_mm256_mul_pd(kdt, rs), rs);   // kt R*^2 dt
+                r0 = _mm256_fnmadd_pd(kr, d0, _mm256_mul_pd(r0, mKeep));
+                r1 = _mm256_fnmadd_pd(kr, d1, _mm256_mul_pd(r1, mKeep));
+                r2 = _mm256_fnmadd_pd(kr, d2, _mm256_mul_pd(r2, mKeep));
+                const __m256d capR = _mm256_mul_pd(_mm256_mul_pd(rollingRatio, cap), rs);   // mu_r R* Fn
+                const __m256d m2 = _mm256_fmadd_pd(r0, r0, _mm256_fmadd_pd(r1, r1, _mm256_mul_pd(r2, r2)));
+                const __m256d roll = _mm256_cmp_pd(m2, _mm256_mul_pd(capR, capR), _CMP_GT_OQ);
+                const __m256d mScale = _mm256_mul_pd(on, select(roll, _mm256_div_pd(capR, _mm256_sqrt_pd(m2)), one));
+                moment[0] = r0 = _mm256_mul_pd(r0, mScale);
+                moment[1] = r1 = _mm256_mul_pd(r1, mScale);
+                moment[2] = r2 = _mm256_mul_pd(r2, mScale);
+                rest = r0;
+                transpose(r1, r2, more0, more1);
+                const __m256d tail[4] = {r1, r2, more0, more1};
+                for (int lane = 0; lane < count; ++lane) _mm256_store_pd(h[lane] + 4, tail[lane]);
+            }
             transpose(s0, s1, s2, rest);
             const __m256d lines[4] = {s0, s1, s2, rest};
             for (int lane = 0; lane < count; ++lane) _mm256_store_pd(h[lane], lines[lane]);
@@ -306,6 +353,11 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
             const __m256d armI = _mm256_load_pd(row(ArmI, q)), armJ = _mm256_load_pd(row(ArmJ, q));
             ti[0] = _mm256_mul_pd(armI, cx), ti[1] = _mm256_mul_pd(armI, cy), ti[2] = _mm256_mul_pd(armI, cz), ti[3] = zero;
             tj[0] = _mm256_mul_pd(armJ, cx), tj[1] = _mm256_mul_pd(armJ, cy), tj[2] = _mm256_mul_pd(armJ, cz), tj[3] = zero;
+            if constexpr (Spring)
+                for (int c = 0; c < 3; ++c) {
+                    ti[c] = _mm256_sub_pd(ti[c], moment[c]);
+                    tj[c] = _mm256_add_pd(tj[c], moment[c]);
+                }
             transpose(ti[0], ti[1], ti[2], ti[3]);
             transpose(tj[0], tj[1], tj[2], tj[3]);
         }
@@ -457,12 +509,16 @@ namespace triaxlab::detail {
 std::int64_t hertzBatch(const HertzBatch& b, std::int64_t begin, std::int64_t end) {
 #ifdef TRIAXLAB_HAVE_AVX2_KERNEL
     if (batchUsesPackedRows()) {
+        if (b.withSpring)   // with friction (World::computeForces)
+            return b.viscous > 0 ? avx2Kernel<true, true, true, true>(b, begin, end) : avx2Kernel<true, false, true, true>(b, begin, end);
         if (b.withTorque) {
-            if (b.viscous > 0) return b.withFriction ? avx2Kernel<true, true, true>(b, begin, end) : avx2Kernel<false, true, true>(b, begin, end);
-            return b.withFriction ? avx2Kernel<true, false, true>(b, begin, end) : avx2Kernel<false, false, true>(b, begin, end);
+            if (b.viscous > 0)
+                return b.withFriction ? avx2Kernel<true, true, true, false>(b, begin, end) : avx2Kernel<false, true, true, false>(b, begin, end);
+            return b.withFriction ? avx2Kernel<true, false, true, false>(b, begin, end) : avx2Kernel<false, false, true, false>(b, begin, end);
         }
-        if (b.viscous > 0) return b.withFriction ? avx2Kernel<true, true, false>(b, begin, end) : avx2Kernel<false, true, false>(b, begin, end);
-        return b.withFriction ? avx2Kernel<true, false, false>(b, begin, end) : avx2Kernel<false, false, false>(b, begin, end);
+        if (b.viscous > 0)
+            return b.withFriction ? avx2Kernel<true, true, false, false>(b, begin, end) : avx2Kernel<false, true, false, false>(b, begin, end);
+        return b.withFriction ? avx2Kernel<true, false, false, false>(b, begin, end) : avx2Kernel<false, false, false, false>(b, begin, end);
     }
 #endif
     if (b.viscous > 0) return b.withFriction ? frictionalViscous(b, begin, end) : frictionlessViscous(b, begin, end);

@@ -45,7 +45,10 @@ struct HertzBatch {
     /// Free rotation: the spins enter the contact velocity and the tangential forces give
     /// torques. The AVX2 version only (the World keeps the pair loop otherwise).
     bool withTorque;
-    double* scratch;              ///< the AVX2 version's work rows: 13 x scratchStride doubles, 32-byte aligned
+    /// The rolling spring (with friction and torque): mu_r below, the moment in the history.
+    bool withSpring;
+    double rollingFriction;   ///< mu_r [-]
+    double* scratch;              ///< the AVX2 version's work rows: 14 x scratchStride doubles, 32-byte aligned
     std::int64_t scratchStride;   ///< at least the stretch's pairs, a multiple of 4
     // Outputs, per pair of the stretch (index k - begin; the AVX2 version writes up to the
     // next multiple of 4).

@@ -348,7 +348,8 @@ void World::computeForces() {
     // Dry Hertz-Mindlin contacts go to the batch kernel with rotation blocked, and with free
     // rotation where its AVX2 version runs.
     const bool simd = detail::batchUsesPackedRows();
-    const bool batchRotation = !torque || (m_settings.rolling == RollingMode::Free && simd);
+    const bool rollingSpring = m_settings.rolling == RollingMode::Spring;
+    const bool batchRotation = !torque || (simd && (m_settings.rolling == RollingMode::Free || (rollingSpring && m_settings.friction > 0)));
     const HertzNormal* const batchLaw = m_settings.capillary || !batchRotation ? nullptr : std::get_if<HertzNormal>(&m_normalLaw);
     if (batchLaw) ++m_profile.batchSteps;
     // The AVX2 batch kernel reads the spheres' packed rows, filled by the wall loop; the step's
@@ -592,6 +593,7 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
                              m_neighbours.first().data(), second.data(), history.data(),
                              4.0 / 3.0 * law.effectiveModulus, 2.0 * law.effectiveModulus, 8.0 * law.effectiveShear,
                              m_dt, m_settings.friction, m_settings.viscousFactor, friction, packed && m_packedTorque,
+                             packed && m_packedTorque && m_settings.rolling == RollingMode::Spring, m_settings.rollingFriction,
                              nullptr, 0, nullptr, nullptr, nullptr, nullptr};
     // Open pairs forget their history, as in pairForces: the frictional kernels zero the
     // springs themselves; the rest (a frictionless kernel's springs, left from an earlier
@@ -618,7 +620,7 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
                 batch.fz = out.data() + 2 * size4;
                 batch.touching = touching.data();
                 batch.scratchStride = static_cast<std::int64_t>(size4);
-                if (scratch.size() < static_cast<std::size_t>(13 * batch.scratchStride + 4)) scratch.resize(static_cast<std::size_t>(13 * batch.scratchStride + 4));
+                if (scratch.size() < static_cast<std::size_t>(14 * batch.scratchStride + 4)) scratch.resize(static_cast<std::size_t>(14 * batch.scratchStride + 4));
                 batch.scratch = reinterpret_cast<double*>((reinterpret_cast<std::uintptr_t>(scratch.data()) + 31) & ~std::uintptr_t(31));
                 contacts += detail::hertzBatch(batch, begin, end);
                 if (clearOpen) {

@@ -91,27 +91,34 @@ void expectBatchEqualsPairLoop(double restitution, double friction, const std::s
     // Rounding differs (fused multiply-adds, the order of a sum of three): 1e-16 of a radius
     // per step, grown by the packing's chaos over 200 steps, stays far below 1e-9.
     EXPECT_LT(largestGap(batch, loop), 1e-9);
-    // The spins too (zero with rotation blocked).
+    // The spins too (zero with rotation blocked). They diverge faster than the positions: with
+    // the rolling spring the largest difference, relative to the largest spin, grows from 1e-11
+    // after 20 steps to 3e-10 after 120 and 6e-9 after 200 (free rotation: 6e-12 to 1.4e-10),
+    // the growth of rounding differences, not an error; a sign error in a torque gives 1e5.
     double spinGap = 0, spin = 0;
     for (std::size_t i = 0; i < batch.particles().size(); ++i) {
         spinGap = std::max(spinGap, (batch.particles().angularVelocity[i] - loop.particles().angularVelocity[i]).norm());
         spin = std::max(spin, loop.particles().angularVelocity[i].norm());
     }
     if (rolling == "free") EXPECT_GT(spin, 0);
-    EXPECT_LE(spinGap, 1e-9 * spin);
+    EXPECT_LE(spinGap, 1e-7 * spin);
     // The springs too: the largest difference of the stored tangential force of the same pair.
     const WorldState a = batch.state(), b = loop.state();
-    std::map<std::pair<int, int>, Vec3> springs;
-    for (std::size_t k = 0; k < b.pairHistory.size(); ++k) springs[{b.pairFirst[k], b.pairSecond[k]}] = b.pairHistory[k].shear;
-    double difference = 0, largest = 0;
+    std::map<std::pair<int, int>, PairHistory> springs;
+    for (std::size_t k = 0; k < b.pairHistory.size(); ++k) springs[{b.pairFirst[k], b.pairSecond[k]}] = b.pairHistory[k];
+    double difference = 0, largest = 0, momentDifference = 0, largestMoment = 0;
     for (std::size_t k = 0; k < a.pairHistory.size(); ++k) {
         const auto other = springs.find({a.pairFirst[k], a.pairSecond[k]});
-        const Vec3 there = other == springs.end() ? Vec3::Zero() : other->second;
-        difference = std::max(difference, (a.pairHistory[k].shear - there).norm());
-        largest = std::max(largest, there.norm());
+        const PairHistory there = other == springs.end() ? PairHistory{} : other->second;
+        difference = std::max(difference, (a.pairHistory[k].shear - there.shear).norm());
+        largest = std::max(largest, there.shear.norm());
+        momentDifference = std::max(momentDifference, (a.pairHistory[k].rolling - there.rolling).norm());
+        largestMoment = std::max(largestMoment, there.rolling.norm());
     }
     EXPECT_GT(largest, 0);
     EXPECT_LT(difference, 1e-9 * largest);
+    if (rolling == "rrlinear") EXPECT_GT(largestMoment, 0);
+    EXPECT_LE(momentDifference, 1e-9 * largestMoment);
     // A pair that opens forgets its spring at the next step on both paths, frictionless too
     // (only pairs that opened in the last step's move still hold one; a grazing pair may
     // differ). A path that kept the springs of open pairs would hold dozens.
@@ -131,6 +138,9 @@ TEST(BatchKernel, FrictionlessAfterFrictionStepsAsThePairLoopDoes) { expectBatch
 // free rotation to the pair loop, and the test then compares the pair loop with itself).
 TEST(BatchKernel, WithFreeRotationStepsAsThePairLoopDoes) { expectBatchEqualsPairLoop(1.0, 0.25, "free"); }
 TEST(BatchKernel, WithFreeRotationAndDashpotsStepsAsThePairLoopDoes) { expectBatchEqualsPairLoop(0.5, 0.25, "free"); }
+// The rolling spring (rrlinear): its moments in the pairs' history too.
+TEST(BatchKernel, WithTheRollingSpringStepsAsThePairLoopDoes) { expectBatchEqualsPairLoop(1.0, 0.25, "rrlinear"); }
+TEST(BatchKernel, WithTheRollingSpringAndDashpotsStepsAsThePairLoopDoes) { expectBatchEqualsPairLoop(0.5, 0.25, "rrlinear"); }
 
 // After the batch kernel the step integrates from its packed rows (hertz_batch.h,
 // integratePacked), with the same arithmetic as the scalar loop of the pair-by-pair path.
