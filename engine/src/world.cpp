@@ -310,6 +310,7 @@ void World::findWallCandidates() {
     for (std::int32_t i : m_wallCandidates) {
         m_nearWall[i] = 0;
         m_wallForce[i] = m_bottomF[i] = m_topF[i] = m_bottomK[i] = m_topK[i] = 0;
+        if (static_cast<std::size_t>(i) < p.size()) m_particles.torque[i].setZero();   // no wall torque either
         for (int slot = 0; slot < kSegmentSlots; ++slot) m_segmentOf[static_cast<std::size_t>(i) * kSegmentSlots + slot] = -1;
     }
     m_wallCandidates.clear();
@@ -396,7 +397,7 @@ void World::wallForces(const WallLaw& law, bool packed) {
     const bool membrane = m_walls.membrane.active();
     const bool packedTorque = packed && m_packedTorque;
     const bool zeroTorques = !packed || (!packedTorque && !m_torquesZero);
-    const PackedRows rows = packedRows();
+    const PackedRows rows = packed ? packedRows() : PackedRows{};
 #pragma omp for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
         Vec3 f = Vec3::Zero(), t = Vec3::Zero();
@@ -407,7 +408,7 @@ void World::wallForces(const WallLaw& law, bool packed) {
                                rows.velocity, rows.force, i);
         else p.force[i] = f;
         if (packedTorque) detail::packSpin(p.angularVelocity.data()->data(), p.inertia[i], t.data(), rows.spin, rows.torque, i);
-        else if (zeroTorques) p.torque[i] = packed ? Vec3::Zero() : t;
+        else if (zeroTorques || m_nearWall[i]) p.torque[i] = t;   // rotation blocked: the walls' torques only (the pairs add none)
     }
 #pragma omp single nowait
     m_torquesZero = packed && !packedTorque;

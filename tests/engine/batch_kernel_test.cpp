@@ -100,7 +100,9 @@ void expectBatchEqualsPairLoop(double restitution, double friction, const std::s
         spinGap = std::max(spinGap, (batch.particles().angularVelocity[i] - loop.particles().angularVelocity[i]).norm());
         spin = std::max(spin, loop.particles().angularVelocity[i].norm());
     }
-    if (rolling == "free") EXPECT_GT(spin, 0);
+    if (rolling == "free") {
+        EXPECT_GT(spin, 0);
+    }
     EXPECT_LE(spinGap, 1e-7 * spin);
     // The springs too: the largest difference of the stored tangential force of the same pair.
     const WorldState a = batch.state(), b = loop.state();
@@ -117,7 +119,9 @@ void expectBatchEqualsPairLoop(double restitution, double friction, const std::s
     }
     EXPECT_GT(largest, 0);
     EXPECT_LT(difference, 1e-9 * largest);
-    if (rolling == "rrlinear") EXPECT_GT(largestMoment, 0);
+    if (rolling == "rrlinear") {
+        EXPECT_GT(largestMoment, 0);
+    }
     EXPECT_LE(momentDifference, 1e-9 * largestMoment);
     // A pair that opens forgets its spring at the next step on both paths, frictionless too
     // (only pairs that opened in the last step's move still hold one; a grazing pair may
@@ -188,6 +192,53 @@ TEST(BatchKernel, IntegratesAfterTheKernelAsThePairLoopDoesBitForBit) {
         inward += a.velocity[i].head<2>().dot(a.position[i].head<2>()) < 0;
     }
     EXPECT_GT(inward, 0);   // some bounced
+}
+
+// The same with free rotation: spheres that land on a rough bottom platen sliding sideways
+// get torques from its friction, and their spins and turned angles must stay equal bit for bit
+// (the rotation half of integratePacked). No two spheres come within reach of each other.
+TEST(BatchKernel, IntegratesTheRotationAsThePairLoopDoesBitForBit) {
+    SimulationConfig c = test::contactConfig();
+    c.boundary.wallContact = "linear";
+    c.boundary.platenFriction = 0.5;
+    SimulationConfig pairLoop = c;
+    pairLoop.contact.yieldPressure = 1e30;
+    World batch(c), loop(pairLoop);
+    for (World* w : {&batch, &loop}) {
+        for (int ray = 0; ray < 8; ++ray) {
+            const double angle = ray * std::numbers::pi / 4;
+            const Vec3 out(std::cos(angle), std::sin(angle), 0);
+            w->particles().add(Vec3(0, 0, 0.0008 + 0.0002 * ray) + 0.003 * out, 5e-4);
+            w->particles().velocity.back() = 0.2 * out + Vec3(0, 0, -0.1 - 0.02 * ray);
+        }
+        w->walls().setup(0.008, 0.0, 0.03, 1);
+        w->walls().platenMode = WallMode::Velocity;
+        w->walls().lateralMode = WallMode::Velocity;
+        w->walls().radialVelocity = {0.0};
+        w->settings().localDamping = 0.7;
+        w->settings().rolling = RollingMode::Free;
+        w->setTimeStep(1e-6);
+    }
+    for (int step = 0; step < 8000; ++step) {
+        batch.step();
+        loop.step();
+    }
+    const bool batched = std::string(batchKernel()) == "avx2";
+    EXPECT_EQ(batch.profile().batchSteps, batched ? 8000 : 0);
+    EXPECT_EQ(loop.profile().batchSteps, 0);
+    const auto& a = batch.particles();
+    const auto& b = loop.particles();
+    double spin = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(a.position[i], b.position[i]) << "sphere " << i;
+        EXPECT_EQ(a.velocity[i], b.velocity[i]) << "sphere " << i;
+        EXPECT_EQ(a.angularVelocity[i], b.angularVelocity[i]) << "sphere " << i;
+        EXPECT_EQ(a.rotation[i], b.rotation[i]) << "sphere " << i;
+        EXPECT_EQ(a.torque[i], b.torque[i]) << "sphere " << i;
+        spin = std::max(spin, b.angularVelocity[i].norm());
+    }
+    EXPECT_GT(spin, 1.0);   // the platen's friction set them spinning [rad/s]
+    EXPECT_EQ(batch.particleContacts(), 0);
 }
 
 TEST(BatchKernel, RunsTheVersionTheMachineAndEnvironmentAllow) {

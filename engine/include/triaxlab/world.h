@@ -224,7 +224,8 @@ private:
     /// Every angular velocity is zero (set by a step with rotation blocked; the next rotating
     /// step or a restart clears it).
     bool m_spinsZero = false;
-    /// Every torque is zero (set by a batch step with packed rows, which leaves them so).
+    /// Every torque but the wall candidates' is zero (set by a batch step with packed rows and
+    /// rotation blocked, which then writes only theirs).
     bool m_torquesZero = false;
     /// This step's forces are in the packed rows, and integrate reads them there.
     bool m_integratePacked = false;

@@ -235,7 +235,7 @@ SweepSpec readSweep(const std::string& path, const std::vector<std::string>& ove
         if (!doc["outputs"].is_array()) throw ConfigError("outputs", at("outputs") + ": expected a list of summary.json names");
         // A quantity no test reports would be an empty column: the names of a test's entry in
         // summary.json (taken from a test that reports everything), or a config field.
-        static const std::set<std::string> known = [] {
+        static const std::set<std::string> quantities = [] {
             SeriesResult probe;
             TestResult t;
             t.featuresValid = true;
@@ -252,7 +252,7 @@ SweepSpec readSweep(const std::string& path, const std::vector<std::string>& ove
         }();
         for (const json& o : doc["outputs"]) {
             const std::string name = o.get<std::string>();
-            if (!known.count(name))
+            if (!quantities.count(name))
                 throw ConfigError("outputs", at("outputs") + ": '" + name + "' is not a quantity of summary.json's tests nor a config field (e.g. q_peak_kPa, E50_MPa, phi_peak_deg, psi_max_deg, porosity_at_shearing)");
             spec.outputs.push_back(name);
         }
