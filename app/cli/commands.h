@@ -105,6 +105,7 @@ struct ModelOptions {
     std::vector<std::string> params{"G", "mu"};   ///< free parameters (paths, G, mu or effect names)
     std::vector<std::string> effects;              ///< diagnose: candidates (empty = all absent)
     std::string add;                               ///< calibrate: effect to add
+    std::string fromDiagnosis;                     ///< calibrate: start where this diagnosis JSON left off
     std::vector<double> holdOut;                   ///< calibrate: confining stresses held out [kPa]
     std::string cache = ".triaxlab-cache";
     int cores = 0;

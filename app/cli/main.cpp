@@ -161,6 +161,8 @@ int main(int argc, char** argv) {
     auto* calCmd = app.add_subcommand("calibrate", "Fit the free parameters (and an added effect) to a measurement set");
     modelOptions(calCmd, cal);
     calCmd->add_option("--add", cal.add, "Effect to add and calibrate with the parameters");
+    calCmd->add_option("--from-diagnosis", cal.fromDiagnosis,
+                       "Start from a diagnosis (diagnose --json): its calibrated parameters and, with --add, the effect's interpolated strength");
     calCmd->add_option("--hold-out", cal.holdOut, "Confining stresses [kPa] left out of the fit and predicted")->delimiter(',');
 
     SweepOptions sweep;

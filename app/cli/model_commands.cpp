@@ -31,6 +31,7 @@ io::ModelRequest modelRequest(const ModelOptions& o) {
     r.params = o.params;
     r.effects = o.effects;
     r.add = o.add;
+    r.fromDiagnosis = o.fromDiagnosis;
     r.holdOut = o.holdOut;
     r.cache = o.cache;
     r.cores = o.cores;
@@ -51,8 +52,11 @@ int diagnoseCommand(const ModelOptions& o) {
     std::printf("\n");
     int rank = 1;
     for (const io::EffectScore& s : d.ranking) {
-        char probe[64] = "no probe ran";
-        if (s.strength != 0) std::snprintf(probe, sizeof probe, "best probe %.4g%s%s", s.strength, s.unit == "-" ? "" : " ", s.unit == "-" ? "" : s.unit.c_str());
+        char probe[128] = "no probe ran";
+        const char* unit = s.unit == "-" ? "" : s.unit.c_str();
+        if (s.strength != 0)
+            std::snprintf(probe, sizeof probe, "best probe %.4g%s%s, interpolated %.4g%s%s", s.strength, *unit ? " " : "", unit,
+                          s.interpolatedStrength, *unit ? " " : "", unit);
         if (!s.probed) {
             std::printf("-. %-20s not ranked     (no probe ran)\n   %s\n", s.effect.c_str(), s.why.c_str());
             continue;
@@ -74,6 +78,9 @@ int calibrateCommand(const ModelOptions& o) {
         std::printf("hold-out (%zu tests): error %.4f as given, %.4f with the calibrated parameters\n", h["sigma3_kPa"].size(),
                     h["error_before"].get<double>(), h["error_after"].get<double>());
     }
+    if (out.contains("started_from"))
+        std::printf("started from %s: error %.4f at its calibrated point without the effect\n", o.fromDiagnosis.c_str(),
+                    out["started_from"]["error_without_effect"].get<double>());
     std::printf("error %.4f as given, %.4f after %zu evaluations:", out["error_before"].get<double>(), out["error_after"].get<double>(),
                 out["error_history"].size());
     for (const auto& [p, v] : out["parameters"].items()) std::printf(" %s=%.4g", p.c_str(), v.get<double>());

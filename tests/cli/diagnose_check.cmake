@@ -74,3 +74,53 @@ execute_process(COMMAND ${CLI} calibrate ${PRESET} ${measured} --json ${OUT}/bad
 if(NOT rc EQUAL 2 OR NOT err MATCHES "no such effect")
   message(FATAL_ERROR "an unknown effect should exit 2 naming it: ${rc} ${err}")
 endif()
+
+# calibrate --from-diagnosis starts where the diagnosis left off: at its calibrated point (the
+# very simulation the diagnosis ended with, from the cache: the same error) and at the added
+# effect's interpolated strength.
+execute_process(COMMAND ${CLI} calibrate ${PRESET} ${measured} --json ${OUT}/from.json --cache ${OUT}/cache
+                --add platen_friction --from-diagnosis ${OUT}/diagnose.json --max-evaluations 3 --quiet ${common}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message(STATUS "${out}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "calibrate --from-diagnosis failed (${rc}): ${out} ${err}")
+endif()
+file(READ ${OUT}/from.json f)
+foreach(p material.shear_modulus_Pa material.friction)
+  string(JSON want GET "${d}" calibrated_parameters ${p})
+  string(JSON got GET "${f}" started_from parameters ${p})
+  if(NOT want STREQUAL got)
+    message(FATAL_ERROR "started at ${p} = ${got}, the diagnosis calibrated ${want}")
+  endif()
+endforeach()
+foreach(i RANGE ${last})
+  string(JSON effect GET "${d}" ranking ${i} effect)
+  if(effect STREQUAL "platen_friction")
+    string(JSON want GET "${d}" ranking ${i} strength_interpolated)
+  endif()
+endforeach()
+string(JSON got GET "${f}" started_from strength)
+if(NOT want STREQUAL got)
+  message(FATAL_ERROR "the added effect started at ${got}, the diagnosis interpolated ${want}")
+endif()
+string(JSON want GET "${d}" error_calibrated)
+string(JSON got GET "${f}" started_from error_without_effect)
+if(NOT want STREQUAL got)
+  message(FATAL_ERROR "the calibrated point without the effect gives ${got}, the diagnosis ${want}")
+endif()
+# A diagnosis that cannot be a start point is refused, naming the file and the field.
+file(WRITE ${OUT}/wrong.json "{\"calibrated_parameters\": {\"material.friction\": 9.5}, \"ranking\": []}")
+foreach(case "missing.json;missing.json" "wrong.json;calibrated_parameters.material.friction"
+             "diagnose.json;rolling_resistance was not a candidate")
+  list(GET case 0 file)
+  list(GET case 1 expect)
+  set(add platen_friction)
+  if(file STREQUAL "diagnose.json")
+    set(add rolling_resistance)
+  endif()
+  execute_process(COMMAND ${CLI} calibrate ${PRESET} ${measured} --json ${OUT}/bad.json --cache ${OUT}/cache --add ${add}
+                  --from-diagnosis ${OUT}/${file} --quiet ${common} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2 OR NOT err MATCHES "${expect}")
+    message(FATAL_ERROR "--from-diagnosis ${file} should exit 2 naming '${expect}': ${rc} ${err}")
+  endif()
+endforeach()

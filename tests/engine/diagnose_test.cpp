@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <set>
@@ -110,6 +111,54 @@ TEST(Calibration, AddedEffectIsOneMoreFreeParameterStartingAtItsFirstProbe) {
     EXPECT_TRUE(added.free[1].integer);
     EXPECT_EQ(added.fixed, io::effectOverrides(*effect, effect->probes.front()));
     EXPECT_EQ(io::addEffect(*effect, {}, 7).fixed.back(), "boundary.segments=7");
+}
+
+// Where a probe's best share of its change puts the effect's strength, if the change grows in
+// proportion to the strength from the effect's absence: half of a platen friction of 0.4 is
+// 0.2; a rigid wall is one segment, so half of 11 segments is 6; a yield pressure's effect
+// fades as the pressure grows, so half the change of 3e7 Pa stands for 6e7 Pa.
+TEST(EffectCatalogue, InterpolatesTheStrengthFromTheEffectsAbsence) {
+    const io::EffectInfo& platen = *io::findEffect("platen_friction");
+    EXPECT_DOUBLE_EQ(io::interpolatedStrength(platen, 0.4, 0.5), 0.2);
+    EXPECT_DOUBLE_EQ(io::interpolatedStrength(platen, 0.4, 1.0), 0.4);
+    EXPECT_DOUBLE_EQ(io::interpolatedStrength(platen, 0.4, 0.0), platen.min);   // within its range
+    EXPECT_DOUBLE_EQ(io::interpolatedStrength(platen, 0.4, 7.0), 0.4);          // a share is at most 1
+    const io::EffectInfo& segments = *io::findEffect("segmented_wall");
+    EXPECT_DOUBLE_EQ(io::interpolatedStrength(segments, 11, 0.5), 6);
+    EXPECT_DOUBLE_EQ(io::interpolatedStrength(segments, 11, 0.3), 4);   // 4.0 rounded to whole segments
+    const io::EffectInfo& yield = *io::findEffect("contact_yield");
+    EXPECT_DOUBLE_EQ(io::interpolatedStrength(yield, 3e7, 0.5), 6e7);
+    EXPECT_DOUBLE_EQ(io::interpolatedStrength(yield, 3e7, 0.0), yield.max);
+    // Under that proportion the diagnosis's share recovers the truth: a residual r = -t g of
+    // a truth t against the probe's change d = s g gives the share -d.r / d.d = t / s.
+    for (const io::EffectInfo& e : io::effectCatalogue()) {
+        const double probe = e.probes.back(), truth = std::isinf(e.off) ? 2 * probe : e.off + 0.5 * (probe - e.off);
+        const double share = std::isinf(e.off) ? probe / truth : (truth - e.off) / (probe - e.off);
+        const double found = io::interpolatedStrength(e, probe, share);
+        EXPECT_NEAR(found, e.integer ? std::round(truth) : truth, 1e-12 * truth) << e.name;
+    }
+}
+
+TEST(Calibration, StartsAtTheGivenValues) {
+    const std::vector<std::string> coarse{"grain_size.upscaling=14", "protocol.confining_kPa=[200]",
+                                          "protocol.final_axial_strain_pct=1", "output.write_vtk=false"};
+    std::vector<io::MeasuredTest> measured;
+    fs::path cache;
+    ASSERT_NO_FATAL_FAILURE(synthesize(coarse, {}, 0.0, "triaxlab_calibration_start_test", measured, cache));
+    io::ModelEvaluator model(io::loadConfig(kPreset, coarse), measured, cache.string(), 0);
+    io::CalibrationOptions options;
+    options.maxEvaluations = 1;   // the start only
+    options.start = {{"material.friction", 0.31}};
+    const std::vector<io::FreeParameter> free{io::freeParameter("material.shear_modulus_Pa"), io::freeParameter("material.friction")};
+    const io::Calibration cal = io::calibrate(model, free, {}, options);
+    ASSERT_EQ(cal.history.size(), 1u);
+    EXPECT_NEAR(cal.parameters[0].second, model.base().material.shearModulus, 1e-6 * model.base().material.shearModulus);   // from the base
+    EXPECT_NEAR(cal.parameters[1].second, 0.31, 1e-12);
+    EXPECT_NE(std::find(cal.bestOverrides.begin(), cal.bestOverrides.end(), "material.friction=0.31"), cal.bestOverrides.end());
+    EXPECT_EQ(io::parameterOverrides({{"material.friction", 0.31}, {"boundary.segments", 6.6}},
+                                     {io::freeParameter("material.friction"), io::freeParameter("boundary.segments")}),
+              (std::vector<std::string>{"material.friction=0.31", "boundary.segments=7"}));
+    fs::remove_all(cache);
 }
 
 TEST(Calibration, ReportsEachSimulationWithTheBestSoFarAndStopsWhenAsked) {

@@ -15,16 +15,6 @@
 
 namespace triaxlab::gui {
 
-namespace {
-
-std::string numberText(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.9g", v);
-    return buf;
-}
-
-}  // namespace
-
 CalibrationPanel::CalibrationPanel(QWidget* parent)
     : QWidget(parent), m_view(new QtCharts::QChartView), m_result(new QLabel), m_apply(new QPushButton("Apply fitted config to the setup")),
       m_alive(std::make_shared<std::atomic<bool>>(true)) {
@@ -91,11 +81,9 @@ void CalibrationPanel::start(const CalibrationRequest& request) {
             summary->errorGiven = model.evaluate({}).error;
             const io::AddedEffect problem = io::addEffect(
                 *effect, {io::freeParameter("material.shear_modulus_Pa"), io::freeParameter("material.friction")}, request.startStrength);
-            // Start values first: the free parameters' own overrides come after and win.
-            std::vector<std::string> fixed;
-            for (const auto& [path, value] : request.start) fixed.push_back(path + "=" + numberText(value));
-            fixed.insert(fixed.end(), problem.fixed.begin(), problem.fixed.end());
+            const std::vector<std::string>& fixed = problem.fixed;
             io::CalibrationOptions options;
+            options.start = request.start;   // the diagnosis's calibrated point
             options.maxEvaluations = request.maxEvaluations;
             options.stopRequested = [cancel] { return cancel->load(); };
             options.onStep = [&](const io::CalibrationStep& s) {

@@ -441,11 +441,12 @@ void CompareWindow::addAndCalibrate() {
     request.effect = m_effectBox->currentText().toStdString();
     request.maxEvaluations = m_maxEvaluations->value();
     request.cacheDir = cacheDir().toStdString();
-    // After a diagnosis of this set: start where it calibrated G and mu, at the effect's best probe.
+    // After a diagnosis of this set: start where it calibrated G and mu, at the effect's
+    // interpolated strength.
     if (m_diagnosis && m_diagnosisFiles == m_files) {
         request.start = m_diagnosis->calibration.parameters;
         for (const io::EffectScore& s : m_diagnosis->ranking)
-            if (s.effect == request.effect && s.strength > 0) request.startStrength = s.strength;
+            if (s.effect == request.effect && s.strength > 0) request.startStrength = s.interpolatedStrength;
     }
     setBusy(true, QString("adding %1 and calibrating it with G and mu (see the Curves tab)...").arg(m_effectBox->currentText()));
     m_progress->setRange(0, request.maxEvaluations);

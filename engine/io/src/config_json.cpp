@@ -3,6 +3,7 @@
 #include "triaxlab/version.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <cstdint>
@@ -210,6 +211,13 @@ std::string jsonMessage(const std::exception& e) {
     if (what.rfind("[json.exception.", 0) == 0)
         if (const auto close = what.find("] "); close != std::string::npos) what.erase(0, close + 2);
     return what;
+}
+
+std::string exactNumber(double v) {
+    if (!std::isfinite(v)) return "nan";
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
 }
 
 json parseJsonDocument(const std::string& text, const std::string& source) {

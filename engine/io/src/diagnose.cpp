@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <unsupported/Eigen/LevenbergMarquardt>
 #include <sstream>
 
@@ -70,7 +71,7 @@ const std::vector<EffectInfo>& effectCatalogue() {
          "Lateral boundary flexibility: N stacked servo-controlled wall segments instead of one rigid "
          "cylinder, so the specimen can bulge as a membrane-confined specimen does",
          "boundary.segments", "segments", 3, 41, false, true, {"boundary.lateral=\"segmented\""}, {5, 11},
-         [](const json& c) { return configValue(c, "boundary.lateral") == "segmented"; }},
+         [](const json& c) { return configValue(c, "boundary.lateral") == "segmented"; }, 1},
         {"capillary_cohesion",
          "Liquid bridges between grains of a partially saturated sand (Willett force from the water content): an "
          "attraction that adds cohesion, largest in relative terms at low confining stress",
@@ -80,9 +81,16 @@ const std::vector<EffectInfo>& effectCatalogue() {
          "Contact yield or grain damage at high stress (Thornton 1997): normal contacts become plastic beyond a "
          "mean contact pressure, so stiffness and strength grow less than elastically with confining stress",
          "contact.yield_pressure_Pa", "Pa", 1e6, 1e10, true, false, {}, {1e8, 3e7},
-         [](const json& c) { return numberAt(c, "contact.yield_pressure_Pa") > 0; }},
+         [](const json& c) { return numberAt(c, "contact.yield_pressure_Pa") > 0; }, std::numeric_limits<double>::infinity()},
     };
     return catalogue;
+}
+
+double interpolatedStrength(const EffectInfo& effect, double probe, double share) {
+    share = std::clamp(share, 0.0, 1.0);
+    double s = std::isinf(effect.off) ? (share > 0 ? probe / share : effect.max) : effect.off + share * (probe - effect.off);
+    s = std::clamp(s, effect.min, effect.max);
+    return effect.integer ? std::round(s) : s;
 }
 
 const EffectInfo* findEffect(const std::string& name) {
@@ -224,13 +232,14 @@ double toUnit(const FreeParameter& p, double v) {
     return p.logScale ? std::log(v / p.min) / std::log(p.max / p.min) : (v - p.min) / (p.max - p.min);
 }
 
+std::string parameterOverride(const FreeParameter& p, double v) {
+    return p.path + "=" + (p.integer ? std::to_string(std::lround(v)) : number(v));
+}
+
 std::vector<std::string> overridesAt(const std::vector<FreeParameter>& free, const std::vector<double>& x,
                                      const std::vector<std::string>& fixed) {
     std::vector<std::string> o = fixed;
-    for (std::size_t k = 0; k < free.size(); ++k) {
-        const double v = toValue(free[k], x[k]);
-        o.push_back(free[k].path + "=" + (free[k].integer ? std::to_string(std::lround(v)) : number(v)));
-    }
+    for (std::size_t k = 0; k < free.size(); ++k) o.push_back(parameterOverride(free[k], toValue(free[k], x[k])));
     return o;
 }
 
@@ -331,12 +340,24 @@ struct CalibrationFunctor : Eigen::DenseFunctor<double> {
 
 }  // namespace
 
+std::vector<std::string> parameterOverrides(const std::vector<std::pair<std::string, double>>& values, const std::vector<FreeParameter>& free) {
+    std::vector<std::string> o;
+    for (const auto& [path, v] : values) {
+        const auto p = std::find_if(free.begin(), free.end(), [&](const FreeParameter& f) { return f.path == path; });
+        o.push_back(p != free.end() ? parameterOverride(*p, v) : path + "=" + number(v));
+    }
+    return o;
+}
+
 Calibration calibrate(ModelEvaluator& model, const std::vector<FreeParameter>& free, const std::vector<std::string>& fixed,
                       const CalibrationOptions& options, const std::function<void(int, double, double)>& onIteration) {
     Calibration cal;
     const std::size_t n = free.size();
     std::vector<double> x(n);
-    for (std::size_t k = 0; k < n; ++k) x[k] = toUnit(free[k], startValue(model, fixed, free[k]));
+    for (std::size_t k = 0; k < n; ++k) {
+        const auto given = std::find_if(options.start.begin(), options.start.end(), [&](const auto& s) { return s.first == free[k].path; });
+        x[k] = toUnit(free[k], given != options.start.end() ? given->second : startValue(model, fixed, free[k]));
+    }
     const Evaluation start = model.evaluate(overridesAt(free, x, fixed));
     cal.errorBefore = start.error;
     cal.best = start;
@@ -677,6 +698,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
                 bestExplained = explained;
                 bestAlpha = alpha;
                 score.strength = run.strength;
+                score.interpolatedStrength = interpolatedStrength(*effect, run.strength, alpha);
                 bestChanges = moved;
             }
         }
@@ -748,7 +770,8 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
 json Diagnosis::json() const {
     nlohmann::json ranked = nlohmann::json::array();
     for (const EffectScore& s : ranking)
-        ranked.push_back({{"effect", s.effect}, {"explained", s.explained}, {"strength", s.strength}, {"unit", s.unit},
+        ranked.push_back({{"effect", s.effect}, {"explained", s.explained}, {"strength", s.strength},
+                          {"strength_interpolated", s.interpolatedStrength}, {"unit", s.unit},
                           {"why", s.why}, {"probed", s.probed}, {"fingerprint", s.fingerprint}});
     nlohmann::json params = nlohmann::json::object();
     for (const auto& [p, v] : calibration.parameters) params[p] = v;

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <set>
 
+#include "triaxlab/io/config_json.h"
+#include "triaxlab/io/files.h"
 #include "triaxlab/io/series_runner.h"
 
 namespace triaxlab::io {
@@ -77,6 +79,37 @@ json diagnoseMeasurements(const ModelRequest& r, Diagnosis* out) {
     return result;
 }
 
+DiagnosisStart readDiagnosisStart(const std::string& path, const std::vector<FreeParameter>& free, const std::string& effect) {
+    const json d = parseJsonDocument(readInputFile(path, "--from-diagnosis"), path);
+    auto fail = [&](const std::string& field, const std::string& what) {
+        throw ConfigError::located("--from-diagnosis", path + ": " + field + ": " + what);
+    };
+    if (!d.is_object() || !d.contains("calibrated_parameters") || !d["calibrated_parameters"].is_object())
+        fail("calibrated_parameters", "missing: not a diagnosis written by `triaxlab-cli diagnose --json`");
+    DiagnosisStart start;
+    for (const auto& [name, value] : d["calibrated_parameters"].items()) {
+        const auto p = std::find_if(free.begin(), free.end(), [&](const FreeParameter& f) { return f.path == name; });
+        if (p == free.end()) fail("calibrated_parameters." + name, "not a free parameter of this calibration (--params)");
+        if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < p->min || value.get<double>() > p->max)
+            fail("calibrated_parameters." + name, value.dump() + " is not a number within " + exactNumber(p->min) + " - " + exactNumber(p->max));
+        start.parameters.emplace_back(name, value.get<double>());
+    }
+    if (effect.empty()) return start;
+    const json* score = nullptr;
+    if (d.contains("ranking") && d["ranking"].is_array())
+        for (const json& s : d["ranking"])
+            if (s.is_object() && s.value("effect", "") == effect) score = &s;
+    if (!score) fail("ranking", effect + " was not a candidate of this diagnosis");
+    if (!score->value("probed", true)) fail("ranking." + effect, "no probe of it ran, so the diagnosis has no strength for it");
+    const char* key = score->contains("strength_interpolated") ? "strength_interpolated" : "strength";
+    const EffectInfo* info = findEffect(effect);
+    const json& v = (*score)[key];
+    if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < info->min || v.get<double>() > info->max)
+        fail(std::string("ranking.") + effect + "." + key, v.dump() + " is not a strength within " + exactNumber(info->min) + " - " + exactNumber(info->max));
+    start.strength = v.get<double>();
+    return start;
+}
+
 json calibrateToMeasurements(const ModelRequest& r) {
     for (double h : r.holdOut)
         if (std::none_of(r.measured.begin(), r.measured.end(), [h](const MeasuredTest& m) { return std::abs(m.sigma3_kPa - h) < 0.5; })) {
@@ -96,8 +129,10 @@ json calibrateToMeasurements(const ModelRequest& r) {
     if (!r.add.empty() && !(added = findEffect(r.add)))
         throw ConfigError::located("--add", "--add " + r.add + ": no such effect (known: " + effectNames() + ")");
     AddedEffect problem{freeParametersNamed(r.params), {}};
-    // An added effect starts at the probe the diagnosis would try first.
-    if (added) problem = addEffect(*added, problem.free);
+    // An added effect starts at the probe the diagnosis would try first, or where a diagnosis
+    // left it: at its calibrated point, with the effect's interpolated strength.
+    const DiagnosisStart start = r.fromDiagnosis.empty() ? DiagnosisStart{} : readDiagnosisStart(r.fromDiagnosis, problem.free, r.add);
+    if (added) problem = addEffect(*added, problem.free, start.strength);
     const auto& [free, fixed] = problem;
 
     ModelEvaluator model(r.config, train, r.cache, r.cores);
@@ -106,6 +141,7 @@ json calibrateToMeasurements(const ModelRequest& r) {
     CalibrationOptions options;
     options.maxEvaluations = r.maxEvaluations;
     options.stopRequested = r.stop;
+    options.start = start.parameters;
     const Calibration cal = calibrate(model, free, fixed, options, [log = r.log](int it, double e, double best) {
         char line[96];
         std::snprintf(line, sizeof line, "  iteration %d: error %.4f (best %.4f)", it, e, best);
@@ -121,6 +157,14 @@ json calibrateToMeasurements(const ModelRequest& r) {
     json on = json::array();
     for (const auto& m : train) on.push_back(m.sigma3_kPa);
     result["calibrated_on_kPa"] = on;
+    if (!r.fromDiagnosis.empty()) {
+        json p = json::object();
+        for (const auto& [path, value] : start.parameters) p[path] = value;
+        // The error to compare with: the diagnosis's calibrated point without the effect.
+        result["started_from"] = {{"diagnosis", r.fromDiagnosis}, {"parameters", p},
+                                  {"strength", added ? json(start.strength) : json(nullptr)},
+                                  {"error_without_effect", model.evaluate(parameterOverrides(start.parameters, free)).error}};
+    }
     if (!held.empty()) {
         ModelEvaluator holdout(r.config, held, r.cache, r.cores);
         json h = json::array();

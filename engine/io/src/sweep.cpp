@@ -36,16 +36,9 @@ int lineOfKey(const std::string& text, const std::string& key, int occurrence = 
     return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
 }
 
-// Shortest text that reads back to the same double.
-std::string number(double v) {
-    if (!std::isfinite(v)) return "nan";
-    char buf[64];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
-}
 
 std::string csvCell(const json& v) {
-    if (v.is_number()) return number(v.get<double>());
+    if (v.is_number()) return exactNumber(v.get<double>());
     if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
     if (v.is_null()) return "";
     std::string s = v.is_string() ? v.get<std::string>() : v.dump();
@@ -100,7 +93,7 @@ std::string SweepCase::label() const {
     std::string s;
     for (const auto& [path, value] : values) {
         if (!s.empty()) s += " ";
-        s += path + "=" + (value.is_string() ? value.get<std::string>() : value.is_number() ? number(value.get<double>()) : value.dump());
+        s += path + "=" + (value.is_string() ? value.get<std::string>() : value.is_number() ? exactNumber(value.get<double>()) : value.dump());
     }
     return s.empty() ? "base" : s;
 }
@@ -430,7 +423,7 @@ json runSweepCase(const SweepCase& sweepCase, const std::string& workDir, int co
         std::string error;
         for (const TestResult& t : result.tests)
             if (t.stage != Stage::Finished)
-                error += (error.empty() ? "" : "; ") + number(t.sigma3 / 1e3) + " kPa: " + t.failure;
+                error += (error.empty() ? "" : "; ") + exactNumber(t.sigma3 / 1e3) + " kPa: " + t.failure;
         packed["error"] = error;
         json files = json::object();
         for (const auto& entry : fs::directory_iterator(dir))
@@ -523,7 +516,7 @@ bool sweepValue(const SweepCase& sweepCase, const json& testSummary, const std::
     if (testSummary.is_object() && testSummary.contains(key) && (testSummary[key].is_number() || testSummary[key].is_boolean())) {
         out.isNumber = true;
         out.number = testSummary[key].is_boolean() ? double(testSummary[key].get<bool>()) : testSummary[key].get<double>();
-        out.text = number(out.number);
+        out.text = exactNumber(out.number);
         return true;
     }
     // A config field held fixed in this sweep.

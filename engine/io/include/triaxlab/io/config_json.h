@@ -34,6 +34,9 @@ nlohmann::json parseJsonDocument(const std::string& text, const std::string& sou
 std::string jsonMessage(const std::exception& e);
 /// The JSON pointer of a dotted field path ("material.friction" -> /material/friction).
 nlohmann::json::json_pointer fieldPointer(const std::string& dotted);
+/// The shortest text that reads back to the same double (for a `--set path=value`); "nan"
+/// for a value that is not finite.
+std::string exactNumber(double v);
 /// The value of a `--set path=value`: JSON when it parses, else plain text ("segmented").
 nlohmann::json parseOverrideValue(const std::string& text);
 /// One line per field: path, unit, range, default, help (for `triaxlab-cli params`).

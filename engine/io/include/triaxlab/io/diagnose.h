@@ -36,6 +36,9 @@ struct EffectInfo {
     std::vector<double> probes;          ///< strengths the diagnosis simulates (weak, strong)
     /// True when the config already has the effect (it is then no candidate).
     std::function<bool(const nlohmann::json& config)> present;
+    /// The strength at which the effect is absent (a rigid wall is 1 segment; infinity when
+    /// the effect fades as the strength grows, as a yield pressure does).
+    double off = 0;
 };
 
 const std::vector<EffectInfo>& effectCatalogue();
@@ -119,7 +122,14 @@ struct CalibrationOptions {
     /// Polled before each simulation; true stops the calibration there (after the simulation
     /// that is running), with the best point so far as the result.
     std::function<bool()> stopRequested;
+    /// Starting values by config path (e.g. a diagnosis's calibrated point); a free parameter
+    /// not listed starts at its value in the base config with the fixed overrides.
+    std::vector<std::pair<std::string, double>> start;
 };
+
+/// The `path=value` overrides of parameter values as the calibration simulates them (six
+/// significant digits, whole numbers for integer parameters): `free` gives each path's kind.
+std::vector<std::string> parameterOverrides(const std::vector<std::pair<std::string, double>>& values, const std::vector<FreeParameter>& free);
 
 struct Calibration {
     std::vector<std::pair<std::string, double>> parameters;   ///< fitted values
@@ -168,10 +178,17 @@ using EvaluateFn = std::function<Evaluation(const std::vector<std::string>& over
 Probe probeEffect(const EvaluateFn& evaluate, const EffectInfo& effect, double strength, const std::vector<double>& others,
                   const std::vector<std::string>& at, const Evaluation& reference, double upscaling);
 
+/// The strength between the effect's absence and a probe that the share `share` of the
+/// probe's change stands for, if the change grows in proportion to the strength from the
+/// absence (in 1 / strength when the effect fades as it grows): off + share (probe - off),
+/// within the effect's range (rounded for whole numbers).
+double interpolatedStrength(const EffectInfo& effect, double probe, double share);
+
 struct EffectScore {
     std::string effect;
     double explained = 0;       ///< share of the remaining residual explained beyond re-tuning [0, 1]
-    double strength = 0;        ///< best strength (interpolated between the probes)
+    double strength = 0;        ///< the probe strength that explains most
+    double interpolatedStrength = 0;   ///< the strength that probe's best share stands for (interpolatedStrength())
     std::string unit;
     std::string why;            ///< plain-language reason from the fingerprint
     nlohmann::json fingerprint; ///< per probe: strength, error, explained, feature changes

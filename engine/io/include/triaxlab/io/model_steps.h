@@ -21,6 +21,9 @@ struct ModelRequest {
     std::vector<std::string> params{"G", "mu"};     ///< free parameters: G, mu, config paths or effect names
     std::vector<std::string> effects;               ///< diagnose: candidates (empty = every absent effect)
     std::string add;                                ///< calibrate: effect to add
+    /// calibrate: a diagnosis (`diagnose --json`) to start from: its calibrated parameters,
+    /// and the added effect's interpolated strength from its ranking.
+    std::string fromDiagnosis;
     std::vector<double> holdOut;                    ///< calibrate: confining stresses [kPa] left out and predicted
     std::string cache = ".triaxlab-cache";
     int cores = 0;
@@ -44,6 +47,15 @@ Comparison compareToMeasurements(SimulationConfig config, const std::vector<Meas
 /// "G" -> material.shear_modulus_Pa, "mu" -> material.friction, an effect's name -> its
 /// strength field, anything else as a config path (ConfigError when it is none).
 std::vector<FreeParameter> freeParametersNamed(const std::vector<std::string>& names);
+
+/// Where `calibrate --from-diagnosis` starts: the diagnosis's calibrated parameters (each one
+/// of `free`, within its bounds) and, for `effect`, the interpolated strength of its ranking
+/// entry (-1 without an effect). ConfigError naming the file and the field otherwise.
+struct DiagnosisStart {
+    std::vector<std::pair<std::string, double>> parameters;
+    double strength = -1;
+};
+DiagnosisStart readDiagnosisStart(const std::string& path, const std::vector<FreeParameter>& free, const std::string& effect);
 
 /// The effect names of the catalogue, for messages ("rolling_resistance, platen_friction, ...").
 std::string effectNames();
