@@ -142,6 +142,8 @@ TEST(BatchKernel, FrictionlessAfterFrictionStepsAsThePairLoopDoes) { expectBatch
 // free rotation to the pair loop, and the test then compares the pair loop with itself).
 TEST(BatchKernel, WithFreeRotationStepsAsThePairLoopDoes) { expectBatchEqualsPairLoop(1.0, 0.25, "free"); }
 TEST(BatchKernel, WithFreeRotationAndDashpotsStepsAsThePairLoopDoes) { expectBatchEqualsPairLoop(0.5, 0.25, "free"); }
+// Frictionless with free rotation: the dense preparation of the diagnosis's acceptance tests.
+TEST(BatchKernel, FrictionlessWithFreeRotationStepsAsThePairLoopDoes) { expectBatchEqualsPairLoop(1.0, 0.0, "free"); }
 // The rolling spring (rrlinear): its moments in the pairs' history too.
 TEST(BatchKernel, WithTheRollingSpringStepsAsThePairLoopDoes) { expectBatchEqualsPairLoop(1.0, 0.25, "rrlinear"); }
 TEST(BatchKernel, WithTheRollingSpringAndDashpotsStepsAsThePairLoopDoes) { expectBatchEqualsPairLoop(0.5, 0.25, "rrlinear"); }
