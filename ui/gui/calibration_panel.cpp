@@ -81,7 +81,6 @@ void CalibrationPanel::start(const CalibrationRequest& request) {
             summary->errorGiven = model.evaluate({}).error;
             const io::AddedEffect problem = io::addEffect(
                 *effect, {io::freeParameter("material.shear_modulus_Pa"), io::freeParameter("material.friction")}, request.startStrength);
-            const std::vector<std::string>& fixed = problem.fixed;
             io::CalibrationOptions options;
             options.start = request.start;   // the diagnosis's calibrated point
             options.maxEvaluations = request.maxEvaluations;
@@ -98,7 +97,7 @@ void CalibrationPanel::start(const CalibrationRequest& request) {
                 });
             };
             const int before = model.simulations();
-            const io::Calibration cal = io::calibrate(model, problem.free, fixed, options);
+            const io::Calibration cal = io::calibrate(model, problem.free, problem.fixed, options);
             summary->simulations = model.simulations() - before;
             summary->errorStart = cal.errorBefore;
             summary->errorAfter = cal.errorAfter;

@@ -84,15 +84,19 @@ DiagnosisStart readDiagnosisStart(const std::string& path, const std::vector<Fre
     auto fail = [&](const std::string& field, const std::string& what) {
         throw ConfigError::located("--from-diagnosis", path + ": " + field + ": " + what);
     };
+    // A finite number within [min, max], or a failure naming the field and what it should be.
+    auto numberWithin = [&](const json& v, double min, double max, const std::string& field, const char* what) {
+        if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < min || v.get<double>() > max)
+            fail(field, v.dump() + " is not " + what + " within " + exactNumber(min) + " - " + exactNumber(max));
+        return v.get<double>();
+    };
     if (!d.is_object() || !d.contains("calibrated_parameters") || !d["calibrated_parameters"].is_object())
         fail("calibrated_parameters", "missing: not a diagnosis written by `triaxlab-cli diagnose --json`");
     DiagnosisStart start;
     for (const auto& [name, value] : d["calibrated_parameters"].items()) {
         const auto p = std::find_if(free.begin(), free.end(), [&](const FreeParameter& f) { return f.path == name; });
         if (p == free.end()) fail("calibrated_parameters." + name, "not a free parameter of this calibration (--params)");
-        if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < p->min || value.get<double>() > p->max)
-            fail("calibrated_parameters." + name, value.dump() + " is not a number within " + exactNumber(p->min) + " - " + exactNumber(p->max));
-        start.parameters.emplace_back(name, value.get<double>());
+        start.parameters.emplace_back(name, numberWithin(value, p->min, p->max, "calibrated_parameters." + name, "a number"));
     }
     if (effect.empty()) return start;
     const json* score = nullptr;
@@ -103,10 +107,7 @@ DiagnosisStart readDiagnosisStart(const std::string& path, const std::vector<Fre
     if (!score->value("probed", true)) fail("ranking." + effect, "no probe of it ran, so the diagnosis has no strength for it");
     const char* key = score->contains("strength_interpolated") ? "strength_interpolated" : "strength";
     const EffectInfo* info = findEffect(effect);
-    const json& v = (*score)[key];
-    if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < info->min || v.get<double>() > info->max)
-        fail(std::string("ranking.") + effect + "." + key, v.dump() + " is not a strength within " + exactNumber(info->min) + " - " + exactNumber(info->max));
-    start.strength = v.get<double>();
+    start.strength = numberWithin((*score)[key], info->min, info->max, "ranking." + effect + "." + key, "a strength");
     return start;
 }
 

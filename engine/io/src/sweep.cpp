@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <boost/random/sobol.hpp>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -35,7 +34,6 @@ int lineOfKey(const std::string& text, const std::string& key, int occurrence = 
     }
     return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
 }
-
 
 std::string csvCell(const json& v) {
     if (v.is_number()) return exactNumber(v.get<double>());
