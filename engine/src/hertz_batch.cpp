@@ -2,6 +2,7 @@
 
 #include "triaxlab/world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
@@ -147,39 +148,48 @@ TRIAXLAB_AVX2 inline void columns(const double* r0, const double* r1, const doub
 
 TRIAXLAB_AVX2 inline __m256d select(__m256d mask, __m256d yes, __m256d no) { return _mm256_blendv_pd(no, yes, mask); }
 
-// The kernel above, four pairs per instruction. A pair's history line starts with its spring
-// (x, y, z) and the first rolling component, which is written back as it was read.
-template <bool Friction, bool Viscous>
+// The kernel above, four pairs per instruction, and with Torque the rotational terms of free
+// rotation (the contact velocity's spin part, the torques of the tangential force), which the
+// portable version leaves to the pair-by-pair loop. A pair's history line starts with its
+// spring (x, y, z) and the first rolling component, which is written back as it was read.
+// The last group of a stretch may be short: its missing lanes repeat the stretch's last pair,
+// count as open, and are neither stored nor summed.
+template <bool Friction, bool Viscous, bool Torque, bool Spring>
 TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, std::int64_t end) {
     const double* __restrict P = b.packedPosition;
     const double* __restrict V = b.packedVelocity;
+    const double* __restrict W = b.packedSpin;
     const std::int32_t* __restrict first = b.first;
     const std::int32_t* __restrict second = b.second;
     double* __restrict history = reinterpret_cast<double*>(b.history);
-    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
     const __m256d forceFactor = _mm256_set1_pd(b.forceFactor), normalFactor = _mm256_set1_pd(b.normalFactor);
     const __m256d tangentialFactor = _mm256_set1_pd(b.tangentialFactor), dt = _mm256_set1_pd(b.timeStep);
     const __m256d mu = _mm256_set1_pd(b.friction), viscous = _mm256_set1_pd(b.viscous);
-    const std::int64_t groups = (end - begin) / 4, last = begin + 4 * groups;
     // Two passes over the stretch, each a short loop body whose iterations the core overlaps
     // (one long body would leave it waiting on each pair's chain of roots and divisions):
     // first the geometry and the normal force, into the scratch rows; then the springs, the
     // forces and their sums. Scratch row r of pair q is at scratch[r * stride + q].
     const std::int64_t stride = b.scratchStride;
     double* __restrict w = b.scratch;
-    enum Row { On, Nx, Ny, Nz, Fn, Cap, Kdt, Tx, Ty, Tz, DampT };
+    enum Row { On, Nx, Ny, Nz, Fn, Cap, Kdt, Tx, Ty, Tz, DampT, ArmI, ArmJ, RStar };
+    static_assert(!Spring || (Friction && Torque), "the rolling spring comes with friction and torques");
+    const __m256d rollingRatio = _mm256_set1_pd(b.friction > 0 ? b.rollingFriction / b.friction : 0.0);   // mu_r / mu
     auto row = [&](Row r, std::int64_t q) { return w + r * stride + q; };
+    // Lane l of the group at k: pair k + l, or the stretch's last pair past its end.
+    auto pair = [&](std::int64_t k, int lane) { return std::min(k + lane, end - 1); };
     std::int64_t contacts = 0;
-    for (std::int64_t k = begin; k < last; k += 4) {
-        const std::int32_t i0 = first[k], i1 = first[k + 1], i2 = first[k + 2], i3 = first[k + 3];
-        const std::int32_t j0 = second[k], j1 = second[k + 1], j2 = second[k + 2], j3 = second[k + 3];
+    for (std::int64_t k = begin; k < end; k += 4) {
+        const std::int32_t i0 = first[pair(k, 0)], i1 = first[pair(k, 1)], i2 = first[pair(k, 2)], i3 = first[pair(k, 3)];
+        const std::int32_t j0 = second[pair(k, 0)], j1 = second[pair(k, 1)], j2 = second[pair(k, 2)], j3 = second[pair(k, 3)];
         __m256d xi, yi, zi, ri, xj, yj, zj, rj;
         columns(P + 4 * i0, P + 4 * i1, P + 4 * i2, P + 4 * i3, xi, yi, zi, ri);
         columns(P + 4 * j0, P + 4 * j1, P + 4 * j2, P + 4 * j3, xj, yj, zj, rj);
         const __m256d dx = _mm256_sub_pd(xj, xi), dy = _mm256_sub_pd(yj, yi), dz = _mm256_sub_pd(zj, zi);
         const __m256d dist2 = _mm256_fmadd_pd(dx, dx, _mm256_fmadd_pd(dy, dy, _mm256_mul_pd(dz, dz)));
         const __m256d reach = _mm256_add_pd(ri, rj);
-        const __m256d touch = _mm256_cmp_pd(dist2, _mm256_mul_pd(reach, reach), _CMP_NGE_UQ);   // NaN touches, as in the pair loop
+        const __m256d lanes = _mm256_castsi256_pd(_mm256_cmpgt_epi64(_mm256_set1_epi64x(end - k), _mm256_set_epi64x(3, 2, 1, 0)));
+        const __m256d touch = _mm256_and_pd(lanes, _mm256_cmp_pd(dist2, _mm256_mul_pd(reach, reach), _CMP_NGE_UQ));   // NaN touches, as in the pair loop
         contacts += __builtin_popcount(static_cast<unsigned>(_mm256_movemask_pd(touch)));
         const __m256d on = _mm256_and_pd(touch, one);
         const __m256d dist = _mm256_sqrt_pd(dist2);
@@ -192,17 +202,33 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
         __m256d vxi, vyi, vzi, mi, vxj, vyj, vzj, mj;
         columns(V + 4 * i0, V + 4 * i1, V + 4 * i2, V + 4 * i3, vxi, vyi, vzi, mi);
         columns(V + 4 * j0, V + 4 * j1, V + 4 * j2, V + 4 * j3, vxj, vyj, vzj, mj);
-        const __m256d vx = _mm256_sub_pd(vxj, vxi), vy = _mm256_sub_pd(vyj, vyi), vz = _mm256_sub_pd(vzj, vzi);
+        __m256d vx = _mm256_sub_pd(vxj, vxi), vy = _mm256_sub_pd(vyj, vyi), vz = _mm256_sub_pd(vzj, vzi);
+        const std::int64_t q = k - begin;
+        if constexpr (Torque) {
+            // The surfaces' spin at the contact point: minus (armI wi + armJ wj) x n.
+            const __m256d armI = _mm256_sub_pd(ri, _mm256_mul_pd(half, overlap)), armJ = _mm256_sub_pd(rj, _mm256_mul_pd(half, overlap));
+            __m256d wxi, wyi, wzi, Ii, wxj, wyj, wzj, Ij;
+            columns(W + 4 * i0, W + 4 * i1, W + 4 * i2, W + 4 * i3, wxi, wyi, wzi, Ii);
+            columns(W + 4 * j0, W + 4 * j1, W + 4 * j2, W + 4 * j3, wxj, wyj, wzj, Ij);
+            const __m256d sx = _mm256_add_pd(_mm256_mul_pd(armI, wxi), _mm256_mul_pd(armJ, wxj));
+            const __m256d sy = _mm256_add_pd(_mm256_mul_pd(armI, wyi), _mm256_mul_pd(armJ, wyj));
+            const __m256d sz = _mm256_add_pd(_mm256_mul_pd(armI, wzi), _mm256_mul_pd(armJ, wzj));
+            vx = _mm256_sub_pd(vx, _mm256_fmsub_pd(sy, nz, _mm256_mul_pd(sz, ny)));
+            vy = _mm256_sub_pd(vy, _mm256_fmsub_pd(sz, nx, _mm256_mul_pd(sx, nz)));
+            vz = _mm256_sub_pd(vz, _mm256_fmsub_pd(sx, ny, _mm256_mul_pd(sy, nx)));
+            _mm256_store_pd(row(ArmI, q), armI);
+            _mm256_store_pd(row(ArmJ, q), armJ);
+            if constexpr (Spring) _mm256_store_pd(row(RStar, q), rStar);
+        }
         const __m256d vn = _mm256_fmadd_pd(vx, nx, _mm256_fmadd_pd(vy, ny, _mm256_mul_pd(vz, nz)));
         __m256d fn = fHertz;
         if constexpr (Viscous) {
             const __m256d mStar = _mm256_div_pd(_mm256_mul_pd(mi, mj), _mm256_add_pd(mi, mj));
             const __m256d damp = _mm256_mul_pd(viscous, _mm256_sqrt_pd(_mm256_mul_pd(_mm256_mul_pd(normalFactor, a), mStar)));
-            _mm256_store_pd(row(DampT, k - begin),
+            _mm256_store_pd(row(DampT, q),
                             _mm256_mul_pd(viscous, _mm256_sqrt_pd(_mm256_mul_pd(_mm256_mul_pd(tangentialFactor, a), mStar))));
             fn = _mm256_max_pd(zero, _mm256_fnmadd_pd(damp, vn, fn));
         }
-        const std::int64_t q = k - begin;
         _mm256_store_pd(row(On, q), on);
         _mm256_store_pd(row(Nx, q), nx);
         _mm256_store_pd(row(Ny, q), ny);
@@ -216,17 +242,22 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
             _mm256_store_pd(row(Tz, q), _mm256_fnmadd_pd(vn, nz, vz));
         }
     }
-    for (std::int64_t k = begin; k < last; k += 4) {
+    double* const F = b.packedForce;
+    double* const T = b.packedTorque;
+    for (std::int64_t k = begin; k < end; k += 4) {
         const std::int64_t q = k - begin;
+        const int count = static_cast<int>(std::min<std::int64_t>(4, end - k));   // the group's real pairs
         const __m256d on = _mm256_load_pd(row(On, q));
         const __m256d nx = _mm256_load_pd(row(Nx, q)), ny = _mm256_load_pd(row(Ny, q)), nz = _mm256_load_pd(row(Nz, q));
         const __m256d fn = _mm256_load_pd(row(Fn, q));
         __m256d f0 = _mm256_sub_pd(zero, _mm256_mul_pd(fn, nx)), f1 = _mm256_sub_pd(zero, _mm256_mul_pd(fn, ny)),
                 f2 = _mm256_sub_pd(zero, _mm256_mul_pd(fn, nz));   // on i
+        [[maybe_unused]] __m256d moment[3];   // the rolling spring's moment on j
         if constexpr (Friction) {
-            double* h0 = history + kHistoryStride * k;
+            double* h[4];
+            for (int lane = 0; lane < 4; ++lane) h[lane] = history + kHistoryStride * pair(k, lane);
             __m256d s0, s1, s2, rest;   // the springs' x, y, z; rest: their rolling x
-            columns(h0, h0 + kHistoryStride, h0 + 2 * kHistoryStride, h0 + 3 * kHistoryStride, s0, s1, s2, rest);
+            columns(h[0], h[1], h[2], h[3], s0, s1, s2, rest);
             const __m256d before = _mm256_fmadd_pd(s0, s0, _mm256_fmadd_pd(s1, s1, _mm256_mul_pd(s2, s2)));
             const __m256d sn = _mm256_fmadd_pd(s0, nx, _mm256_fmadd_pd(s1, ny, _mm256_mul_pd(s2, nz)));
             s0 = _mm256_fnmadd_pd(sn, nx, s0);
@@ -259,11 +290,52 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
             s0 = _mm256_mul_pd(on, s0);   // an open pair's spring is zero
             s1 = _mm256_mul_pd(on, s1);
             s2 = _mm256_mul_pd(on, s2);
+            if constexpr (Spring) {
+                // The rolling spring (World::pairForces, RollingMode::Spring): the moment on j,
+                // turned into the tangent plane keeping its length, loaded by the relative
+                // rolling, capped at mu_r R* Fn. Its x is `rest`, y and z open the line's second half.
+                __m256d r1, r2, more0, more1;   // rolling y, z; the plastic overlap and the bridge, kept
+                columns(h[0] + 4, h[1] + 4, h[2] + 4, h[3] + 4, r1, r2, more0, more1);
+                __m256d r0 = rest;
+                const __m256d mBefore = _mm256_fmadd_pd(r0, r0, _mm256_fmadd_pd(r1, r1, _mm256_mul_pd(r2, r2)));
+                const __m256d mn = _mm256_fmadd_pd(r0, nx, _mm256_fmadd_pd(r1, ny, _mm256_mul_pd(r2, nz)));
+                r0 = _mm256_fnmadd_pd(mn, nx, r0);
+                r1 = _mm256_fnmadd_pd(mn, ny, r1);
+                r2 = _mm256_fnmadd_pd(mn, nz, r2);
+                const __m256d mAfter = _mm256_fmadd_pd(r0, r0, _mm256_fmadd_pd(r1, r1, _mm256_mul_pd(r2, r2)));
+                const __m256d mTurnable = _mm256_and_pd(_mm256_cmp_pd(mBefore, zero, _CMP_GT_OQ), _mm256_cmp_pd(mAfter, zero, _CMP_GT_OQ));
+                const __m256d mKeep = select(mTurnable, _mm256_sqrt_pd(_mm256_div_pd(mBefore, mAfter)), one);
+                const std::int32_t i0 = first[pair(k, 0)], i1 = first[pair(k, 1)], i2 = first[pair(k, 2)], i3 = first[pair(k, 3)];
+                const std::int32_t j0 = second[pair(k, 0)], j1 = second[pair(k, 1)], j2 = second[pair(k, 2)], j3 = second[pair(k, 3)];
+                __m256d wxi, wyi, wzi, Ii, wxj, wyj, wzj, Ij;
+                columns(W + 4 * i0, W + 4 * i1, W + 4 * i2, W + 4 * i3, wxi, wyi, wzi, Ii);
+                columns(W + 4 * j0, W + 4 * j1, W + 4 * j2, W + 4 * j3, wxj, wyj, wzj, Ij);
+                // The relative rotation of the step, without its twist about n.
+                __m256d d0 = _mm256_sub_pd(wxj, wxi), d1 = _mm256_sub_pd(wyj, wyi), d2 = _mm256_sub_pd(wzj, wzi);
+                const __m256d dn = _mm256_fmadd_pd(d0, nx, _mm256_fmadd_pd(d1, ny, _mm256_mul_pd(d2, nz)));
+                d0 = _mm256_fnmadd_pd(dn, nx, d0);
+                d1 = _mm256_fnmadd_pd(dn, ny, d1);
+                d2 = _mm256_fnmadd_pd(dn, nz, d2);
+                const __m256d rs = _mm256_load_pd(row(RStar, q));
+                const __m256d kr = _mm256_mul_pd(_mm256_mul_pd(kdt, rs), rs);   // kt R*^2 dt
+                r0 = _mm256_fnmadd_pd(kr, d0, _mm256_mul_pd(r0, mKeep));
+                r1 = _mm256_fnmadd_pd(kr, d1, _mm256_mul_pd(r1, mKeep));
+                r2 = _mm256_fnmadd_pd(kr, d2, _mm256_mul_pd(r2, mKeep));
+                const __m256d capR = _mm256_mul_pd(_mm256_mul_pd(rollingRatio, cap), rs);   // mu_r R* Fn
+                const __m256d m2 = _mm256_fmadd_pd(r0, r0, _mm256_fmadd_pd(r1, r1, _mm256_mul_pd(r2, r2)));
+                const __m256d roll = _mm256_cmp_pd(m2, _mm256_mul_pd(capR, capR), _CMP_GT_OQ);
+                const __m256d mScale = _mm256_mul_pd(on, select(roll, _mm256_div_pd(capR, _mm256_sqrt_pd(m2)), one));
+                moment[0] = r0 = _mm256_mul_pd(r0, mScale);
+                moment[1] = r1 = _mm256_mul_pd(r1, mScale);
+                moment[2] = r2 = _mm256_mul_pd(r2, mScale);
+                rest = r0;
+                transpose(r1, r2, more0, more1);
+                const __m256d tail[4] = {r1, r2, more0, more1};
+                for (int lane = 0; lane < count; ++lane) _mm256_store_pd(h[lane] + 4, tail[lane]);
+            }
             transpose(s0, s1, s2, rest);
-            _mm256_store_pd(h0, s0);
-            _mm256_store_pd(h0 + kHistoryStride, s1);
-            _mm256_store_pd(h0 + 2 * kHistoryStride, s2);
-            _mm256_store_pd(h0 + 3 * kHistoryStride, rest);
+            const __m256d lines[4] = {s0, s1, s2, rest};
+            for (int lane = 0; lane < count; ++lane) _mm256_store_pd(h[lane], lines[lane]);
         }
         f0 = _mm256_mul_pd(on, f0);
         f1 = _mm256_mul_pd(on, f1);
@@ -272,39 +344,40 @@ TRIAXLAB_AVX2 std::int64_t avx2Kernel(const HertzBatch& b, std::int64_t begin, s
         _mm256_storeu_pd(b.fy + q, f1);
         _mm256_storeu_pd(b.fz + q, f2);
         _mm256_storeu_pd(b.touching + q, on);
+        // The torques: armI (n x f) on i, armJ (n x f) on j (an open pair's f is zero).
+        __m256d ti[4], tj[4];
+        if constexpr (Torque) {
+            const __m256d cx = _mm256_fmsub_pd(ny, f2, _mm256_mul_pd(nz, f1));
+            const __m256d cy = _mm256_fmsub_pd(nz, f0, _mm256_mul_pd(nx, f2));
+            const __m256d cz = _mm256_fmsub_pd(nx, f1, _mm256_mul_pd(ny, f0));
+            const __m256d armI = _mm256_load_pd(row(ArmI, q)), armJ = _mm256_load_pd(row(ArmJ, q));
+            ti[0] = _mm256_mul_pd(armI, cx), ti[1] = _mm256_mul_pd(armI, cy), ti[2] = _mm256_mul_pd(armI, cz), ti[3] = zero;
+            tj[0] = _mm256_mul_pd(armJ, cx), tj[1] = _mm256_mul_pd(armJ, cy), tj[2] = _mm256_mul_pd(armJ, cz), tj[3] = zero;
+            if constexpr (Spring)
+                for (int c = 0; c < 3; ++c) {
+                    ti[c] = _mm256_sub_pd(ti[c], moment[c]);
+                    tj[c] = _mm256_add_pd(tj[c], moment[c]);
+                }
+            transpose(ti[0], ti[1], ti[2], ti[3]);
+            transpose(tj[0], tj[1], tj[2], tj[3]);
+        }
         // Each pair's force into its spheres' rows, pair after pair (two pairs of the four may
         // share a sphere): the same sums in the same order for any number of threads.
         __m256d pad = zero;
         transpose(f0, f1, f2, pad);   // f0..pad: the rows (fx, fy, fz, 0) of the four pairs
-        double* F = b.packedForce;
         const __m256d rows[4] = {f0, f1, f2, pad};
-        for (int lane = 0; lane < 4; ++lane) {
-            double* fi = F + 4 * first[k + lane];
-            double* fj = F + 4 * second[k + lane];
+        for (int lane = 0; lane < count; ++lane) {
+            const std::int64_t i = first[k + lane], j = second[k + lane];
+            double* fi = F + 4 * i;
+            double* fj = F + 4 * j;
             _mm256_store_pd(fi, _mm256_add_pd(_mm256_load_pd(fi), rows[lane]));
             _mm256_store_pd(fj, _mm256_sub_pd(_mm256_load_pd(fj), rows[lane]));
-        }
-    }
-    const std::int64_t k = last;
-    // The last pairs of the stretch (fewer than four) in portable code.
-    if (k < end) {
-        HertzBatch tail = b;
-        const std::int64_t q = k - begin;
-        tail.fx += q;
-        tail.fy += q;
-        tail.fz += q;
-        tail.touching += q;
-        contacts += kernel<Friction, Viscous>(tail, k, end);
-        for (std::int64_t t = k; t < end; ++t) {
-            const std::int64_t u = t - begin;
-            double* fi = b.packedForce + 4 * first[t];
-            double* fj = b.packedForce + 4 * second[t];
-            fi[0] += b.fx[u];
-            fi[1] += b.fy[u];
-            fi[2] += b.fz[u];
-            fj[0] -= b.fx[u];
-            fj[1] -= b.fy[u];
-            fj[2] -= b.fz[u];
+            if constexpr (Torque) {
+                double* Ti = T + 4 * i;
+                double* Tj = T + 4 * j;
+                _mm256_store_pd(Ti, _mm256_add_pd(_mm256_load_pd(Ti), ti[lane]));
+                _mm256_store_pd(Tj, _mm256_add_pd(_mm256_load_pd(Tj), tj[lane]));
+            }
         }
     }
     return contacts;
@@ -354,32 +427,19 @@ const char* batchKernel() { return detail::batchUsesPackedRows() ? "avx2" : "por
 
 namespace triaxlab::detail {
 
-void packSpheres(const double* position, const double* velocity, const double* radius, const double* mass, const double* force,
-                 double* packedPosition, double* packedVelocity, double* packedForce, std::int64_t begin, std::int64_t end) {
-    for (std::int64_t i = begin; i < end; ++i) {
-        double* p = packedPosition + 4 * i;
-        double* v = packedVelocity + 4 * i;
-        double* f = packedForce + 4 * i;
-        f[0] = force[3 * i];
-        f[1] = force[3 * i + 1];
-        f[2] = force[3 * i + 2];
-        f[3] = 0;
-        p[0] = position[3 * i];
-        p[1] = position[3 * i + 1];
-        p[2] = position[3 * i + 2];
-        p[3] = radius[i];
-        v[0] = velocity[3 * i];
-        v[1] = velocity[3 * i + 1];
-        v[2] = velocity[3 * i + 2];
-        v[3] = mass[i];
-    }
-}
-
 std::int64_t hertzBatch(const HertzBatch& b, std::int64_t begin, std::int64_t end) {
 #ifdef TRIAXLAB_HAVE_AVX2_KERNEL
     if (batchUsesPackedRows()) {
-        if (b.viscous > 0) return b.withFriction ? avx2Kernel<true, true>(b, begin, end) : avx2Kernel<false, true>(b, begin, end);
-        return b.withFriction ? avx2Kernel<true, false>(b, begin, end) : avx2Kernel<false, false>(b, begin, end);
+        if (b.withSpring)   // with friction (World::computeForces)
+            return b.viscous > 0 ? avx2Kernel<true, true, true, true>(b, begin, end) : avx2Kernel<true, false, true, true>(b, begin, end);
+        if (b.withTorque) {
+            if (b.viscous > 0)
+                return b.withFriction ? avx2Kernel<true, true, true, false>(b, begin, end) : avx2Kernel<false, true, true, false>(b, begin, end);
+            return b.withFriction ? avx2Kernel<true, false, true, false>(b, begin, end) : avx2Kernel<false, false, true, false>(b, begin, end);
+        }
+        if (b.viscous > 0)
+            return b.withFriction ? avx2Kernel<true, true, false, false>(b, begin, end) : avx2Kernel<false, true, false, false>(b, begin, end);
+        return b.withFriction ? avx2Kernel<true, false, false, false>(b, begin, end) : avx2Kernel<false, false, false, false>(b, begin, end);
     }
 #endif
     if (b.viscous > 0) return b.withFriction ? frictionalViscous(b, begin, end) : frictionlessViscous(b, begin, end);

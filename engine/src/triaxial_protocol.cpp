@@ -278,7 +278,11 @@ void TriaxialTest::stepConsolidation() {
     const std::int64_t window = std::max<std::int64_t>(20000, pr.consolidationMaxSteps / 10);
     if (m_consolidatedChecks >= kConvergedChecks) {
         consolidated();
-    } else if (m_servo.stalled(worst, m_stageSteps, bearing, pr.stressTolerance, window)) {
+    } else if (m_servo.stalled(worst, m_stageSteps, bearing, pr.stressTolerance, window) && unbalanced < pr.unbalancedTolerance) {
+        // Stalled only with the grains at rest: while they still rearrange (a loose frictionless
+        // packing creeping at a few kPa), a servo tracks them with a lag that ends when they
+        // settle (seen: 1.02 % off for 40,000 steps at an unbalanced ratio of 0.025, then
+        // consolidated); the step limit below still ends a run that never settles.
         fail(consolidationFailure("stalled", worstWall, worst, unbalanced, m_stageSteps - m_servo.bestAt));
     } else if (m_stageSteps >= pr.consolidationMaxSteps) {
         fail(consolidationFailure("did not converge", worstWall, worst, unbalanced, m_stageSteps));

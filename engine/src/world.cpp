@@ -189,6 +189,7 @@ void World::restart(const WorldState& s) {
     m_particleContacts = s.particleContacts;
     m_neighbours.assign(n, s.pairFirst, s.pairSecond, s.pairHistory);
     m_spinsZero = false;
+    m_torquesZero = false;
     m_historyBeyondShear = anyHoldsMoreThanShear(s.pairHistory);
     m_platenShearBottom = s.platenShearBottom;
     m_platenShearTop = s.platenShearTop;
@@ -309,6 +310,7 @@ void World::findWallCandidates() {
     for (std::int32_t i : m_wallCandidates) {
         m_nearWall[i] = 0;
         m_wallForce[i] = m_bottomF[i] = m_topF[i] = m_bottomK[i] = m_topK[i] = 0;
+        if (static_cast<std::size_t>(i) < p.size()) m_particles.torque[i].setZero();   // no wall torque either
         for (int slot = 0; slot < kSegmentSlots; ++slot) m_segmentOf[static_cast<std::size_t>(i) * kSegmentSlots + slot] = -1;
     }
     m_wallCandidates.clear();
@@ -344,11 +346,25 @@ void World::computeForces() {
         m_historyBeyondShear = true;   // pairs may keep more than their tangential springs
     // Dry Hertz-Mindlin contacts with rotation blocked go to the batch kernel (hertz_batch.h),
     // every other model to the pair-by-pair loop.
-    const HertzNormal* const batchLaw = m_settings.capillary || torque ? nullptr : std::get_if<HertzNormal>(&m_normalLaw);
+    // Dry Hertz-Mindlin contacts go to the batch kernel with rotation blocked, and with free
+    // rotation where its AVX2 version runs.
+    const bool simd = detail::batchUsesPackedRows();
+    const bool rollingSpring = m_settings.rolling == RollingMode::Spring;
+    const bool batchRotation = !torque || (simd && (m_settings.rolling == RollingMode::Free || (rollingSpring && m_settings.friction > 0)));
+    const HertzNormal* const batchLaw = m_settings.capillary || !batchRotation ? nullptr : std::get_if<HertzNormal>(&m_normalLaw);
     if (batchLaw) ++m_profile.batchSteps;
+    // The AVX2 batch kernel reads the spheres' packed rows, filled by the wall loop; the step's
+    // integration then reads them too, unless the membrane adds its forces in between.
+    const bool packed = batchLaw && simd;
+    m_packedTorque = packed && torque;
+    m_integratePacked = packed && !m_walls.membrane.active();
+    if (packed) {
+        const std::size_t n = m_particles.size();
+        if (m_packedRows.size() < 4 * kPackedRows * n + 4) m_packedRows.assign(4 * kPackedRows * n + 4, 0.0);
+    }
 #pragma omp parallel num_threads(m_threads)
     {
-        std::visit([&](const auto& law) { wallForces(law); }, m_wallLaw);
+        std::visit([&](const auto& law) { wallForces(law, packed); }, m_wallLaw);
         if (batchLaw) batchPairForces(*batchLaw, m_settings.friction > 0, record);
         else std::visit([&](const auto& law) {
             flag(m_settings.friction > 0, [&](auto friction) {
@@ -370,21 +386,41 @@ void World::computeForces() {
 }
 
 template <class WallLaw>
-void World::wallForces(const WallLaw& law) {
-    // Inside the parallel region of computeForces: every sphere starts from its wall forces.
+void World::wallForces(const WallLaw& law, bool packed) {
+    // Inside the parallel region of computeForces: every sphere starts from its wall forces,
+    // in its force or, for the AVX2 batch kernel, in its packed rows (filled here in the same
+    // pass; rotation is blocked then, and the torques are zeroed once).
     auto& p = m_particles;
     const std::int64_t n = static_cast<std::int64_t>(p.size());
     // The membrane adds its contacts to the wall force of any sphere (it bulges past the
     // candidates' cylinder): every sphere's starts from zero then.
     const bool membrane = m_walls.membrane.active();
+    const bool packedTorque = packed && m_packedTorque;
+    const bool zeroTorques = !packed || (!packedTorque && !m_torquesZero);
+    const PackedRows rows = packed ? packedRows() : PackedRows{};
 #pragma omp for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
         Vec3 f = Vec3::Zero(), t = Vec3::Zero();
         if (m_nearWall[i]) wallContacts(law, i, f, t);
         else if (membrane) m_wallForce[i] = 0;
-        p.force[i] = f;
-        p.torque[i] = t;
+        if (packed)
+            detail::packSphere(p.position.data()->data(), p.velocity.data()->data(), p.radius[i], p.mass[i], f.data(), rows.position,
+                               rows.velocity, rows.force, i);
+        else p.force[i] = f;
+        if (packedTorque) detail::packSpin(p.angularVelocity.data()->data(), p.inertia[i], t.data(), rows.spin, rows.torque, i);
+        else if (zeroTorques || m_nearWall[i]) p.torque[i] = t;   // rotation blocked: the walls' torques only (the pairs add none)
     }
+#pragma omp single nowait
+    m_torquesZero = packed && !packedTorque;
+}
+
+World::PackedRows World::packedRows() {
+    if (m_packedRows.empty()) return {};
+    // 32-byte aligned: one row is one aligned load.
+    const std::int64_t n = static_cast<std::int64_t>(m_particles.size());
+    const auto base = reinterpret_cast<std::uintptr_t>(m_packedRows.data());
+    double* const position = reinterpret_cast<double*>((base + 31) & ~std::uintptr_t(31));
+    return {position, position + 4 * n, position + 8 * n, position + 12 * n, position + 16 * n};
 }
 
 namespace {
@@ -545,31 +581,20 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
     thread_local std::vector<double> out;
     thread_local std::vector<double> touching;
     thread_local std::vector<double> scratch;
-    // The spheres' packed rows for the AVX2 kernel: this step's positions and velocities, and
-    // the forces, which start from the walls' and are copied back to the spheres at the end.
+    // The spheres' packed rows for the AVX2 kernel (filled by wallForces): this step's
+    // positions and velocities, and the forces, which start from the walls'.
     const std::int64_t n = static_cast<std::int64_t>(p.size());
     const bool packed = detail::batchUsesPackedRows();
-    double* packedPosition = nullptr;
-    double* packedVelocity = nullptr;
-    double* packedForce = nullptr;
-    constexpr std::int64_t kPackBlock = 1024;
-    if (packed) {
-#pragma omp single
-        if (m_packedRows.size() < static_cast<std::size_t>(12 * n + 4)) m_packedRows.assign(static_cast<std::size_t>(12 * n + 4), 0.0);
-        // 32-byte aligned: one row is one aligned load.
-        const auto base = reinterpret_cast<std::uintptr_t>(m_packedRows.data());
-        packedPosition = reinterpret_cast<double*>((base + 31) & ~std::uintptr_t(31));
-        packedVelocity = packedPosition + 4 * n;
-        packedForce = packedVelocity + 4 * n;
-#pragma omp for schedule(static)
-        for (std::int64_t b = 0; b < n; b += kPackBlock)
-            detail::packSpheres(p.position.data()->data(), p.velocity.data()->data(), p.radius.data(), p.mass.data(), p.force.data()->data(),
-                                packedPosition, packedVelocity, packedForce, b, std::min(n, b + kPackBlock));
-    }
-    detail::HertzBatch batch{packedPosition, packedVelocity, packedForce, p.position.data()->data(), p.velocity.data()->data(), p.radius.data(), p.mass.data(),
+    const PackedRows rows = packed ? packedRows() : PackedRows{};
+    double* const packedPosition = rows.position;
+    double* const packedVelocity = rows.velocity;
+    double* const packedForce = rows.force;
+    detail::HertzBatch batch{packedPosition, packedVelocity, packedForce, rows.spin, rows.torque,
+                             p.position.data()->data(), p.velocity.data()->data(), p.radius.data(), p.mass.data(),
                              m_neighbours.first().data(), second.data(), history.data(),
                              4.0 / 3.0 * law.effectiveModulus, 2.0 * law.effectiveModulus, 8.0 * law.effectiveShear,
-                             m_dt, m_settings.friction, m_settings.viscousFactor, friction,
+                             m_dt, m_settings.friction, m_settings.viscousFactor, friction, packed && m_packedTorque,
+                             packed && m_packedTorque && m_settings.rolling == RollingMode::Spring, m_settings.rollingFriction,
                              nullptr, 0, nullptr, nullptr, nullptr, nullptr};
     // Open pairs forget their history, as in pairForces: the frictional kernels zero the
     // springs themselves; the rest (a frictionless kernel's springs, left from an earlier
@@ -585,17 +610,18 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
                 std::int64_t r1 = r0 + 1;
                 while (r1 < runStart[s + 1] && runs[r1].end - runs[r0].begin <= kChunk) ++r1;
                 const std::int64_t begin = runs[r0].begin, end = runs[r1 - 1].end;
-                const std::size_t size = static_cast<std::size_t>(end - begin);
-                if (out.size() < 3 * size) {
-                    out.resize(3 * std::max<std::size_t>(size, kChunk));
-                    touching.resize(std::max<std::size_t>(size, kChunk));
+                // The AVX2 kernel writes its outputs in groups of four.
+                const std::size_t size = static_cast<std::size_t>(end - begin), size4 = (size + 3) / 4 * 4;
+                if (out.size() < 3 * size4) {
+                    out.resize(3 * std::max<std::size_t>(size4, kChunk));
+                    touching.resize(std::max<std::size_t>(size4, kChunk));
                 }
                 batch.fx = out.data();
-                batch.fy = out.data() + size;
-                batch.fz = out.data() + 2 * size;
+                batch.fy = out.data() + size4;
+                batch.fz = out.data() + 2 * size4;
                 batch.touching = touching.data();
-                batch.scratchStride = (static_cast<std::int64_t>(size) + 3) / 4 * 4;
-                if (scratch.size() < static_cast<std::size_t>(11 * batch.scratchStride + 4)) scratch.resize(static_cast<std::size_t>(11 * batch.scratchStride + 4));
+                batch.scratchStride = static_cast<std::int64_t>(size4);
+                if (scratch.size() < static_cast<std::size_t>(14 * batch.scratchStride + 4)) scratch.resize(static_cast<std::size_t>(14 * batch.scratchStride + 4));
                 batch.scratch = reinterpret_cast<double*>((reinterpret_cast<std::uintptr_t>(scratch.data()) + 31) & ~std::uintptr_t(31));
                 contacts += detail::hertzBatch(batch, begin, end);
                 if (clearOpen) {
@@ -628,10 +654,14 @@ void World::batchPairForces(const HertzNormal& law, bool friction, bool record) 
             m_slabContacts[s] = contacts;
         }
     }
-    if (packed) {
-        // The sums back to the spheres (the loops above end with a barrier: all are done).
+    if (packed && !m_integratePacked) {
+        // The sums back to the spheres (the loops above end with a barrier: all are done),
+        // for the membrane to add its forces; otherwise integrate takes them from the rows.
 #pragma omp for schedule(static)
-        for (std::int64_t i = 0; i < n; ++i) force[i] = Vec3(packedForce[4 * i], packedForce[4 * i + 1], packedForce[4 * i + 2]);
+        for (std::int64_t i = 0; i < n; ++i) {
+            force[i] = Vec3(packedForce[4 * i], packedForce[4 * i + 1], packedForce[4 * i + 2]);
+            if (m_packedTorque) p.torque[i] = Vec3(rows.torque[4 * i], rows.torque[4 * i + 1], rows.torque[4 * i + 2]);
+        }
     }
 }
 
@@ -768,6 +798,26 @@ void World::integrate() {
     const double* const radius = p.radius.data();
     // sign(v) with sign(0) = 0, as a factor.
     auto sign = [](double v) { return static_cast<double>((v > 0) - (v < 0)); };
+    const bool packedRotation = m_integratePacked && m_packedTorque && rotate;
+    if (m_integratePacked && (!rotate || packedRotation)) {
+        // After the AVX2 batch kernel: from its packed rows, the same arithmetic.
+        const PackedRows rows = packedRows();
+        detail::PackedStep packedStep{rows.position, rows.velocity, rows.force, atBuild, position, velocity, p.force.data()->data(), dt, alpha};
+        if (packedRotation) {
+            packedStep.packedSpin = rows.spin;
+            packedStep.packedTorque = rows.torque;
+            packedStep.spin = p.angularVelocity.data()->data();
+            packedStep.rotation = p.rotation.data()->data();
+            packedStep.torque = p.torque.data()->data();
+        }
+        constexpr std::int64_t kBlock = 1024;
+#pragma omp parallel for schedule(static) num_threads(m_threads) reduction(max : maxDisp2) reduction(+ : unstable)
+        for (std::int64_t b = 0; b < n; b += kBlock) {
+            const detail::PackedStepCheck check = detail::integratePacked(packedStep, b, std::min(n, b + kBlock));
+            maxDisp2 = std::max(maxDisp2, check.maxDisplacement2);
+            unstable += check.unstable;
+        }
+    } else
 #pragma omp parallel for schedule(static) num_threads(m_threads) reduction(max : maxDisp2) reduction(+ : unstable)
     for (std::int64_t i = 0; i < n; ++i) {
         const double scale = dt / mass[i];
@@ -789,7 +839,7 @@ void World::integrate() {
         const double step2 = speed2 * dt * dt;
         unstable += !(step2 < 0.01 * radius[i] * radius[i]);
     }
-    if (rotate) {
+    if (rotate && !packedRotation) {   // (after a batch step, done above from the packed rows)
         const double* const torque = p.torque.data()->data();
         double* const spin = p.angularVelocity.data()->data();
         double* const turned = p.rotation.data()->data();
@@ -804,6 +854,8 @@ void World::integrate() {
                 turned[k] += spin[k] * dt;
             }
         }
+    }
+    if (rotate) {
         m_spinsZero = false;
     } else if (!m_spinsZero) {
         // Rotation blocked: no sphere spins (once set, they stay zero while it is blocked).

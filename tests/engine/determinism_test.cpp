@@ -2,6 +2,8 @@
 // and 2 threads (the idea of Box2D's test_determinism.c).
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <cstring>
 
 #include "test_support.h"
@@ -42,22 +44,29 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalStates) {
 }
 
 TEST(Determinism, TheSimdBatchKernelKeepsOneAndTwoThreadsIdentical) {
-    // Rotation blocked, dry Hertz-Mindlin: the batch kernel (hertz_batch.h) does the pairs.
-    SimulationConfig c = test::smallSpecimen();
-    c.contact.rolling = "blocked";
-    c.protocol.preparationFriction = 0.25;
-    c.boundary.lateral = "segmented";
-    std::uint64_t hashes[2];
-    for (int threads : {1, 2}) {
-        TriaxialTest t(c);
-        t.world().setThreads(threads, 1);
-        while (t.stage() == Stage::Generation || t.stage() == Stage::Consolidation) t.advance(100000, true);
-        ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
-        t.advance(3000);
-        ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
-        hashes[threads - 1] = hashState(t.world());
+    // Dry Hertz-Mindlin, rotation blocked, free or with the rolling spring: the batch kernel
+    // (hertz_batch.h) does the pairs while shearing (the last two in its AVX2 version only),
+    // the torques and moments too.
+    for (const std::string rolling : {"blocked", "free", "rrlinear"}) {
+        SimulationConfig c = test::smallSpecimen();
+        c.contact.rolling = rolling;
+        c.protocol.preparationFriction = 0.25;
+        c.boundary.lateral = "segmented";
+        std::uint64_t hashes[2];
+        for (int threads : {1, 2}) {
+            TriaxialTest t(c);
+            t.world().setThreads(threads, 1);
+            while (t.stage() == Stage::Generation || t.stage() == Stage::Consolidation) t.advance(100000, true);
+            ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
+            const std::int64_t before = t.world().profile().batchSteps, steps = t.world().stepCount();
+            t.advance(3000);
+            ASSERT_EQ(t.stage(), Stage::Shearing) << t.failure();
+            const bool batched = rolling == "blocked" || std::string(batchKernel()) == "avx2";
+            EXPECT_EQ(t.world().profile().batchSteps - before, batched ? t.world().stepCount() - steps : 0) << rolling;
+            hashes[threads - 1] = hashState(t.world());
+        }
+        EXPECT_EQ(hashes[0], hashes[1]) << rolling;
     }
-    EXPECT_EQ(hashes[0], hashes[1]);
 }
 
 TEST(Determinism, ContactYieldAndLiquidBridgesKeepOneAndTwoThreadsIdentical) {

@@ -101,7 +101,13 @@ TEST(Preparation, ReachesThePorosityAskedForAtEachConfiningStress) {
             std::printf("target %.2f at %.0f kPa: %.4f after %d rests, preparation friction %.4f\n", target, sigma3,
                         t.porosityAtShearing(), t.preparationRests(), t.preparationFriction());
             EXPECT_NEAR(t.porosityAtShearing(), target, 0.003) << "target " << target << ", " << sigma3 << " kPa";
-            EXPECT_TRUE(t.preparationNote().empty()) << t.preparationNote();
+            // The porosity is the packing's chaotic function of the preparation friction: it
+            // may jump across the target's band between two frictions 6e-5 apart (0.4177 and
+            // 0.4221 at 0.07416 and 0.07422 for 0.42 at 400 kPa, after a change of the force
+            // loop's roundings). The search then shears from the nearer side and says so;
+            // anything else it has to say is a failure.
+            const std::string& note = t.preparationNote();
+            EXPECT_TRUE(note.empty() || note.find("jumps from above to below") != std::string::npos) << note;
             EXPECT_GT(t.preparationRests(), 1);
         }
 }

@@ -75,7 +75,8 @@ TestCurve curveOf(const std::vector<Measurement>& measurements);
 /// when the error has stayed above the tolerance without improving on its best by 1 % for a
 /// window of steps since every wall first bore: the servos have stopped approaching the
 /// target (lumpy stress on a wall that holds a few large grains, a wall that keeps losing and
-/// finding its last contact), and more steps will not help.
+/// finding its last contact), and more steps will not help. The test asks it only while the
+/// grains are at rest (the unbalanced force within its tolerance).
 struct ServoProgress {
     double best = 1e300;
     std::int64_t bestAt = 0;

@@ -178,7 +178,10 @@ public:
     std::size_t memoryBytes() const;
     /// Verlet skin [m].
     double skin() const { return m_skin; }
-    void setSkin(double skin) { m_skin = skin; }
+    void setSkin(double skin) {
+        m_skin = skin;
+        m_needRebuild = true;   // the list was built for the old skin
+    }
 
 private:
     void updateNeighbours();
@@ -191,7 +194,18 @@ private:
     void pairForces(const Normal& law, bool record);
     void batchPairForces(const HertzNormal& law, bool friction, bool record);
     template <class WallLaw>
-    void wallForces(const WallLaw& law);
+    void wallForces(const WallLaw& law, bool packed);
+    /// The batch kernel's packed rows in m_packedRows (hertz_batch.h): 4 doubles per sphere
+    /// each, 32-byte aligned; null before the first batch step.
+    struct PackedRows {
+        double* position = nullptr;   ///< x, y, z, R
+        double* velocity = nullptr;   ///< vx, vy, vz, m
+        double* force = nullptr;      ///< fx, fy, fz, 0
+        double* spin = nullptr;       ///< wx, wy, wz, I (used with free rotation)
+        double* torque = nullptr;     ///< tx, ty, tz, 0 (used with free rotation)
+    };
+    static constexpr std::size_t kPackedRows = 5;   ///< rows per sphere in m_packedRows
+    PackedRows packedRows();
     template <class WallLaw>
     void wallContacts(const WallLaw& law, std::int64_t i, Vec3& force, Vec3& torque);
     void evaluatePairForces() const;
@@ -210,6 +224,13 @@ private:
     /// Every angular velocity is zero (set by a step with rotation blocked; the next rotating
     /// step or a restart clears it).
     bool m_spinsZero = false;
+    /// Every torque but the wall candidates' is zero (set by a batch step with packed rows and
+    /// rotation blocked, which then writes only theirs).
+    bool m_torquesZero = false;
+    /// This step's forces are in the packed rows, and integrate reads them there.
+    bool m_integratePacked = false;
+    /// This step's batch kernel works with free rotation: spins and torques in packed rows too.
+    bool m_packedTorque = false;
     double m_bridgeVolume = 0;
     StepSettings m_settings;
     StepProfile m_profile;
