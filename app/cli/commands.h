@@ -110,6 +110,7 @@ struct ModelOptions {
     std::string cache = ".triaxlab-cache";
     int cores = 0;
     int maxEvaluations = 30;
+    int noisePackings = 3;                         ///< diagnose: other packings of the noise model
     bool fullSpecimen = false;                     ///< ignore the config's calibration specimen
     bool quiet = false;
 };

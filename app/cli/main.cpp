@@ -158,6 +158,10 @@ int main(int argc, char** argv) {
     auto* diagCmd = app.add_subcommand("diagnose", "Calibrate the free parameters, then rank the missing physical effects by the residual each explains");
     modelOptions(diagCmd, diag);
     diagCmd->add_option("--effects", diag.effects, "Candidate effects (default: every effect the model lacks)")->delimiter(',');
+    diagCmd->add_option("--noise-packings", diag.noisePackings,
+                        "Other packings of the calibrated model that measure its scatter (the noise model; 1 = the single-packing "
+                        "scatter and the explained-share rule of earlier versions)")
+        ->capture_default_str()->check(CLI::Range(1, 64));
     auto* calCmd = app.add_subcommand("calibrate", "Fit the free parameters (and an added effect) to a measurement set");
     modelOptions(calCmd, cal);
     calCmd->add_option("--add", cal.add, "Effect to add and calibrate with the parameters");

@@ -36,6 +36,7 @@ io::ModelRequest modelRequest(const ModelOptions& o) {
     r.cache = o.cache;
     r.cores = o.cores;
     r.maxEvaluations = o.maxEvaluations;
+    r.noisePackings = o.noisePackings;
     if (!o.quiet) r.log = [](const std::string& s) { std::cerr << s << std::endl; };
     return r;
 }
@@ -47,8 +48,15 @@ int diagnoseCommand(const ModelOptions& o) {
     json out = io::diagnoseMeasurements(modelRequest(o), &d);
     out["particles_note"] = o.fullSpecimen ? "full specimen" : "calibration specimen (calibration.* of the config)";
     io::writeFileAtomically(o.json, out.dump(2) + "\n");
-    std::printf("error %.4f as given, %.4f after calibrating (seed-to-seed scatter %.4f)", d.errorBefore, d.errorCalibrated, d.seedScatter);
-    for (const auto& [p, v] : d.calibration.parameters) std::printf(" %s=%.4g", p.c_str(), v);
+    std::printf("error %.4f as given, %.4f after calibrating (seed-to-seed scatter %.4f", d.errorBefore, d.errorCalibrated, d.seedScatter);
+    if (d.noise.ok())
+        std::printf(" over %d packings; chi^2 %.2f times the scatter's, limit %.2f", d.noise.packings, d.noise.ratio, d.noise.ratioLimit);
+    std::printf(")");
+    for (std::size_t k = 0; k < d.calibration.parameters.size(); ++k) {
+        const auto& [p, v] = d.calibration.parameters[k];
+        std::printf(" %s=%.4g", p.c_str(), v);
+        if (k < d.parameterErrors.size() && d.parameterErrors[k] > 0) std::printf(" +- %.2g", d.parameterErrors[k]);
+    }
     std::printf("\n");
     int rank = 1;
     for (const io::EffectScore& s : d.ranking) {
@@ -61,7 +69,14 @@ int diagnoseCommand(const ModelOptions& o) {
             std::printf("-. %-20s not ranked     (no probe ran)\n   %s\n", s.effect.c_str(), s.why.c_str());
             continue;
         }
-        std::printf("%d. %-20s explains %5.1f %%  (%s)\n   %s\n", rank++, s.effect.c_str(), 100 * s.explained, probe, s.why.c_str());
+        char pValue[32];
+        if (s.pValue < 1e-4) std::snprintf(pValue, sizeof pValue, "p < 1e-4");
+        else std::snprintf(pValue, sizeof pValue, "p = %.2g", s.pValue);
+        if (d.noise.ok())
+            std::printf("%d. %-20s explains %5.1f %%  significance %6.1f, %-9s first on %3.0f %% of the packings  (%s)\n   %s\n",
+                        rank++, s.effect.c_str(), 100 * s.explained, s.significance, pValue, 100 * s.rankConfidence, probe, s.why.c_str());
+        else
+            std::printf("%d. %-20s explains %5.1f %%  (%s)\n   %s\n", rank++, s.effect.c_str(), 100 * s.explained, probe, s.why.c_str());
         for (const auto& p : s.fingerprint)
             if (p.contains("retried")) std::printf("   probe %s\n", p["retried"].get<std::string>().c_str());
     }

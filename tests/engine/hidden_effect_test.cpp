@@ -67,7 +67,7 @@ void diagnoseHidden(const HiddenEffect& hidden) {
     for (std::size_t k = 0; k < measured.size(); ++k) own.push_back(io::compareTest(curveOf(synthetic.tests[k].measurements), measured[k]));
     const double floor = io::overallError(own);
 
-    const fs::path cache = fs::temp_directory_path() / ("triaxlab_hidden_" + hidden.effect);
+    const fs::path cache = fs::temp_directory_path() / ("triaxlab_hidden_" + (hidden.effect.empty() ? std::string("none") : hidden.effect));
     fs::remove_all(cache);
     io::ModelEvaluator model(io::loadConfig(kPreset, baseline), measured, cache.string(), 1);
     const std::vector<io::FreeParameter> free{io::freeParameter("material.shear_modulus_Pa"),
@@ -76,10 +76,23 @@ void diagnoseHidden(const HiddenEffect& hidden) {
     options.calibration.maxEvaluations = 20;
     const io::Diagnosis d = io::diagnose(model, free, options);
     ASSERT_FALSE(d.ranking.empty());
-    std::cout << hidden.effect << " hidden: error " << d.errorBefore << " as given, " << d.errorCalibrated
-              << " with G and mu calibrated (seed scatter " << d.seedScatter << ")\n";
+    std::cout << (hidden.effect.empty() ? "no effect" : hidden.effect) << " hidden: error " << d.errorBefore << " as given, "
+              << d.errorCalibrated << " with G and mu calibrated (seed scatter " << d.seedScatter << ", chi^2 ratio " << d.noise.ratio
+              << " against a limit of " << d.noise.ratioLimit << " over " << d.noise.packings << " packings, " << d.noise.directions
+              << " directions)\n";
     for (const io::EffectScore& s : d.ranking)
-        std::cout << "  " << s.effect << " explains " << s.explained << " at " << s.strength << " " << s.unit << "\n";
+        std::cout << "  " << s.effect << " explains " << s.explained << " at " << s.strength << " " << s.unit << ", significance "
+                  << s.significance << " (p " << s.pValue << ", variance factor " << s.varianceFactor << "), first on "
+                  << s.rankConfidence << " of the packings\n";
+    std::cout << "  verdict " << d.verdict << ": " << d.conclusion << "\n";
+    if (hidden.effect.empty()) {
+        // The control: the truth is the baseline itself on another packing, so the residual is
+        // two packings' difference and the measurement noise; the diagnosis must say that no
+        // effect is needed.
+        EXPECT_EQ(d.verdict, "within_scatter") << d.conclusion;
+        fs::remove_all(cache);
+        return;
+    }
     // The truth ranks first, or the diagnosis says that the residual it is left with after
     // calibrating G and mu is within the model's own seed-to-seed scatter, and so claims no
     // effect it cannot tell from the packing's randomness. At 432 spheres the platen-friction
@@ -87,6 +100,16 @@ void diagnoseHidden(const HiddenEffect& hidden) {
     // ranked first, 54 %) on one packing, 0.049 against 0.129 (nothing above 1 %) on the
     // packing of the paired platen servo. Which effect a residual inside the scatter points to
     // is chance; scoring against the scatter of several packings is the diagnosis issue's.
+    // The verdict never claims a wrong effect: "add" names the truth, and "indistinguishable"
+    // has it among its two. (Scored against three other packings at 432 spheres, the truths'
+    // fits are rarely significant: the scatter's variance along their directions is 6-80 times
+    // that of independent points; docs/measurements-and-diagnosis.md.)
+    if (d.verdict == "add") {
+        EXPECT_EQ(d.ranking.front().effect, hidden.effect) << d.conclusion;
+    }
+    if (d.verdict == "indistinguishable") {
+        EXPECT_TRUE(d.ranking.front().effect == hidden.effect || d.rival == hidden.effect) << d.conclusion;
+    }
     const bool found = d.ranking.front().effect == hidden.effect;
     const bool withinScatter = d.seedScatter > 0 && d.errorCalibrated < 1.5 * d.seedScatter;
     if (!found) {
@@ -130,6 +153,10 @@ void diagnoseHidden(const HiddenEffect& hidden) {
     }
     EXPECT_EQ(cal.errorAfter, cal.bestHistory.back());
     fs::remove_all(cache);
+}
+
+TEST(HiddenEffect, NoneIsNeededWhenTheTruthIsTheModelOnAnotherPacking) {
+    diagnoseHidden({"", {"specimen.seed=11"}, "[50,150,400]", false});
 }
 
 TEST(HiddenEffect, RollingResistanceRanksFirstAndAddingItCutsTheError) {

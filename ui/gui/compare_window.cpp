@@ -392,7 +392,9 @@ void CompareWindow::diagnose() {
 void CompareWindow::showDiagnosis(const io::Diagnosis& d, std::vector<plots::Fingerprint> fingerprints) {
     m_fingerprints = std::move(fingerprints);
     m_ranking->clear();
-    const QStringList header{"effect", "explains", "best probe", "why"};
+    const bool noise = d.noise.ok();
+    const QStringList header = noise ? QStringList{"effect", "explains", "significance", "p-value", "first on", "best probe", "why"}
+                                     : QStringList{"effect", "explains", "best probe", "why"};
     m_ranking->setColumnCount(header.size());
     m_ranking->setHorizontalHeaderLabels(header);
     m_ranking->setRowCount(static_cast<int>(d.ranking.size()));
@@ -401,17 +403,30 @@ void CompareWindow::showDiagnosis(const io::Diagnosis& d, std::vector<plots::Fin
         const int r = static_cast<int>(i);
         m_ranking->setItem(r, 0, cell(QString::fromStdString(s.effect)));
         m_ranking->setItem(r, 1, cell(s.probed ? QString("%1 %").arg(100 * s.explained, 0, 'f', 0) : QString("not probed")));
-        m_ranking->setItem(r, 2, cell(s.probed ? QString("%1 %2").arg(s.strength, 0, 'g', 3).arg(s.unit == "-" ? QString() : QString::fromStdString(s.unit))
-                                               : QString("none ran")));
-        m_ranking->setItem(r, 3, cell(QString::fromStdString(s.why)));
+        int c = 2;
+        if (noise) {
+            m_ranking->setItem(r, c++, cell(s.probed ? QString::number(s.significance, 'f', 1) : QString()));
+            m_ranking->setItem(r, c++, cell(!s.probed ? QString() : s.pValue < 1e-4 ? QString("< 1e-4") : QString::number(s.pValue, 'g', 2)));
+            m_ranking->setItem(r, c++, cell(s.probed ? QString("%1 % of %2 packings").arg(100 * s.rankConfidence, 0, 'f', 0).arg(d.noise.packings + 1)
+                                                     : QString()));
+        }
+        m_ranking->setItem(r, c++, cell(s.probed ? QString("%1 %2").arg(s.strength, 0, 'g', 3).arg(s.unit == "-" ? QString() : QString::fromStdString(s.unit))
+                                                 : QString("none ran")));
+        m_ranking->setItem(r, c, cell(QString::fromStdString(s.why)));
     }
     m_ranking->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     m_saveFingerprints->setEnabled(!m_fingerprints.empty());
     m_tabs->setCurrentWidget(m_ranking->parentWidget());
     if (!m_fingerprints.empty()) m_ranking->setCurrentCell(0, 0);   // the top-ranked effect's fingerprint
     else replaceChart(m_fingerprintView, new QtCharts::QChart);
-    setBusy(false, QString("error %1 as given, %2 calibrated (seed scatter %3): %4")
-                       .arg(d.errorBefore, 0, 'f', 3).arg(d.errorCalibrated, 0, 'f', 3).arg(d.seedScatter, 0, 'f', 3)
+    QString calibrated;
+    for (std::size_t k = 0; k < d.calibration.parameters.size(); ++k) {
+        calibrated += QString(" %1 = %2").arg(QString::fromStdString(d.calibration.parameters[k].first)).arg(d.calibration.parameters[k].second, 0, 'g', 4);
+        if (k < d.parameterErrors.size() && d.parameterErrors[k] > 0) calibrated += QString(" \u00b1 %1").arg(d.parameterErrors[k], 0, 'g', 2);
+    }
+    setBusy(false, QString("error %1 as given, %2 calibrated (%3; seed scatter %4%5): %6")
+                       .arg(d.errorBefore, 0, 'f', 3).arg(d.errorCalibrated, 0, 'f', 3).arg(calibrated.trimmed()).arg(d.seedScatter, 0, 'f', 3)
+                       .arg(noise ? QString(" over %1 packings").arg(d.noise.packings) : QString())
                        .arg(QString::fromStdString(d.conclusion)));
     emit finished();
 }

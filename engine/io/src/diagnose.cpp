@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <limits>
 #include <unsupported/Eigen/LevenbergMarquardt>
+#include <unsupported/Eigen/SpecialFunctions>
 #include <sstream>
 
 #include "triaxlab/io/config_json.h"
@@ -512,6 +513,104 @@ std::string joinTop(const std::vector<Change>& c, std::size_t count) {
 
 }  // namespace
 
+namespace {
+
+// One packing's per-point variance, averaged along each curve (each test's q and eps_v halves
+// of the residual) over a window of +-w points: with k = 3 packings a single point's variance
+// has 2 degrees of freedom, its neighbours' are nearly the same quantity. A floor of 5 % of
+// the curve's mean keeps the first points (where every curve starts at zero) from weighing
+// without limit.
+std::vector<double> pooledVariance(const std::vector<double>& variance, std::size_t tests) {
+    std::vector<double> pooled(variance.size(), 0.0);
+    if (tests == 0 || variance.empty()) return pooled;
+    const std::size_t perTest = variance.size() / tests, half = perTest / 2;
+    const std::size_t window = std::max<std::size_t>(2, half / 10);
+    for (std::size_t block = 0; block < 2 * tests; ++block) {
+        const std::size_t begin = block * half, end = begin + half;
+        double mean = 0;
+        for (std::size_t i = begin; i < end; ++i) mean += variance[i] / double(half);
+        for (std::size_t i = begin; i < end; ++i) {
+            const std::size_t lo = i >= begin + window ? i - window : begin, hi = std::min(end, i + window + 1);
+            double sum = 0;
+            for (std::size_t k = lo; k < hi; ++k) sum += variance[k];
+            pooled[i] = std::max(sum / double(hi - lo), 0.05 * mean);
+        }
+    }
+    return pooled;
+}
+
+// Where two effects' changes of the residual (whitened, beyond re-tuning) differ: the test
+// that carries most of the difference, and whether a test outside the measured ones would
+// separate them better (the difference growing towards the highest or lowest confining
+// stress, or towards the end of the strain range).
+std::string separatingTest(const Eigen::VectorXd& difference, const std::vector<TestComparison>& tests) {
+    const std::size_t count = tests.size();
+    if (count == 0 || difference.size() == 0) return "";
+    const std::size_t perTest = static_cast<std::size_t>(difference.size()) / count, half = perTest / 2;
+    const double total = difference.squaredNorm();
+    if (!(total > 0) || half == 0) return "";
+    std::vector<double> share(count, 0.0);
+    double late = 0;   // the last quarter of each curve
+    for (std::size_t t = 0; t < count; ++t)
+        for (std::size_t k = 0; k < perTest; ++k) {
+            const double v = difference[static_cast<Eigen::Index>(t * perTest + k)];
+            share[t] += v * v / total;
+            if (k % half >= half - half / 4) late += v * v / total;
+        }
+    const std::size_t top = static_cast<std::size_t>(std::max_element(share.begin(), share.end()) - share.begin());
+    char buf[320];
+    std::snprintf(buf, sizeof buf, "they differ most at %s kPa (%.0f %% of their difference)", number(tests[top].sigma3_kPa).c_str(),
+                  100 * share[top]);
+    std::string text = buf;
+    bool rising = count > 1, falling = count > 1;
+    for (std::size_t t = 1; t < count; ++t) {
+        const bool up = tests[t].sigma3_kPa > tests[t - 1].sigma3_kPa;
+        rising = rising && (up ? share[t] > share[t - 1] : share[t] < share[t - 1]);
+        falling = falling && (up ? share[t] < share[t - 1] : share[t] > share[t - 1]);
+    }
+    double lowest = tests[0].sigma3_kPa, highest = tests[0].sigma3_kPa;
+    for (const TestComparison& t : tests) lowest = std::min(lowest, t.sigma3_kPa), highest = std::max(highest, t.sigma3_kPa);
+    if (rising) text += "; the difference grows with the confining stress: a test above " + number(highest) + " kPa would separate them";
+    else if (falling) text += "; the difference grows as the confining stress falls: a test below " + number(lowest) + " kPa would separate them";
+    if (late > 0.5) {
+        std::snprintf(buf, sizeof buf, "; %.0f %% of it lies in the last quarter of the strain range: a longer strain range would separate them",
+                      100 * late);
+        text += buf;
+    } else if (!rising && !falling) {
+        text += "; more packings (calibration.seeds) or a finer calibration specimen lower the scatter that hides it";
+    }
+    return text;
+}
+
+// One-sided p-value of a significance z^2 (the effect's strength share is never negative):
+// half the two-sided tail of chi^2 with one degree of freedom, or, when the variance it is
+// scaled by was estimated from `dof` degrees of freedom (the packings), of F(1, dof), i.e.
+// Student's t with dof degrees of freedom: P(|T| > t) = I_{dof / (dof + t^2)}(dof / 2, 1 / 2).
+double oneSidedP(double z2, int dof) {
+    if (!(z2 > 0)) return 1.0;
+    if (dof <= 0) return 0.5 * std::erfc(std::sqrt(z2 / 2));
+    const double nu = dof;
+    const Eigen::ArrayXd a = Eigen::ArrayXd::Constant(1, nu / 2), b = Eigen::ArrayXd::Constant(1, 0.5),
+                         x = Eigen::ArrayXd::Constant(1, nu / (nu + z2));
+    return 0.5 * Eigen::betainc(a, b, x)(0);
+}
+
+// The quantile of chi^2 with `dof` (not necessarily whole) degrees of freedom at `level`:
+// P(chi^2 < x) = P(dof / 2, x / 2), the regularised incomplete gamma, by bisection.
+double chi2Quantile(double level, double dof) {
+    double lo = 0, hi = std::max(10.0, 10 * dof);
+    const Eigen::ArrayXd a = Eigen::ArrayXd::Constant(1, dof / 2);
+    auto cdf = [&](double x) { return Eigen::igamma(a, Eigen::ArrayXd::Constant(1, x / 2))(0); };
+    while (cdf(hi) < level) hi *= 2;
+    for (int k = 0; k < 100; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (cdf(mid) < level ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
 Probe probeEffect(const EvaluateFn& evaluate, const EffectInfo& effect, double strength, const std::vector<double>& others,
                   const std::vector<std::string>& at, const Evaluation& reference, double upscaling) {
     auto overridesFor = [&](double s, const std::string& specimen) {
@@ -601,21 +700,77 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
     if (!star.ok) throw std::runtime_error("the calibrated model does not run: " + star.failure);
     const Eigen::VectorXd r = asVector(star.residual);
 
-    // 1b. The resolution: the same calibrated model on another random packing.
-    {
+    // 1b. The resolution: the same calibrated model on other random packings (the noise
+    // model), seeds after the calibration's own.
+    const int calibrationPackings = std::max(1, model.base().calibration.seeds);
+    const double K = calibrationPackings;
+    const double measuredDraw = options.measuredSpecimenScatters ? 1.0 : 0.0;
+    const std::size_t testCount = star.tests.size();
+    std::vector<Eigen::VectorXd> others;
+    for (int j = 0; j < std::max(1, options.noisePackings); ++j) {
         std::vector<std::string> o = d.calibration.bestOverrides;
-        o.push_back("specimen.seed=" + std::to_string(model.base().specimen.seed + std::max(1, model.base().calibration.seeds)));
-        say("seed-to-seed scatter of the calibrated model");
+        const std::int64_t seed = model.base().specimen.seed + calibrationPackings + j;
+        o.push_back("specimen.seed=" + std::to_string(seed));
+        say("seed-to-seed scatter of the calibrated model: packing " + std::to_string(j + 1) + " of " +
+            std::to_string(std::max(1, options.noisePackings)) + " (seed " + std::to_string(seed) + ")");
         const Evaluation other = model.evaluate(o);
-        if (other.ok && other.residual.size() == star.residual.size()) {
-            std::vector<double> difference(star.residual.size());
-            for (std::size_t i = 0; i < difference.size(); ++i) difference[i] = other.residual[i] - star.residual[i];
-            // other - mean of k has the variance of one packing times (1 + 1/k); the mean of k
-            // packings scatters by one packing's sigma / sqrt(k).
-            const double k = std::max(1, model.base().calibration.seeds);
-            d.seedScatter = residualError(difference, star.tests.size()) / std::sqrt(1.0 + 1.0 / k) / std::sqrt(k);
+        if (!other.ok || other.residual.size() != star.residual.size()) {
+            say("  that packing does not run: " + other.failure);
+            continue;
         }
+        others.push_back(asVector(other.residual));
+        d.noise.seeds.push_back(seed);
+        d.noise.residuals.push_back(other.residual);
     }
+    const int m = static_cast<int>(others.size());
+    // Whitening weights 1 / sd of the scored residual (ones without a noise model), and the
+    // residual the effects are scored on. With a noise model that is the mean over the other
+    // packings: the fingerprints are differences on the calibration's packing, whose chaos
+    // the calibrated residual shares (a change that merely redraws the trajectory would look
+    // like a fit to it); the other packings' chaos is independent of theirs.
+    Eigen::VectorXd w = Eigen::VectorXd::Ones(r.size());
+    Eigen::VectorXd scored = r;
+    std::vector<Eigen::VectorXd> deviations;
+    // The scored residual's variance in units of one packing's: the mean of m packings, and
+    // the measured specimen, one more draw of a packing (DiagnoseOptions::measuredSpecimenScatters).
+    const double inPackings = 1.0 / std::max(1, m) + measuredDraw;
+    if (m >= 2) {
+        Eigen::VectorXd mean = Eigen::VectorXd::Zero(r.size());
+        for (const Eigen::VectorXd& e : others) mean += e / m;
+        std::vector<double> variance(static_cast<std::size_t>(r.size()), 0.0);
+        double scatter2 = 0;
+        for (const Eigen::VectorXd& e : others) {
+            deviations.push_back(e - mean);
+            for (Eigen::Index i = 0; i < r.size(); ++i) variance[static_cast<std::size_t>(i)] += deviations.back()[i] * deviations.back()[i] / (m - 1);
+            const std::vector<double> dev(deviations.back().data(), deviations.back().data() + deviations.back().size());
+            const double e1 = residualError(dev, testCount);
+            scatter2 += e1 * e1 / (m - 1);
+            d.noise.deviations.push_back(dev);
+        }
+        // One packing's distance from the mean of packings; the mean of K scatters by 1 / sqrt(K).
+        d.seedScatter = std::sqrt(scatter2) / std::sqrt(K);
+        d.noise.residualScatter = std::sqrt(scatter2 * inPackings);
+        const std::vector<double> pooled = pooledVariance(variance, testCount);
+        double overall = 0;
+        for (double v : pooled) overall += v / double(pooled.size());
+        if (overall > 0) {
+            d.noise.sd.resize(pooled.size());
+            for (std::size_t i = 0; i < pooled.size(); ++i) {
+                d.noise.sd[i] = std::sqrt(std::max(pooled[i], 1e-6 * overall) * inPackings);
+                w[static_cast<Eigen::Index>(i)] = 1.0 / d.noise.sd[i];
+            }
+            d.noise.packings = m;
+            scored = mean;
+        }
+    } else if (m == 1) {
+        // One packing only: its distance from the diagnosed one. other - mean of K has the
+        // variance of one packing times (1 + 1/K); the mean of K scatters by sigma / sqrt(K).
+        std::vector<double> diff(star.residual.size());
+        for (std::size_t i = 0; i < diff.size(); ++i) diff[i] = d.noise.residuals[0][i] - star.residual[i];
+        d.seedScatter = residualError(diff, testCount) / std::sqrt(1.0 + 1.0 / K) / std::sqrt(K);
+    }
+    const bool noise = d.noise.ok();
+    const Eigen::VectorXd rw = w.cwiseProduct(scored);
 
     // 2. What re-tuning can do: sensitivities of the residual to each free parameter.
     std::vector<double> x;
@@ -630,15 +785,96 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         if (e.ok && e.residual.size() == star.residual.size()) J.col(static_cast<Eigen::Index>(k)) = (asVector(e.residual) - r) / h;
         else J.col(static_cast<Eigen::Index>(k)).setZero();
     }
-    // P v = v - Q Q^T v over the columns that carry information.
+    // The parameters that carry information (a failed sensitivity run leaves a zero column).
+    std::vector<Eigen::Index> identified;
+    for (Eigen::Index k = 0; k < J.cols(); ++k)
+        if (J.col(k).norm() > 0) identified.push_back(k);
+    Eigen::MatrixXd Ji(r.size(), static_cast<Eigen::Index>(identified.size()));
+    for (std::size_t c = 0; c < identified.size(); ++c) Ji.col(static_cast<Eigen::Index>(c)) = J.col(identified[c]);
+    const Eigen::MatrixXd Jw = w.asDiagonal() * Ji;
+    // P v = v - Q Q^T v over the span of the whitened sensitivities (its numerical rank).
     Eigen::MatrixXd Q(r.size(), 0);
-    if (J.cols() > 0 && J.norm() > 0) {
-        Eigen::HouseholderQR<Eigen::MatrixXd> qr(J);
-        Q = qr.householderQ() * Eigen::MatrixXd::Identity(r.size(), J.cols());
+    int rank = 0;
+    if (Jw.cols() > 0) {
+        const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Jw);
+        rank = static_cast<int>(qr.rank());
+        Q = Eigen::MatrixXd(qr.householderQ()).leftCols(rank);
     }
     auto project = [&](const Eigen::VectorXd& v) { return Eigen::VectorXd(v - Q * (Q.transpose() * v)); };
-    const Eigen::VectorXd pr = project(r);
+    const Eigen::VectorXd pr = project(rw);
     const double remaining = pr.squaredNorm();
+    // The scatter's variance along a unit direction u of the whitened residual, over 1 (what
+    // independent points with the pooled variances give): from the packings' deviations.
+    auto varianceAlong = [&](const Eigen::VectorXd& u) {
+        if (!noise) return 1.0;
+        double v = 0;
+        for (const Eigen::VectorXd& dev : deviations) {
+            const double a = u.dot(w.cwiseProduct(dev));
+            v += a * a * inPackings / (m - 1);
+        }
+        return v;
+    };
+    double reference = 0;   // E |P W n|^2 of the scatter itself
+    double placebo = 0;     // the mean fall of chi^2 of the placebo fingerprints
+    double scatterRatio = options.scatterRatio;
+    if (noise) {
+        // The scatter's covariance (whitened, projected) from the packings: its trace is the
+        // expected chi^2, and trace^2 / trace(C^2) the number of independent directions it
+        // spreads over (Satterthwaite), at most m - 1 from m packings. A chi^2 over that many
+        // directions, divided by their number, exceeds its 95 % quantile by chance 1 time in 20.
+        Eigen::MatrixXd gram(m, m);
+        std::vector<Eigen::VectorXd> projected;
+        for (const Eigen::VectorXd& dev : deviations) projected.push_back(project(w.cwiseProduct(dev)));
+        for (int a = 0; a < m; ++a)
+            for (int b = 0; b < m; ++b) gram(a, b) = projected[a].dot(projected[b]) * inPackings / (m - 1);
+        reference = gram.trace();
+        const double square = (gram * gram).trace();
+        d.noise.directions = square > 0 ? reference * reference / square : 0;
+        if (d.noise.directions > 0 && !options.fixedScatterRatio) scatterRatio = chi2Quantile(0.95, d.noise.directions) / d.noise.directions;
+        d.noise.ratioLimit = scatterRatio;
+        // A placebo fingerprint: a packing's own redraw (its deviation from the packings'
+        // mean), which carries no physics. The fall of chi^2 it gives against this residual is
+        // what a change that only redraws the chaos achieves: beside noise, it takes a share
+        // of any systematic misfit, since both are smooth along the strain.
+        for (const Eigen::VectorXd& pv : projected)
+            if (pv.squaredNorm() > 0) placebo += pv.normalized().dot(pr) * pv.normalized().dot(pr) / m;
+        d.noise.placeboFall = placebo;
+        d.noise.chi2 = remaining;
+        d.noise.dof = static_cast<int>(r.size()) - rank;
+        d.noise.ratio = reference > 0 ? remaining / reference : 0;
+    }
+    // Standard errors of the calibrated parameters. The calibration is unweighted least
+    // squares on the calibration packing's residual, so a scatter n of that residual (one
+    // packing's variance times 1/K + the measured draw) moves it by A n, A = (J^T J)^-1 J^T:
+    // the larger of what independent points with the pooled variances and what the packings'
+    // deviations give.
+    d.parameterErrors.assign(free.size(), 0.0);
+    if (noise && !identified.empty()) {
+        const double calibrated = 1.0 / K + measuredDraw;
+        const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Ji);
+        if (qr.rank() == Ji.cols()) {
+            const Eigen::Index p = Ji.cols();
+            // Rows of A: solve J^T J a = J^T e_i column by column, through A = R^-1 Q^T P^T.
+            const Eigen::MatrixXd A = qr.solve(Eigen::MatrixXd::Identity(r.size(), r.size()));
+            Eigen::MatrixXd independent = Eigen::MatrixXd::Zero(p, p), packings = Eigen::MatrixXd::Zero(p, p);
+            for (Eigen::Index i = 0; i < r.size(); ++i) {
+                const double sd2 = d.noise.sd[static_cast<std::size_t>(i)] * d.noise.sd[static_cast<std::size_t>(i)] / inPackings * calibrated;
+                independent += A.col(i) * A.col(i).transpose() * sd2;
+            }
+            for (const Eigen::VectorXd& dev : deviations) {
+                const Eigen::VectorXd shift = A * dev;
+                packings += shift * shift.transpose() * calibrated / (m - 1);
+            }
+            for (std::size_t c = 0; c < identified.size(); ++c) {
+                const Eigen::Index a = static_cast<Eigen::Index>(c);
+                const double unitSe = std::sqrt(std::max(independent(a, a), packings(a, a)));
+                const FreeParameter& f = free[static_cast<std::size_t>(identified[c])];
+                const double value = d.calibration.parameters[static_cast<std::size_t>(identified[c])].second;
+                const double perUnit = f.logScale ? value * std::log(f.max / f.min) : f.max - f.min;   // d value / d unit
+                d.parameterErrors[static_cast<std::size_t>(identified[c])] = unitSe * perUnit;
+            }
+        }
+    }
     const FeatureSet starFeatures = featuresOf(star.tests, false), measuredFeatures = featuresOf(star.tests, true);
     const std::vector<Change> needs = changes(starFeatures, measuredFeatures);
 
@@ -649,15 +885,20 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         const bool named = options.effects.empty() || std::find(options.effects.begin(), options.effects.end(), e.name) != options.effects.end();
         if (named && !e.present(baseJson)) candidates.push_back(&e);
     }
+    // Each effect's best probe, whitened and projected, for re-scoring on the other packings.
+    std::vector<std::vector<Eigen::VectorXd>> directions;
+    std::vector<Eigen::VectorXd> bestDirections;   // of the probe that scores best
     for (const EffectInfo* effect : candidates) {
         EffectScore score;
         score.effect = effect->name;
         score.unit = effect->unit;
         score.fingerprint = json::array();
-        double bestExplained = -1e300, bestAlpha = 0;
+        double bestScore = -1e300, bestAlpha = 0;
         std::vector<Change> bestChanges;
         std::string firstFailure;
         std::vector<double> simulated;   // strengths that ran (two failed probes may fall back to one neighbour)
+        std::vector<Eigen::VectorXd> probed;
+        Eigen::VectorXd bestDirection = Eigen::VectorXd::Zero(r.size());
         for (double s : effect->probes) {
             say("fingerprint of " + effect->name + " at " + number(s) + (effect->unit == "-" ? "" : " " + effect->unit));
             const Probe run = probeEffect([&](const std::vector<std::string>& o) { return model.evaluate(o); }, *effect, s,
@@ -682,28 +923,40 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
                 continue;
             }
             simulated.push_back(run.strength);
-            const Eigen::VectorXd delta = asVector(e.residual) - asVector(run.reference.residual);
+            const Eigen::VectorXd delta = w.cwiseProduct(asVector(e.residual) - asVector(run.reference.residual));
             const Eigen::VectorXd pd = project(delta);
+            probed.push_back(pd);
             // The effect's own direction, at any share of this strength up to all of it.
             double alpha = pd.squaredNorm() > 0 ? -pd.dot(pr) / pd.squaredNorm() : 0.0;
             alpha = std::clamp(alpha, 0.0, 1.0);
-            const double explained = remaining > 0 ? 1.0 - (pr + alpha * pd).squaredNorm() / remaining : 0.0;
+            const double fall = remaining - (pr + alpha * pd).squaredNorm();
+            const double explained = remaining > 0 ? fall / remaining : 0.0;
             const double explainedFull = remaining > 0 ? 1.0 - (pr + pd).squaredNorm() / remaining : 0.0;
+            const double factor = pd.squaredNorm() > 0 ? std::max({1.0, varianceAlong(pd.normalized()), placebo}) : 1.0;
+            const double significance = std::max(0.0, fall) / factor;
             // Against the calibrated model on the same specimen (the finer one after a retry).
             const std::vector<Change> moved = changes(featuresOf(run.reference.tests, false), featuresOf(e.tests, false));
             probe.update({{"explained", explained}, {"explained_at_full_strength", explainedFull}, {"share_of_strength", alpha},
                           {"changes", joinTop(moved, 4)}});
+            if (noise) probe.update({{"delta_chi2", fall}, {"variance_factor", factor}, {"significance", significance}});
             score.fingerprint.push_back(probe);
-            if (explained > bestExplained) {
-                bestExplained = explained;
+            const double rankBy = noise ? significance : explained;
+            if (rankBy > bestScore) {
+                bestScore = rankBy;
                 bestAlpha = alpha;
+                score.explained = std::max(0.0, explained);
+                score.deltaChi2 = std::max(0.0, fall);
+                score.varianceFactor = factor;
+                score.significance = significance;
                 score.strength = run.strength;
                 score.interpolatedStrength = interpolatedStrength(*effect, run.strength, alpha);
                 bestChanges = moved;
+                bestDirection = pd;
             }
         }
-        score.explained = std::max(0.0, bestExplained);
-        if (bestExplained <= -1e299) {
+        directions.push_back(probed);
+        bestDirections.push_back(bestDirection);
+        if (bestScore <= -1e299) {
             score.probed = false;
             score.why = "could not be probed, so it is not ranked: " + firstFailure;
         } else {
@@ -723,22 +976,127 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         }
         d.ranking.push_back(score);
     }
+    // p-values, Bonferroni over every probe scored (each effect keeps its best).
+    int probes = 0;
+    for (const auto& p : directions) probes += static_cast<int>(p.size());
+    for (EffectScore& s : d.ranking)
+        if (s.probed && noise) s.pValue = std::min(1.0, oneSidedP(s.significance, s.varianceFactor > 1 ? m - 1 : 0) * std::max(1, probes));
+    // Ranking confidence: the same fingerprints scored on each other packing's own residual;
+    // the share of them on which the effect leads.
+    if (noise) {
+        std::vector<Eigen::VectorXd> residuals;
+        for (const Eigen::VectorXd& e : others) residuals.push_back(project(w.cwiseProduct(e)));
+        std::vector<int> leads(d.ranking.size(), 0);
+        for (const Eigen::VectorXd& res : residuals) {
+            int leader = -1;
+            double top = 0;
+            for (std::size_t c = 0; c < directions.size(); ++c)
+                for (const Eigen::VectorXd& pd : directions[c]) {
+                    if (!(pd.squaredNorm() > 0)) continue;
+                    const double alpha = std::clamp(-pd.dot(res) / pd.squaredNorm(), 0.0, 1.0);
+                    const double fall = res.squaredNorm() - (res + alpha * pd).squaredNorm();
+                    const double sig = fall / std::max(1.0, varianceAlong(pd.normalized()));
+                    if (sig > top) top = sig, leader = static_cast<int>(c);
+                }
+            if (leader >= 0) ++leads[static_cast<std::size_t>(leader)];
+        }
+        for (std::size_t c = 0; c < d.ranking.size(); ++c) d.ranking[c].rankConfidence = double(leads[c]) / double(residuals.size());
+    }
     // Effects that could not be probed come last and are named in the conclusion: they are
-    // not ranked, their share is unknown.
-    std::stable_sort(d.ranking.begin(), d.ranking.end(), [](const EffectScore& a, const EffectScore& b) {
-        return a.probed != b.probed ? a.probed : a.explained > b.explained;
+    // not ranked, their share is unknown. With a noise model the rest are ranked by
+    // significance, without one by the share explained.
+    std::vector<std::pair<EffectScore, Eigen::VectorXd>> ranked;
+    for (std::size_t c = 0; c < d.ranking.size(); ++c) ranked.emplace_back(d.ranking[c], bestDirections[c]);
+    std::stable_sort(ranked.begin(), ranked.end(), [&](const auto& a, const auto& b) {
+        if (a.first.probed != b.first.probed) return a.first.probed;
+        return noise ? a.first.significance > b.first.significance : a.first.explained > b.first.explained;
     });
+    for (std::size_t c = 0; c < ranked.size(); ++c) d.ranking[c] = ranked[c].first;
     std::string unprobed;
     for (const EffectScore& s : d.ranking)
         if (!s.probed) unprobed += (unprobed.empty() ? "" : ", ") + s.effect;
-    const bool withinScatter = d.seedScatter > 0 && d.errorCalibrated < 1.5 * d.seedScatter;
+    const bool withinScatter = noise ? d.noise.ratio < scatterRatio : d.seedScatter > 0 && d.errorCalibrated < 1.5 * d.seedScatter;
+    // The error measure of the residual that was scored (the other packings' mean with a
+    // noise model, the calibration packing's without).
+    const double scoredError = residualError(std::vector<double>(scored.data(), scored.data() + scored.size()), testCount);
+    d.noise.scoredError = noise ? scoredError : 0;
+    char scatterText[300];
+    if (noise)
+        std::snprintf(scatterText, sizeof scatterText,
+                      "the model's own seed-to-seed scatter (%.3f between its mean over %d other packings and a specimen; chi^2 %.2f "
+                      "times the scatter's, which pure scatter stays under %.2f 19 times in 20)",
+                      d.noise.residualScatter, m, d.noise.ratio, scatterRatio);
+    else
+        std::snprintf(scatterText, sizeof scatterText, "the model's own seed-to-seed scatter (%.3f)", d.seedScatter);
+    auto pText = [](double p) {
+        char buf[32];
+        if (p < 1e-4) std::snprintf(buf, sizeof buf, "p < 1e-4");
+        else std::snprintf(buf, sizeof buf, "p = %.2g", p);
+        return std::string(buf);
+    };
     if (d.ranking.empty()) {
+        d.verdict = "none_left";
         d.conclusion = "every effect of the catalogue is already in the model";
     } else if (!d.ranking.front().probed) {
+        d.verdict = "not_probed";
         d.conclusion = "no candidate effect could be probed on this specimen (" + unprobed +
                        "): see each effect's reason; a finer calibration specimen (calibration.upscaling) may let them run";
         unprobed.clear();
+    } else if (noise) {
+        const EffectScore& best = d.ranking.front();
+        const bool significant = best.pValue < options.significanceLevel;
+        const EffectScore* second = d.ranking.size() > 1 && d.ranking[1].probed ? &d.ranking[1] : nullptr;
+        char buf[900];
+        if (!significant && withinScatter) {
+            d.verdict = "within_scatter";
+            std::snprintf(buf, sizeof buf,
+                          "no effect is needed: the calibrated model's residual over the other packings (error %.3f) is within %s, and no effect's fit "
+                          "is significant against it (best: %s, %s)",
+                          scoredError, scatterText, best.effect.c_str(), pText(best.pValue).c_str());
+            d.conclusion = buf;
+        } else if (!significant) {
+            d.verdict = "unexplained";
+            std::snprintf(buf, sizeof buf,
+                          "the calibrated model's residual over the other packings (error %.3f) is beyond %s, but no effect of the catalogue explains it "
+                          "significantly (best: %s, %.0f %%, %s): more packings (--noise-packings) may tell whether it is that effect; "
+                          "else the missing physics (grain shape, breakage, ageing...) is outside the catalogue, or the measured "
+                          "specimen's state differs from the model's",
+                          scoredError, scatterText, best.effect.c_str(), 100 * best.explained, pText(best.pValue).c_str());
+            d.conclusion = buf;
+        } else if (second && best.significance - second->significance < options.separation) {
+            d.verdict = "indistinguishable";
+            d.rival = second->effect;
+            const Eigen::VectorXd& a = ranked[0].second;
+            const Eigen::VectorXd& b = ranked[1].second;
+            // Their changes at the strength shares that fit best.
+            auto fitted = [&](const Eigen::VectorXd& pd) {
+                const double alpha = pd.squaredNorm() > 0 ? std::clamp(-pd.dot(pr) / pd.squaredNorm(), 0.0, 1.0) : 0.0;
+                return Eigen::VectorXd(alpha * pd);
+            };
+            d.separatingTest = separatingTest(fitted(a) - fitted(b), star.tests);
+            std::snprintf(buf, sizeof buf,
+                          "%s and %s cannot be told apart here: %s fits significantly (%s; %s: %s) and their fits differ by less "
+                          "than the scatter allows (significance %.1f against %.1f); ",
+                          best.effect.c_str(), second->effect.c_str(), best.effect.c_str(), pText(best.pValue).c_str(),
+                          second->effect.c_str(), pText(second->pValue).c_str(), best.significance, second->significance);
+            d.conclusion = buf + d.separatingTest;
+        } else {
+            d.verdict = "add";
+            std::snprintf(buf, sizeof buf,
+                          "%s explains %.0f %% of the residual left after calibration (%s against %s; first on %.0f %% of the "
+                          "packings); add it and calibrate (triaxlab-cli calibrate ... --add %s)",
+                          best.effect.c_str(), 100 * best.explained, pText(best.pValue).c_str(), scatterText,
+                          100 * best.rankConfidence, best.effect.c_str());
+            d.conclusion = buf;
+            const double after = reference > 0 ? (remaining - best.deltaChi2) / reference : 0;
+            if (after >= scatterRatio) {
+                std::snprintf(buf, sizeof buf, "; what it leaves (chi^2 %.2f times the scatter's) is still beyond the scatter: more than this "
+                              "effect is missing", after);
+                d.conclusion += buf;
+            }
+        }
     } else if (d.ranking.front().explained < options.explainedThreshold) {
+        d.verdict = withinScatter ? "within_scatter" : "unexplained";
         char buf[400];
         std::snprintf(buf, sizeof buf,
                       "no effect in the catalogue explains the residual left after calibration (best: %s, %.0f %%); the "
@@ -747,6 +1105,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         d.conclusion = buf;
         if (withinScatter) d.conclusion += "; the residual is also about the model's own seed-to-seed scatter";
     } else if (withinScatter) {
+        d.verdict = "within_scatter";
         char buf[600];
         std::snprintf(buf, sizeof buf,
                       "%s explains %.0f %% of the residual left after calibration (error %.3f), but that residual is about the "
@@ -757,6 +1116,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
                       d.ranking.front().effect.c_str());
         d.conclusion = buf;
     } else {
+        d.verdict = "add";
         char buf[300];
         std::snprintf(buf, sizeof buf, "%s explains %.0f %% of the residual left after calibration; add it and calibrate "
                       "(triaxlab-cli calibrate ... --add %s)",
@@ -769,22 +1129,42 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
 
 json Diagnosis::json() const {
     nlohmann::json ranked = nlohmann::json::array();
-    for (const EffectScore& s : ranking)
-        ranked.push_back({{"effect", s.effect}, {"explained", s.explained}, {"strength", s.strength},
-                          {"strength_interpolated", s.interpolatedStrength}, {"unit", s.unit},
-                          {"why", s.why}, {"probed", s.probed}, {"fingerprint", s.fingerprint}});
-    nlohmann::json params = nlohmann::json::object();
-    for (const auto& [p, v] : calibration.parameters) params[p] = v;
-    return {{"error_before", errorBefore},
-            {"error_calibrated", errorCalibrated},
-            {"seed_scatter", seedScatter},
-            {"calibrated_parameters", params},
-            {"calibration_history", calibration.history},
-            {"ranking", ranked},
-            {"conclusion", conclusion},
-            {"method", "residual r = normalised q and eps_v residuals of all tests; P removes the span of the "
-                       "free parameters' sensitivities; explained = 1 - |P(r + a d)|^2 / |P r|^2 for the effect's simulated change "
-                       "d, 0 <= a <= 1"}};
+    for (const EffectScore& s : ranking) {
+        nlohmann::json entry = {{"effect", s.effect}, {"explained", s.explained}, {"strength", s.strength},
+                                {"strength_interpolated", s.interpolatedStrength}, {"unit", s.unit},
+                                {"why", s.why}, {"probed", s.probed}, {"fingerprint", s.fingerprint}};
+        if (noise.ok())
+            entry.update({{"delta_chi2", s.deltaChi2}, {"variance_factor", s.varianceFactor}, {"significance", s.significance},
+                          {"p_value", s.pValue}, {"rank_confidence", s.rankConfidence}});
+        ranked.push_back(entry);
+    }
+    nlohmann::json params = nlohmann::json::object(), errors = nlohmann::json::object();
+    for (std::size_t k = 0; k < calibration.parameters.size(); ++k) {
+        params[calibration.parameters[k].first] = calibration.parameters[k].second;
+        if (k < parameterErrors.size() && parameterErrors[k] > 0) errors[calibration.parameters[k].first] = parameterErrors[k];
+    }
+    nlohmann::json out = {{"error_before", errorBefore},
+                          {"error_calibrated", errorCalibrated},
+                          {"seed_scatter", seedScatter},
+                          {"calibrated_parameters", params},
+                          {"calibrated_parameter_errors", errors},
+                          {"calibration_history", calibration.history},
+                          {"ranking", ranked},
+                          {"verdict", verdict},
+                          {"conclusion", conclusion},
+                          {"method", "residual r = normalised q and eps_v residuals of all tests, whitened by the noise model (per-point "
+                                     "sd of the calibrated model over other packings, pooled along each curve); P removes the span of "
+                                     "the free parameters' sensitivities; for the effect's simulated change d, explained = 1 - |P(r + a "
+                                     "d)|^2 / |P r|^2, 0 <= a <= 1, delta_chi2 = |P r|^2 - |P(r + a d)|^2, significance = delta_chi2 / "
+                                     "the scatter's variance along P d (at least 1), p one-sided chi^2(1), Bonferroni over the candidates"}};
+    if (!rival.empty()) out["rival"] = rival;
+    if (!separatingTest.empty()) out["separating_test"] = separatingTest;
+    if (noise.ok())
+        out["noise"] = {{"packings", noise.packings}, {"seeds", noise.seeds}, {"chi2", noise.chi2}, {"dof", noise.dof},
+                        {"ratio", noise.ratio}, {"ratio_limit", noise.ratioLimit}, {"directions", noise.directions},
+                        {"residual_scatter", noise.residualScatter}, {"placebo_fall", noise.placeboFall},
+                        {"scored_error", noise.scoredError}};
+    return out;
 }
 
 }  // namespace triaxlab::io

@@ -71,6 +71,7 @@ json diagnoseMeasurements(const ModelRequest& r, Diagnosis* out) {
     options.calibration.maxEvaluations = r.maxEvaluations;
     options.calibration.stopRequested = r.stop;
     options.effects = r.effects;
+    options.noisePackings = r.noisePackings;
     const Diagnosis d = diagnose(model, free, options, r.log);
     json result = d.json();
     result["simulations"] = model.simulations();

@@ -10,6 +10,7 @@
 // |P (r + alpha d)|^2 small for some 0 <= alpha <= 1 explains 1 - |P (r + alpha d)|^2 / |P r|^2 of
 // the residual. No rule here knows what any effect "should" do: the catalogue below only says
 // which config fields switch an effect on, so adding an effect does not touch this code.
+#include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -184,9 +185,57 @@ Probe probeEffect(const EvaluateFn& evaluate, const EffectInfo& effect, double s
 /// within the effect's range (rounded for whole numbers).
 double interpolatedStrength(const EffectInfo& effect, double probe, double share);
 
+/// The model's own scatter at the calibrated point: the same calibrated model on m other
+/// random packings. The residual of one packing differs from the mean over packings by a
+/// per-point variance (pooled along each curve). The effects are scored on the mean of the
+/// m packings' residuals (the fingerprints are taken on the calibration's packing, whose
+/// chaos the calibrated residual shares), whose variance against one measured specimen is
+/// that variance times 1/m + 1 (DiagnoseOptions::measuredSpecimenScatters). Residual,
+/// sensitivities and fingerprints are whitened by it; the packings' own deviations say how
+/// much more the scatter moves a smooth direction than independent points would.
+struct NoiseModel {
+    int packings = 0;                    ///< other packings that ran (0: no noise model)
+    std::vector<std::int64_t> seeds;     ///< their specimen.seed
+    std::vector<double> sd;              ///< per residual point: standard deviation of the diagnosed residual
+    /// Each packing's residual minus the packings' mean, in the residual's layout.
+    std::vector<std::vector<double>> deviations;
+    /// The residuals of the packings themselves (against the measurements), for re-scoring.
+    std::vector<std::vector<double>> residuals;
+    /// The error measure (compare.h) of the scored residual's scatter: one packing's distance
+    /// from the mean of packings, times sqrt(1/m + 1) for the mean of the m packings against one
+    /// measured specimen (DiagnoseOptions::measuredSpecimenScatters).
+    double residualScatter = 0;
+    /// The error measure of the scored residual: the calibrated model's mean over the other
+    /// packings against the measurement.
+    double scoredError = 0;
+    double chi2 = 0;                     ///< |P W r|^2 of the scored residual (the packings' mean), whitened and projected
+    int dof = 0;                         ///< its degrees of freedom: points - free parameters
+    /// chi2 / dof over its value for the packings' own deviations: 1 when the residual is
+    /// like another packing's, far above when the model misses something.
+    double ratio = 0;
+    /// The number of independent directions the scatter spreads over (trace^2 / trace of
+    /// its square, at most packings - 1), and the ratio a residual of pure scatter stays under
+    /// 19 times in 20: the 95 % quantile of chi^2 over that many directions, per direction.
+    double directions = 0, ratioLimit = 0;
+    /// The mean fall of chi^2 that a packing's own redraw (its deviation from the packings'
+    /// mean, a fingerprint without physics) gives against the scored residual.
+    double placeboFall = 0;
+    bool ok() const { return packings >= 2; }
+};
+
 struct EffectScore {
     std::string effect;
     double explained = 0;       ///< share of the remaining residual explained beyond re-tuning [0, 1]
+    /// Whitened: the fall of chi^2 the effect's fit adds (its best probe, strength share in
+    /// [0, 1]); the variance factor, the largest of 1 (independent points), the scatter's
+    /// variance along the effect's direction and the placebo's fall (NoiseModel::placeboFall);
+    /// the significance deltaChi2 / varianceFactor and its one-sided p-value (Student's t over
+    /// the packings when the factor comes from them, else chi^2 with one degree of freedom;
+    /// Bonferroni over the probes).
+    double deltaChi2 = 0, varianceFactor = 1, significance = 0, pValue = 1;
+    /// Share of the packings (the calibration's and the noise model's) on whose residual,
+    /// re-scored with the same fingerprints, this effect ranks first [0, 1].
+    double rankConfidence = 0;
     double strength = 0;        ///< the probe strength that explains most
     double interpolatedStrength = 0;   ///< the strength that probe's best share stands for (interpolatedStrength())
     std::string unit;
@@ -203,6 +252,15 @@ struct Diagnosis {
     /// (with calibration.seeds = k, of the k-packing mean). A residual at or below it cannot
     /// be told from the packing's randomness.
     double seedScatter = 0;
+    NoiseModel noise;
+    /// "add", "indistinguishable", "within_scatter", "unexplained", "not_probed", "none_left"
+    /// (every effect already in the model); `conclusion` says it in words.
+    std::string verdict;
+    /// With "indistinguishable": the runner-up, and which test would tell the two apart.
+    std::string rival, separatingTest;
+    /// Standard errors of the calibrated parameters (from the whitened sensitivities and the
+    /// scatter), in calibration.parameters' order; 0 where a parameter is not identified.
+    std::vector<double> parameterErrors;
     Calibration calibration;
     std::vector<EffectScore> ranking;   ///< best first
     std::string conclusion;
@@ -211,7 +269,22 @@ struct Diagnosis {
 
 struct DiagnoseOptions {
     CalibrationOptions calibration;
-    double explainedThreshold = 0.3;   ///< below this for all effects: "no effect explains it"
+    double explainedThreshold = 0.3;   ///< without a noise model: below this for all effects, "no effect explains it"
+    /// Other packings of the noise model (seeds after the calibration's); fewer than 2: the
+    /// old single-packing scatter and the explained-share threshold decide.
+    int noisePackings = 3;
+    /// The measured specimen is one draw of a packing too, scattering as the model's does
+    /// (a synthetic set from this engine does, a laboratory specimen of the same grain count
+    /// would): the residual's variance is one packing's times (1/K + 1), not 1/K.
+    bool measuredSpecimenScatters = true;
+    double significanceLevel = 0.01;   ///< family-wise p-value below which an effect's fit is significant
+    /// A significant leader whose significance exceeds the runner-up's by less than this cannot
+    /// be told from it (a fall of chi^2 of 4 is two standard deviations for one parameter).
+    double separation = 4.0;
+    /// A residual whose ratio (NoiseModel::ratio) stays under NoiseModel::ratioLimit is within
+    /// the scatter; with fixedScatterRatio, under scatterRatio (2.25: 1.5 on the error's scale).
+    bool fixedScatterRatio = false;
+    double scatterRatio = 2.25;
     std::vector<std::string> effects;  ///< candidates (empty = every effect absent from the model)
 };
 
