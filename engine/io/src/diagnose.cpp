@@ -595,13 +595,14 @@ double oneSidedP(double z2, int dof) {
     return 0.5 * Eigen::betainc(a, b, x)(0);
 }
 
-// The quantile of chi^2 with `dof` (not necessarily whole) degrees of freedom at `level`:
-// P(chi^2 < x) = P(dof / 2, x / 2), the regularised incomplete gamma, by bisection.
-double chi2Quantile(double level, double dof) {
-    double lo = 0, hi = std::max(10.0, 10 * dof);
-    const Eigen::ArrayXd a = Eigen::ArrayXd::Constant(1, dof / 2);
-    auto cdf = [&](double x) { return Eigen::igamma(a, Eigen::ArrayXd::Constant(1, x / 2))(0); };
-    while (cdf(hi) < level) hi *= 2;
+// The quantile at `level` of Fisher's F with (d1, d2) degrees of freedom (not necessarily
+// whole): P(F < x) = I_{d1 x / (d1 x + d2)}(d1 / 2, d2 / 2), the regularised incomplete beta,
+// by bisection.
+double fQuantile(double level, double d1, double d2) {
+    const Eigen::ArrayXd a = Eigen::ArrayXd::Constant(1, d1 / 2), b = Eigen::ArrayXd::Constant(1, d2 / 2);
+    auto cdf = [&](double x) { return Eigen::betainc(a, b, Eigen::ArrayXd::Constant(1, d1 * x / (d1 * x + d2)))(0); };
+    double lo = 0, hi = 10;
+    for (int k = 0; k < 60 && cdf(hi) < level; ++k) hi *= 2;
     for (int k = 0; k < 100; ++k) {
         const double mid = 0.5 * (lo + hi);
         (cdf(mid) < level ? lo : hi) = mid;
@@ -819,9 +820,10 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
     double scatterRatio = options.scatterRatio;
     if (noise) {
         // The scatter's covariance (whitened, projected) from the packings: its trace is the
-        // expected chi^2, and trace^2 / trace(C^2) the number of independent directions it
-        // spreads over (Satterthwaite), at most m - 1 from m packings. A chi^2 over that many
-        // directions, divided by their number, exceeds its 95 % quantile by chance 1 time in 20.
+        // expected chi^2, and trace^2 / trace(C^2) the number of independent directions nu it
+        // spreads over (Satterthwaite), at most m - 1 from m packings. A residual of pure
+        // scatter over nu directions, against that trace estimated from m - 1 deviations, gives
+        // a ratio distributed as F(nu, (m - 1) nu): its 95 % quantile is passed 1 time in 20.
         Eigen::MatrixXd gram(m, m);
         std::vector<Eigen::VectorXd> projected;
         for (const Eigen::VectorXd& dev : deviations) projected.push_back(project(w.cwiseProduct(dev)));
@@ -830,7 +832,8 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         reference = gram.trace();
         const double square = (gram * gram).trace();
         d.noise.directions = square > 0 ? reference * reference / square : 0;
-        if (d.noise.directions > 0 && !options.fixedScatterRatio) scatterRatio = chi2Quantile(0.95, d.noise.directions) / d.noise.directions;
+        if (d.noise.directions > 0 && !options.fixedScatterRatio)
+            scatterRatio = fQuantile(0.95, d.noise.directions, (m - 1) * d.noise.directions);
         d.noise.ratioLimit = scatterRatio;
         // A placebo fingerprint: a packing's own redraw (its deviation from the packings'
         // mean), which carries no physics. The fall of chi^2 it gives against this residual is
@@ -980,7 +983,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
     int probes = 0;
     for (const auto& p : directions) probes += static_cast<int>(p.size());
     for (EffectScore& s : d.ranking)
-        if (s.probed && noise) s.pValue = std::min(1.0, oneSidedP(s.significance, s.varianceFactor > 1 ? m - 1 : 0) * std::max(1, probes));
+        if (s.probed && noise) s.pValue = std::min(1.0, oneSidedP(s.significance, m - 1) * std::max(1, probes));
     // Ranking confidence: the same fingerprints scored on each other packing's own residual;
     // the share of them on which the effect leads.
     if (noise) {
@@ -988,6 +991,12 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         for (const Eigen::VectorXd& e : others) residuals.push_back(project(w.cwiseProduct(e)));
         std::vector<int> leads(d.ranking.size(), 0);
         for (const Eigen::VectorXd& res : residuals) {
+            // Its own placebo: the packings' redraws against this residual.
+            double own = 0;
+            for (const Eigen::VectorXd& dev : deviations) {
+                const Eigen::VectorXd pv = project(w.cwiseProduct(dev));
+                if (pv.squaredNorm() > 0) own += pv.normalized().dot(res) * pv.normalized().dot(res) / m;
+            }
             int leader = -1;
             double top = 0;
             for (std::size_t c = 0; c < directions.size(); ++c)
@@ -995,7 +1004,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
                     if (!(pd.squaredNorm() > 0)) continue;
                     const double alpha = std::clamp(-pd.dot(res) / pd.squaredNorm(), 0.0, 1.0);
                     const double fall = res.squaredNorm() - (res + alpha * pd).squaredNorm();
-                    const double sig = fall / std::max(1.0, varianceAlong(pd.normalized()));
+                    const double sig = fall / std::max({1.0, varianceAlong(pd.normalized()), own});
                     if (sig > top) top = sig, leader = static_cast<int>(c);
                 }
             if (leader >= 0) ++leads[static_cast<std::size_t>(leader)];
@@ -1152,11 +1161,17 @@ json Diagnosis::json() const {
                           {"ranking", ranked},
                           {"verdict", verdict},
                           {"conclusion", conclusion},
-                          {"method", "residual r = normalised q and eps_v residuals of all tests, whitened by the noise model (per-point "
-                                     "sd of the calibrated model over other packings, pooled along each curve); P removes the span of "
-                                     "the free parameters' sensitivities; for the effect's simulated change d, explained = 1 - |P(r + a "
-                                     "d)|^2 / |P r|^2, 0 <= a <= 1, delta_chi2 = |P r|^2 - |P(r + a d)|^2, significance = delta_chi2 / "
-                                     "the scatter's variance along P d (at least 1), p one-sided chi^2(1), Bonferroni over the candidates"}};
+                          {"method", noise.ok()
+                                         ? "r = the calibrated model's normalised q and eps_v residuals over the other packings (their mean), "
+                                           "whitened by the noise model (per-point sd of one packing, pooled along each curve, times "
+                                           "sqrt(1/m + 1)); P removes the span of the whitened sensitivities to the free parameters; for an "
+                                           "effect's simulated change d (whitened), explained = 1 - |P(r + a d)|^2 / |P r|^2, 0 <= a <= 1, "
+                                           "delta_chi2 = |P r|^2 - |P(r + a d)|^2, significance = delta_chi2 / max(1, the packings' variance "
+                                           "along P d, the fall of a packing's own redraw), p one-sided Student t with m - 1 degrees of "
+                                           "freedom, Bonferroni over the probes"
+                                         : "r = normalised q and eps_v residuals of all tests; P removes the span of the free parameters' "
+                                           "sensitivities; explained = 1 - |P(r + a d)|^2 / |P r|^2 for the effect's simulated change d, "
+                                           "0 <= a <= 1"}};
     if (!rival.empty()) out["rival"] = rival;
     if (!separatingTest.empty()) out["separating_test"] = separatingTest;
     if (noise.ok())

@@ -213,9 +213,9 @@ struct NoiseModel {
     /// chi2 / dof over its value for the packings' own deviations: 1 when the residual is
     /// like another packing's, far above when the model misses something.
     double ratio = 0;
-    /// The number of independent directions the scatter spreads over (trace^2 / trace of
+    /// The number of independent directions nu the scatter spreads over (trace^2 / trace of
     /// its square, at most packings - 1), and the ratio a residual of pure scatter stays under
-    /// 19 times in 20: the 95 % quantile of chi^2 over that many directions, per direction.
+    /// 19 times in 20: the 95 % quantile of F(nu, (packings - 1) nu).
     double directions = 0, ratioLimit = 0;
     /// The mean fall of chi^2 that a packing's own redraw (its deviation from the packings'
     /// mean, a fingerprint without physics) gives against the scored residual.
@@ -229,12 +229,11 @@ struct EffectScore {
     /// Whitened: the fall of chi^2 the effect's fit adds (its best probe, strength share in
     /// [0, 1]); the variance factor, the largest of 1 (independent points), the scatter's
     /// variance along the effect's direction and the placebo's fall (NoiseModel::placeboFall);
-    /// the significance deltaChi2 / varianceFactor and its one-sided p-value (Student's t over
-    /// the packings when the factor comes from them, else chi^2 with one degree of freedom;
-    /// Bonferroni over the probes).
+    /// the significance deltaChi2 / varianceFactor and its one-sided p-value (Student's t with
+    /// packings - 1 degrees of freedom; Bonferroni over the probes).
     double deltaChi2 = 0, varianceFactor = 1, significance = 0, pValue = 1;
-    /// Share of the packings (the calibration's and the noise model's) on whose residual,
-    /// re-scored with the same fingerprints, this effect ranks first [0, 1].
+    /// Share of the noise model's packings on whose own residual, re-scored with the same
+    /// fingerprints, this effect ranks first [0, 1].
     double rankConfidence = 0;
     double strength = 0;        ///< the probe strength that explains most
     double interpolatedStrength = 0;   ///< the strength that probe's best share stands for (interpolatedStrength())
@@ -258,8 +257,9 @@ struct Diagnosis {
     std::string verdict;
     /// With "indistinguishable": the runner-up, and which test would tell the two apart.
     std::string rival, separatingTest;
-    /// Standard errors of the calibrated parameters (from the whitened sensitivities and the
-    /// scatter), in calibration.parameters' order; 0 where a parameter is not identified.
+    /// Standard errors of the calibrated parameters (the unweighted least-squares map of the
+    /// sensitivities applied to the scatter), in calibration.parameters' order; 0 where a
+    /// parameter is not identified.
     std::vector<double> parameterErrors;
     Calibration calibration;
     std::vector<EffectScore> ranking;   ///< best first
