@@ -817,6 +817,19 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
     };
     double reference = 0;   // E |P W n|^2 of the scatter itself
     double placebo = 0;     // the mean fall of chi^2 of the placebo fingerprints
+    // The packings' deviations, whitened and projected: the scatter's own directions.
+    std::vector<Eigen::VectorXd> projected;
+    for (const Eigen::VectorXd& dev : deviations) projected.push_back(project(w.cwiseProduct(dev)));
+    // A placebo fingerprint: a packing's own redraw (its deviation from the packings' mean),
+    // which carries no physics. The mean fall of chi^2 it gives against a residual is what a
+    // change that only redraws the chaos achieves: beside noise, it takes a share of any
+    // systematic misfit, since both are smooth along the strain.
+    auto placeboFall = [&](const Eigen::VectorXd& res) {
+        double fall = 0;
+        for (const Eigen::VectorXd& pv : projected)
+            if (pv.squaredNorm() > 0) fall += pv.normalized().dot(res) * pv.normalized().dot(res) / m;
+        return fall;
+    };
     double scatterRatio = options.scatterRatio;
     if (noise) {
         // The scatter's covariance (whitened, projected) from the packings: its trace is the
@@ -825,8 +838,6 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         // scatter over nu directions, against that trace estimated from m - 1 deviations, gives
         // a ratio distributed as F(nu, (m - 1) nu): its 95 % quantile is passed 1 time in 20.
         Eigen::MatrixXd gram(m, m);
-        std::vector<Eigen::VectorXd> projected;
-        for (const Eigen::VectorXd& dev : deviations) projected.push_back(project(w.cwiseProduct(dev)));
         for (int a = 0; a < m; ++a)
             for (int b = 0; b < m; ++b) gram(a, b) = projected[a].dot(projected[b]) * inPackings / (m - 1);
         reference = gram.trace();
@@ -835,12 +846,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         if (d.noise.directions > 0 && !options.fixedScatterRatio)
             scatterRatio = fQuantile(0.95, d.noise.directions, (m - 1) * d.noise.directions);
         d.noise.ratioLimit = scatterRatio;
-        // A placebo fingerprint: a packing's own redraw (its deviation from the packings'
-        // mean), which carries no physics. The fall of chi^2 it gives against this residual is
-        // what a change that only redraws the chaos achieves: beside noise, it takes a share
-        // of any systematic misfit, since both are smooth along the strain.
-        for (const Eigen::VectorXd& pv : projected)
-            if (pv.squaredNorm() > 0) placebo += pv.normalized().dot(pr) * pv.normalized().dot(pr) / m;
+        placebo = placeboFall(pr);
         d.noise.placeboFall = placebo;
         d.noise.chi2 = remaining;
         d.noise.dof = static_cast<int>(r.size()) - rank;
@@ -991,12 +997,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         for (const Eigen::VectorXd& e : others) residuals.push_back(project(w.cwiseProduct(e)));
         std::vector<int> leads(d.ranking.size(), 0);
         for (const Eigen::VectorXd& res : residuals) {
-            // Its own placebo: the packings' redraws against this residual.
-            double own = 0;
-            for (const Eigen::VectorXd& dev : deviations) {
-                const Eigen::VectorXd pv = project(w.cwiseProduct(dev));
-                if (pv.squaredNorm() > 0) own += pv.normalized().dot(res) * pv.normalized().dot(res) / m;
-            }
+            const double own = placeboFall(res);   // the packings' redraws against this residual
             int leader = -1;
             double top = 0;
             for (std::size_t c = 0; c < directions.size(); ++c)
