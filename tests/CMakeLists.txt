@@ -21,6 +21,7 @@ add_executable(triaxlab_tests
   engine/band_formation_test.cpp
   engine/triaxial_trends_test.cpp
   engine/effects_trends_test.cpp
+  engine/rough_contact_test.cpp
   engine/files_test.cpp
   engine/specimen_test.cpp
 )

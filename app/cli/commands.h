@@ -46,6 +46,7 @@ struct SynthOptions {
     std::vector<std::string> overrides;
     double noise_pct = 0;     ///< Gaussian noise, % of each curve's largest magnitude
     std::int64_t seed = 7;
+    bool withE0 = false;      ///< write each test's void ratio at shearing as its e0
     int cores = 0;
 };
 /// Runs the config's series and writes it as a measurement set (lab CSV, one file per
@@ -111,6 +112,7 @@ struct ModelOptions {
     int cores = 0;
     int maxEvaluations = 30;
     int noisePackings = 3;                         ///< diagnose: other packings of the noise model
+    std::string measuredScatter = "model";         ///< diagnose: "model" or "none" (DiagnoseOptions::measuredSpecimenScatters)
     bool fullSpecimen = false;                     ///< ignore the config's calibration specimen
     bool quiet = false;
 };

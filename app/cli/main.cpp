@@ -126,6 +126,7 @@ int main(int argc, char** argv) {
     synthCmd->add_flag("--force", synth.force, "Replace the files of an earlier set or run in --out (other files stay)");
     synthCmd->add_option("--set", synth.overrides, "Override a field: path.to.field=value (repeatable)");
     synthCmd->add_option("--seed", synth.seed, "Seed of the noise")->capture_default_str();
+    synthCmd->add_flag("--e0", synth.withE0, "Write each test's void ratio at shearing as its e0 (a laboratory's state)");
     synthCmd->add_option("--cores", synth.cores, "Cores to use (0 = all)")->check(CLI::Range(0, 1024));
 
     CompareOptions compare;
@@ -147,7 +148,7 @@ int main(int argc, char** argv) {
         cmd->add_option("--measured", m.measured, "Measurement files (lab CSV or Karlsruhe .dat)")->required()->check(CLI::ExistingFile);
         cmd->add_option("--json", m.json, "Write the result as JSON")->required();
         cmd->add_option("--set", m.overrides, "Override a field: path.to.field=value (repeatable)");
-        cmd->add_option("--params", m.params, "Free parameters: config paths, G, mu or effect names")->delimiter(',')->capture_default_str();
+        cmd->add_option("--params", m.params, "Free parameters: config paths, G, mu, porosity_offset (the state, a nuisance) or effect names")->delimiter(',')->capture_default_str();
         cmd->add_option("--cache", m.cache, "Folder of cached simulations (by config hash)")->capture_default_str();
         cmd->add_option("--cores", m.cores, "Cores to use (0 = all)")->check(CLI::Range(0, 1024));
         cmd->add_option("--max-evaluations", m.maxEvaluations, "Simulations per calibration")->capture_default_str()
@@ -162,6 +163,11 @@ int main(int argc, char** argv) {
                         "Other packings of the calibrated model that measure its scatter (the noise model; 1 = the single-packing "
                         "scatter and the explained-share rule of earlier versions)")
         ->capture_default_str()->check(CLI::Range(1, 64));
+    diagCmd->add_option("--measured-scatter", diag.measuredScatter,
+                        "How the measured specimen scatters: 'model' (one more packing of the model, as a synthetic set from "
+                        "this engine; the residual's variance is one packing's times 1/m + 1) or 'none' (a laboratory "
+                        "specimen of far more grains: 1/m)")
+        ->capture_default_str()->check(CLI::IsMember({"model", "none"}));
     auto* calCmd = app.add_subcommand("calibrate", "Fit the free parameters (and an added effect) to a measurement set");
     modelOptions(calCmd, cal);
     calCmd->add_option("--add", cal.add, "Effect to add and calibrate with the parameters");

@@ -37,6 +37,7 @@ io::ModelRequest modelRequest(const ModelOptions& o) {
     r.cores = o.cores;
     r.maxEvaluations = o.maxEvaluations;
     r.noisePackings = o.noisePackings;
+    r.measuredSpecimenScatters = o.measuredScatter == "model";
     if (!o.quiet) r.log = [](const std::string& s) { std::cerr << s << std::endl; };
     return r;
 }

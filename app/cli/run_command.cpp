@@ -169,7 +169,7 @@ int synthCommand(const SynthOptions& o) {
     for (const auto& t : result.tests)
         if (t.stage != Stage::Finished)
             std::fprintf(stderr, "sigma3 %.0f kPa failed, not written: %s\n", t.sigma3 / 1e3, t.failure.c_str());
-    const std::vector<io::MeasuredTest> set = io::synthesizeMeasurements(result, o.noise_pct, o.seed);
+    const std::vector<io::MeasuredTest> set = io::synthesizeMeasurements(result, o.noise_pct, o.seed, o.withE0);
     for (const io::MeasuredTest& m : set) {
         const std::string path = o.outDir + "/" + m.name + ".csv";
         io::writeMeasuredCsv(path, m);

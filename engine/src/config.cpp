@@ -51,6 +51,8 @@ void validate(const SimulationConfig& c) {
     if (c.contact.tangential == "none" && c.material.friction > 0)
         throw ConfigError("contact.tangential", "'none' (frictionless) contradicts material.friction = " +
                                                     std::to_string(c.material.friction) + "; set the friction to 0");
+    if (c.contact.roughness > 0 && (c.contact.normal != "hertz" || c.contact.yieldPressure > 0))
+        throw ConfigError("contact.roughness", "rough contacts are elastic Hertz contacts: set contact.normal = hertz and contact.yield_pressure_Pa = 0");
     if (c.contact.yieldPressure > 0 && c.contact.normal != "hertz")
         throw ConfigError("contact.yield_pressure_Pa", "the yield limit applies to Hertz contacts; set contact.normal = hertz or the yield pressure to 0");
     if (c.contact.waterContent > 0 && c.contact.surfaceTension <= 0)
@@ -62,20 +64,33 @@ void validate(const SimulationConfig& c) {
                                                      std::to_string(c.protocol.confining_kPa.size()) +
                                                      " confining stresses: give one, or one per test");
     for (std::size_t i = 0; i < c.specimen.voidRatio.size(); ++i) {
-        const double n = targetPorosity(c, i);
+        const double n = statedPorosity(c, i);
         if (n < 0.30 || n > 0.80)
             throw ConfigError("specimen.void_ratio", "value " + std::to_string(c.specimen.voidRatio[i]) + " is porosity " +
                                                          std::to_string(n) + ", outside 0.30-0.80");
+    }
+    if (c.specimen.porosityOffset != 0) {
+        if (c.protocol.preparation != "porosity")
+            throw ConfigError("specimen.porosity_offset", "moves the porosity the preparation search reaches; with protocol.preparation = '" +
+                                                              c.protocol.preparation + "' the state is what the friction gives: set it to 0");
+        for (std::size_t i = 0; i < std::max<std::size_t>(1, c.protocol.confining_kPa.size()); ++i) {
+            const double n = targetPorosity(c, i);
+            if (n < 0.30 || n > 0.80)
+                throw ConfigError("specimen.porosity_offset", std::to_string(c.specimen.porosityOffset) + " makes the porosity at shearing " +
+                                                                  std::to_string(n) + ", outside 0.30-0.80");
+        }
     }
     if (c.protocol.initialScale >= 1.0 && c.protocol.growthStages > 1)
         throw ConfigError("protocol.initial_scale", "must be < 1 so the spheres grow");
 }
 
-double targetPorosity(const SimulationConfig& c, std::size_t index) {
+double statedPorosity(const SimulationConfig& c, std::size_t index) {
     const auto& e = c.specimen.voidRatio;
     if (e.empty()) return c.specimen.porosity;
     const double ratio = e.size() == 1 ? e.front() : e.at(std::min(index, e.size() - 1));
     return ratio / (1.0 + ratio);
 }
+
+double targetPorosity(const SimulationConfig& c, std::size_t index) { return statedPorosity(c, index) + c.specimen.porosityOffset; }
 
 }  // namespace triaxlab

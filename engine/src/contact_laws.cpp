@@ -8,8 +8,9 @@ const std::vector<ContactLawInfo>& contactLawRegistry() {
     static const std::vector<ContactLawInfo> registry{
         {"hertz", ContactRole::Normal,
          "Hertz elastic spheres, Fn = 4/3 E* sqrt(R*) d^1.5 (Itasca 'hertz'); with a yield pressure > 0, "
-         "Thornton (1997) elastic-perfectly plastic: Fn = F_y + pi p_y R* (d - d_y) beyond yield, elastic unloading",
-         {"material.shear_modulus_Pa", "material.poisson_ratio", "contact.yield_pressure_Pa"}},
+         "Thornton (1997) elastic-perfectly plastic: Fn = F_y + pi p_y R* (d - d_y) beyond yield, elastic unloading; with a "
+         "roughness > 0, rough contacts: a cone's F ~ d^2 up to d_c = roughness R*, then Hertz shifted by d_c / 4",
+         {"material.shear_modulus_Pa", "material.poisson_ratio", "contact.yield_pressure_Pa", "contact.roughness"}},
         {"linear", ContactRole::Normal, "Linear spring of the wall stiffness, Fn = k d",
          {"boundary.wall_stiffness_N_m"}},
         {"mindlin", ContactRole::Tangential,
@@ -59,6 +60,11 @@ static WallNormalLaw makeNormal(const std::string& name, const std::string& fiel
 }
 
 NormalLaw makeParticleNormalLaw(const SimulationConfig& c) {
+    if (c.contact.roughness > 0) {
+        if (c.contact.normal != "hertz" || c.contact.yieldPressure > 0)
+            throw ConfigError("contact.roughness", "rough contacts are elastic Hertz contacts: set contact.normal = hertz and contact.yield_pressure_Pa = 0");
+        return RoughHertzNormal::fromMaterial(c.material.shearModulus, c.material.poissonRatio, c.contact.roughness);
+    }
     if (c.contact.yieldPressure > 0) {
         if (c.contact.normal != "hertz")
             throw ConfigError("contact.yield_pressure_Pa", "the yield limit applies to Hertz contacts (contact.normal = hertz)");

@@ -25,16 +25,18 @@ constexpr int kCheckInterval = 100;        // steps between health and convergen
 constexpr int kConvergedChecks = 3;        // consecutive converged checks that end consolidation
 
 // The model the specimen is prepared with: the config's elastic law, at the preparation's
-// modulus. Contact yield comes only once the specimen is consolidated (stepConsolidation).
+// modulus. Contact yield and roughness come only once the specimen is consolidated
+// (stepConsolidation), so models with and without them share a packing.
 SimulationConfig preparationModel(SimulationConfig c) {
     if (c.protocol.preparationShearModulus > 0) c.material.shearModulus = c.protocol.preparationShearModulus;
     c.contact.yieldPressure = 0;
+    c.contact.roughness = 0;
     return c;
 }
 
 bool preparedWithOtherModel(const SimulationConfig& c) {
     return (c.protocol.preparationShearModulus > 0 && c.protocol.preparationShearModulus != c.material.shearModulus) ||
-           c.contact.yieldPressure > 0;
+           c.contact.yieldPressure > 0 || c.contact.roughness > 0;
 }
 
 // Segments of the final lateral boundary; the specimen is prepared in one rigid cylinder.
@@ -46,9 +48,11 @@ int finalSegments(const SimulationConfig& c) { return c.boundary.lateral == "seg
 // consolidation brings it back close to the specimen's size).
 constexpr double kGenerationLoosening = 0.04;
 
-double meanTargetPorosity(const SimulationConfig& c) {
+// The grains are counted for the stated state (without specimen.porosity_offset), so that a
+// calibration moving the offset keeps the same grains and moves only the porosity.
+double meanStatedPorosity(const SimulationConfig& c) {
     double sum = 0;
-    for (std::size_t i = 0; i < c.protocol.confining_kPa.size(); ++i) sum += targetPorosity(c, i);
+    for (std::size_t i = 0; i < c.protocol.confining_kPa.size(); ++i) sum += statedPorosity(c, i);
     return c.protocol.confining_kPa.empty() ? c.specimen.porosity : sum / double(c.protocol.confining_kPa.size());
 }
 }  // namespace
@@ -57,7 +61,7 @@ GrainSizeDistribution specimenDistribution(const SimulationConfig& config) {
     const double radius = 0.5e-3 * config.specimen.diameter_mm;
     const double height = 1e-3 * config.specimen.height_mm;
     const double volume = std::numbers::pi * radius * radius * height;
-    return buildDistribution(config.grainSize, (1.0 - meanTargetPorosity(config)) * volume);
+    return buildDistribution(config.grainSize, (1.0 - meanStatedPorosity(config)) * volume);
 }
 
 TriaxialTest::TriaxialTest(const SimulationConfig& config)
@@ -66,13 +70,15 @@ TriaxialTest::TriaxialTest(const SimulationConfig& config)
     const double radius = 0.5e-3 * config.specimen.diameter_mm;
     const double height = 1e-3 * config.specimen.height_mm;
     const double volume = std::numbers::pi * radius * radius * height;
-    const double target = meanTargetPorosity(config);
+    const double target = meanStatedPorosity(config);
     const double solid = (1.0 - target) * volume;
     m_distribution = specimenDistribution(config);
     // With a fixed preparation friction, the spheres grow to the target in the specimen's own
-    // cylinder (the state is what that friction then gives).
+    // cylinder (the state is what that friction then gives). A positive porosity offset
+    // generates looser still, so the search starts above its target too.
     double loosest = target;
-    for (std::size_t i = 0; i < config.protocol.confining_kPa.size(); ++i) loosest = std::max(loosest, triaxlab::targetPorosity(config, i));
+    for (std::size_t i = 0; i < config.protocol.confining_kPa.size(); ++i)
+        loosest = std::max({loosest, statedPorosity(config, i), triaxlab::targetPorosity(config, i)});
     const double loose = config.protocol.preparation == "porosity" ? std::min(0.75, loosest + kGenerationLoosening) : target;
     const double scale = std::cbrt((1.0 - target) / (1.0 - loose));
     placeSpheres(m_world.particles(), m_distribution, solid, scale * radius, scale * height, config.protocol.initialScale,

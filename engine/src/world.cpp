@@ -106,6 +106,7 @@ double World::stableTimeStep(double safety) const {
         using T = std::decay_t<decltype(law)>;
         if constexpr (std::is_same_v<T, HertzNormal>) dt = std::min(dt, rayleigh(law));
         else if constexpr (std::is_same_v<T, ThorntonNormal>) dt = std::min(dt, rayleigh(law.elastic));   // never stiffer than Hertz
+        else if constexpr (std::is_same_v<T, RoughHertzNormal>) dt = std::min(dt, rayleigh(law.smooth));   // nor are rough contacts
         else dt = std::min(dt, springLimit(law.stiffness));
     }, m_normalLaw);
     std::visit([&](const auto& law) {

@@ -25,14 +25,18 @@ foreach(key error_before error_calibrated seed_scatter ranking verdict conclusio
   endif()
 endforeach()
 string(JSON n LENGTH "${d}" ranking)
-if(NOT n EQUAL 4)   # the preset blocks rotation: every effect but rolling_resistance is a candidate
-  message(FATAL_ERROR "expected 4 ranked effects, got ${n}")
+if(NOT n EQUAL 6)   # the preset blocks rotation: every effect but rolling_resistance is a candidate
+  message(FATAL_ERROR "expected 6 ranked effects, got ${n}")
 endif()
 # The noise model: 3 other packings by default (at least 2 must run), and the verdict is one
 # of its four words.
 string(JSON packings GET "${d}" noise packings)
 if(packings LESS 2 OR packings GREATER 3)
   message(FATAL_ERROR "the noise model has ${packings} packings, not 2-3")
+endif()
+string(JSON scatters GET "${d}" noise measured_specimen_scatters)
+if(NOT scatters STREQUAL "ON")   # the default: the measured specimen is one more packing
+  message(FATAL_ERROR "noise.measured_specimen_scatters is ${scatters}")
 endif()
 string(JSON verdict GET "${d}" verdict)
 if(NOT verdict MATCHES "^(add|indistinguishable|within_scatter|unexplained)$")
@@ -58,7 +62,7 @@ foreach(i RANGE ${last})
     message(FATAL_ERROR "ranking ${i} (${effect}): rank confidence ${confidence}")
   endif()
   string(JSON why GET "${d}" ranking ${i} why)
-  if(NOT effect MATCHES "^(platen_friction|segmented_wall|capillary_cohesion|contact_yield)$")
+  if(NOT effect MATCHES "^(platen_friction|segmented_wall|membrane|capillary_cohesion|contact_yield|contact_roughness)$")
     message(FATAL_ERROR "ranking names ${effect}, not a candidate of the catalogue")
   endif()
   if(significance GREATER previous OR explained LESS 0 OR explained GREATER 1 OR why STREQUAL "")
@@ -153,3 +157,18 @@ foreach(case "missing.json;missing.json" "wrong.json;calibrated_parameters.mater
     message(FATAL_ERROR "--from-diagnosis ${file} should exit 2 naming '${expect}': ${rc} ${err}")
   endif()
 endforeach()
+
+# The state: a set that gives its e0 fixes the porosity at shearing, so specimen.porosity cannot
+# be a free parameter (it would change nothing); its offset can.
+execute_process(COMMAND ${CLI} synth ${PRESET} --noise 0 --e0 --out ${OUT}/e0set --force --set protocol.confining_kPa=[100]
+                ${common} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+file(READ ${OUT}/e0set/test_100kPa.csv e0csv)
+if(NOT rc EQUAL 0 OR NOT e0csv MATCHES "# e0: 0\\.[0-9]+")
+  message(FATAL_ERROR "synth --e0 wrote no e0 (${rc}): ${err}")
+endif()
+execute_process(COMMAND ${CLI} diagnose ${PRESET} --measured ${OUT}/e0set/test_100kPa.csv --json ${OUT}/state.json
+                --cache ${OUT}/cache --params G,mu,specimen.porosity --quiet ${common}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "--params specimen.porosity: every measured test gives its e0.*porosity_offset" OR EXISTS ${OUT}/state.json)
+  message(FATAL_ERROR "a state fixed by e0 was taken as a free parameter (${rc}): ${out} ${err}")
+endif()

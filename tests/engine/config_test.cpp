@@ -88,6 +88,23 @@ TEST(Config, ContactYieldAndCapillaryFieldsLoadWithRangesAndRelations) {
     EXPECT_NE(linear.find("contact.yield_pressure_Pa"), std::string::npos) << linear;
 }
 
+TEST(Config, PorosityOffsetMovesEveryTestsStateWithinItsRange) {
+    const SimulationConfig c = io::parseConfig(doc(R"("specimen": {"void_ratio": [0.6, 0.7]}, "protocol": {"confining_kPa": [100, 200]})"),
+                                               "ok.json", {"specimen.porosity_offset=0.02"});
+    EXPECT_NEAR(targetPorosity(c, 0), 0.6 / 1.6 + 0.02, 1e-12);
+    EXPECT_NEAR(targetPorosity(c, 1), 0.7 / 1.7 + 0.02, 1e-12);
+    EXPECT_NEAR(statedPorosity(c, 1), 0.7 / 1.7, 1e-12);
+    // A fixed preparation friction gives whatever porosity it gives: an offset would be ignored.
+    const std::string fixed = errorOf(doc(R"("protocol": {"preparation": "friction"}, "specimen": {"porosity_offset": -0.01})"));
+    EXPECT_NE(fixed.find("specimen.porosity_offset"), std::string::npos) << fixed;
+    EXPECT_NE(fixed.find("'friction'"), std::string::npos) << fixed;
+    // The offset state must stay a porosity the preparation can be asked for.
+    const std::string past = errorOf(doc(R"("specimen": {"porosity": 0.33, "porosity_offset": -0.05})"));
+    EXPECT_NE(past.find("specimen.porosity_offset"), std::string::npos) << past;
+    EXPECT_NE(past.find("outside 0.30-0.80"), std::string::npos) << past;
+    EXPECT_NE(errorOf(doc(R"("specimen": {"porosity_offset": 0.2})")).find("specimen.porosity_offset: 0.2 is outside"), std::string::npos);
+}
+
 TEST(Config, MissingFileIsReported) {
     try {
         io::loadConfig("/nonexistent/config.json");

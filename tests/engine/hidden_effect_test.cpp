@@ -37,6 +37,11 @@ struct HiddenEffect {
     /// The specimen's state: dense (consolidated frictionless, rolling freely, porosity about
     /// 0.36), or the paper's porosity 0.41 at shearing (the preset's preparation).
     bool dense = true;
+    /// The free parameters besides G and mu (the porosity offset: the state as a nuisance).
+    std::vector<std::string> nuisance = {};
+    /// The truth's porosity at shearing minus the baseline's, where the state is what differs.
+    double stateOffset = 0;
+    int maxEvaluations = 20;   ///< simulations per calibration
 };
 
 void diagnoseHidden(const HiddenEffect& hidden) {
@@ -70,10 +75,10 @@ void diagnoseHidden(const HiddenEffect& hidden) {
     const fs::path cache = fs::temp_directory_path() / ("triaxlab_hidden_" + (hidden.effect.empty() ? std::string("none") : hidden.effect));
     fs::remove_all(cache);
     io::ModelEvaluator model(io::loadConfig(kPreset, baseline), measured, cache.string(), 1);
-    const std::vector<io::FreeParameter> free{io::freeParameter("material.shear_modulus_Pa"),
-                                              io::freeParameter("material.friction")};
+    std::vector<io::FreeParameter> free{io::freeParameter("material.shear_modulus_Pa"), io::freeParameter("material.friction")};
+    for (const std::string& path : hidden.nuisance) free.push_back(io::freeParameter(path));
     io::DiagnoseOptions options;
-    options.calibration.maxEvaluations = 20;
+    options.calibration.maxEvaluations = hidden.maxEvaluations;
     const io::Diagnosis d = io::diagnose(model, free, options);
     ASSERT_FALSE(d.ranking.empty());
     std::cout << (hidden.effect.empty() ? "no effect" : hidden.effect) << " hidden: error " << d.errorBefore << " as given, "
@@ -85,11 +90,30 @@ void diagnoseHidden(const HiddenEffect& hidden) {
                   << s.significance << " (p " << s.pValue << ", variance factor " << s.varianceFactor << "), first on "
                   << s.rankConfidence << " of the packings\n";
     std::cout << "  verdict " << d.verdict << ": " << d.conclusion << "\n";
+    for (std::size_t k = 0; k < d.calibration.parameters.size(); ++k)
+        std::cout << "  calibrated " << d.calibration.parameters[k].first << " = " << d.calibration.parameters[k].second << " +- "
+                  << (k < d.parameterErrors.size() ? d.parameterErrors[k] : 0.0) << "\n";
     if (hidden.effect.empty()) {
         // The control: the truth is the baseline itself on another packing, so the residual is
         // two packings' difference and the measurement noise; the diagnosis must say that no
-        // effect is needed.
+        // effect is needed. Where the truth's state differs too, the state is calibrated as a
+        // nuisance and must come out within a factor of 1.5 of the truth's offset.
         EXPECT_EQ(d.verdict, "within_scatter") << d.conclusion;
+        if (hidden.stateOffset != 0) {
+            const auto offset = std::find_if(d.calibration.parameters.begin(), d.calibration.parameters.end(),
+                                             [](const auto& p) { return p.first == "specimen.porosity_offset"; });
+            ASSERT_NE(offset, d.calibration.parameters.end());
+            EXPECT_GT(offset->second, hidden.stateOffset / 1.5);
+            EXPECT_LT(offset->second, hidden.stateOffset * 1.5);
+            // Against G and mu alone, which can only bend the stiffness and strength towards a
+            // looser specimen's, the state's calibration ends lower.
+            io::CalibrationOptions alone;
+            alone.maxEvaluations = hidden.maxEvaluations;
+            const io::Calibration gm = io::calibrate(model, {free[0], free[1]}, {}, alone);
+            std::cout << "  G and mu alone: error " << gm.errorAfter << " (" << gm.parameters[0].second << " Pa, mu "
+                      << gm.parameters[1].second << ")\n";
+            EXPECT_LT(d.errorCalibrated, gm.errorAfter);
+        }
         fs::remove_all(cache);
         return;
     }
@@ -157,6 +181,17 @@ void diagnoseHidden(const HiddenEffect& hidden) {
 
 TEST(HiddenEffect, NoneIsNeededWhenTheTruthIsTheModelOnAnotherPacking) {
     diagnoseHidden({"", {"specimen.seed=11"}, "[50,150,400]", false});
+}
+
+// The truth is the baseline on another packing and 0.02 looser (0.43 against 0.41 at
+// shearing), with no e0 in its files: an effect is missing only if the state cannot explain
+// the residual, so the diagnosis calibrates the porosity offset with G and mu.
+TEST(HiddenEffect, ALooserStateIsCalibratedNotTakenForAnEffect) {
+    HiddenEffect state{"", {"specimen.seed=11", "specimen.porosity=0.43"}, "[50,150,400]", true, false};
+    state.nuisance = {"specimen.porosity_offset"};
+    state.stateOffset = 0.02;
+    state.maxEvaluations = 30;   // three free parameters
+    diagnoseHidden(state);
 }
 
 TEST(HiddenEffect, RollingResistanceRanksFirstAndAddingItCutsTheError) {

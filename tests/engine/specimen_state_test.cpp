@@ -127,6 +127,23 @@ TEST(Preparation, ALooserTargetNeedsMoreFrictionAndAnUnreachableOneIsReported) {
     EXPECT_NE(t.preparationNote().find("looser than this grading reaches"), std::string::npos) << t.preparationNote();
 }
 
+TEST(Preparation, APorosityOffsetMovesTheStateAndKeepsTheGrains) {
+    // The offset is the state as a calibration's nuisance parameter: the same grains, the
+    // same placement seed, consolidated to another porosity.
+    SimulationConfig c = test::smallSpecimen();
+    c.specimen.porosity = 0.41;
+    const TriaxialTest stated = prepared(c, 100);
+    for (double offset : {-0.015, 0.02}) {
+        c.specimen.porosityOffset = offset;
+        const TriaxialTest moved = prepared(c, 100);
+        ASSERT_EQ(moved.stage(), Stage::Shearing) << moved.failure();
+        std::printf("offset %+.3f: porosity %.4f (stated %.4f), %zu grains\n", offset, moved.porosityAtShearing(),
+                    stated.porosityAtShearing(), moved.world().particles().size());
+        EXPECT_NEAR(moved.porosityAtShearing(), 0.41 + offset, 0.003) << offset;
+        EXPECT_EQ(moved.world().particles().size(), stated.world().particles().size()) << offset;
+    }
+}
+
 TEST(Preparation, FixedFrictionKeepsWhatItGets) {
     SimulationConfig c = test::smallSpecimen();
     c.protocol.preparation = "friction";

@@ -11,6 +11,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QChart>
+#include <QCheckBox>
 #include <QDir>
 #include <QFileInfo>
 #include <QLineSeries>
@@ -145,11 +146,17 @@ private slots:
         QVERIFY(window.addFiles(measuredFiles()));
         window.setMaxEvaluations(2);
         window.setDiagnosedEffects({"platen_friction"});
+        // The state as a nuisance: ticked, the porosity offset is calibrated with G and mu.
+        auto* state = window.findChild<QCheckBox*>("calibrateState");
+        QVERIFY(state);
+        state->setChecked(true);
         QSignalSpy finished(&window, &CompareWindow::finished);
         window.diagnose();
         QVERIFY(finished.wait(kSimulationWaitMs));
         const triaxlab::io::Diagnosis* d = window.lastDiagnosis();
         QVERIFY(d);
+        QCOMPARE(d->calibration.parameters.size(), std::size_t(3));
+        QCOMPARE(d->calibration.parameters.back().first, std::string("specimen.porosity_offset"));
         QCOMPARE(d->ranking.size(), std::size_t(1));
         QCOMPARE(window.fingerprintCount(), 1);
         window.selectRanking(0);

@@ -6,6 +6,7 @@
 #include <QLabel>
 #include <QPointer>
 #include <QPushButton>
+#include <QStringList>
 #include <QVBoxLayout>
 #include <cstdio>
 #include <thread>
@@ -46,6 +47,18 @@ void CalibrationPanel::cancel() {
     if (m_cancel) *m_cancel = true;
 }
 
+QString describeParameters(const std::vector<std::string>& paths) {
+    QStringList names;
+    for (const std::string& p : paths)
+        names << (p == "material.shear_modulus_Pa" ? QString("G")
+                  : p == "material.friction"       ? QString("mu")
+                  : p == "specimen.porosity_offset" ? QString("the porosity offset")
+                                                    : QString::fromStdString(p));
+    if (names.size() < 2) return names.join("");
+    const QString last = names.takeLast();
+    return names.join(", ") + " and " + last;
+}
+
 void CalibrationPanel::start(const CalibrationRequest& request) {
     if (m_running) return;
     m_running = true;
@@ -57,8 +70,9 @@ void CalibrationPanel::start(const CalibrationRequest& request) {
     m_summary = {};
     m_summary.effect = request.effect;
     m_apply->setEnabled(false);
-    m_result->setText(QString("adding %1 and calibrating it with G and mu: at most %2 simulations...")
-                          .arg(QString::fromStdString(request.effect)).arg(request.maxEvaluations));
+    m_result->setText(QString("adding %1 and calibrating it with %2: at most %3 simulations...")
+                          .arg(QString::fromStdString(request.effect), describeParameters(request.params))
+                          .arg(request.maxEvaluations));
     show();
     QPointer<CalibrationPanel> self(this);
     auto alive = m_alive;
@@ -79,8 +93,9 @@ void CalibrationPanel::start(const CalibrationRequest& request) {
                 post([line](CalibrationPanel& p) { emit p.logLine(line); });
             };
             summary->errorGiven = model.evaluate({}).error;
-            const io::AddedEffect problem = io::addEffect(
-                *effect, {io::freeParameter("material.shear_modulus_Pa"), io::freeParameter("material.friction")}, request.startStrength);
+            std::vector<io::FreeParameter> free;
+            for (const std::string& p : request.params) free.push_back(io::freeParameter(p));
+            const io::AddedEffect problem = io::addEffect(*effect, free, request.startStrength);
             io::CalibrationOptions options;
             options.start = request.start;   // the diagnosis's calibrated point
             options.maxEvaluations = request.maxEvaluations;

@@ -23,12 +23,17 @@ namespace triaxlab::plots { class ErrorHistory; }
 
 namespace triaxlab::gui {
 
+/// "G and mu", "G, mu and the porosity offset": the free parameters as a status line names them.
+QString describeParameters(const std::vector<std::string>& paths);
+
 struct CalibrationRequest {
     SimulationConfig config;              ///< the full config; the model runs its calibration specimen
     std::vector<std::string> files;       ///< the measurement set
     std::string effect;                   ///< registry name of the effect to add
     /// Start values of the free parameters (e.g. the diagnosis's calibration); empty: the config's.
     std::vector<std::pair<std::string, double>> start;
+    /// Free parameters (config paths) calibrated with the effect's strength.
+    std::vector<std::string> params{"material.shear_modulus_Pa", "material.friction"};
     double startStrength = -1;            ///< < 0: the effect's first probe
     int maxEvaluations = 30;              ///< simulations at most
     std::string cacheDir;

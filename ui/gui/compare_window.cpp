@@ -3,6 +3,7 @@
 #include <QChart>
 #include <QApplication>
 #include <QChartView>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDir>
 #include <QDragEnterEvent>
@@ -75,7 +76,7 @@ void replaceChart(QtCharts::QChartView* view, QtCharts::QChart* chart) {
 CompareWindow::CompareWindow(const SimulationConfig& config, QWidget* parent)
     : QDialog(parent), m_config(config), m_list(new QListWidget), m_compareButton(new QPushButton("Compare")),
       m_diagnoseButton(new QPushButton("Diagnose")), m_addButton(new QPushButton("Add and calibrate")), m_cancelButton(new QPushButton("Cancel")),
-      m_saveFingerprints(new QPushButton("Save fingerprint plots (PNG)...")), m_effectBox(new QComboBox), m_maxEvaluations(new QSpinBox),
+      m_saveFingerprints(new QPushButton("Save fingerprint plots (PNG)...")), m_effectBox(new QComboBox), m_maxEvaluations(new QSpinBox), m_calibrateState(new QCheckBox("Calibrate the porosity too")),
       m_progress(new QProgressBar), m_status(new QLabel), m_tabs(new QTabWidget), m_qView(new QtCharts::QChartView),
       m_evView(new QtCharts::QChartView), m_fingerprintView(new QtCharts::QChartView), m_calibration(new CalibrationPanel),
       m_errors(new QTableWidget), m_ranking(new QTableWidget), m_log(new QTextEdit), m_alive(std::make_shared<std::atomic<bool>>(true)) {
@@ -97,7 +98,7 @@ CompareWindow::CompareWindow(const SimulationConfig& config, QWidget* parent)
     });
     buttons->addWidget(add);
     m_compareButton->setToolTip("Run the current config at the measured confining stresses and compare the curves");
-    m_diagnoseButton->setToolTip("Calibrate G and mu on the calibration specimen, then rank the effects the model lacks "
+    m_diagnoseButton->setToolTip("Calibrate G and mu (and the porosity, when ticked) on the calibration specimen, then rank the effects the model lacks "
                                  "by the residual each explains (minutes)");
     connect(m_compareButton, &QPushButton::clicked, this, &CompareWindow::compare);
     connect(m_diagnoseButton, &QPushButton::clicked, this, &CompareWindow::diagnose);
@@ -119,9 +120,14 @@ CompareWindow::CompareWindow(const SimulationConfig& config, QWidget* parent)
     limitRow->addWidget(new QLabel("Simulations per calibration:"));
     limitRow->addWidget(m_maxEvaluations);
     adding->addLayout(limitRow);
+    m_calibrateState->setObjectName("calibrateState");
+    m_calibrateState->setToolTip("The specimen's state as a nuisance parameter: the diagnosis calibrates "
+                                 "specimen.porosity_offset (added to the porosity at shearing, from the files' e0 or the config) "
+                                 "with G and mu, so a state unlike the laboratory's is not taken for a missing effect");
+    adding->addWidget(m_calibrateState);
     auto* addRow = new QHBoxLayout;
     m_addButton->setObjectName("addAndCalibrate");
-    m_addButton->setToolTip("Enable the effect and calibrate its strength together with G and mu on the calibration specimen; "
+    m_addButton->setToolTip("Enable the effect and calibrate its strength together with the diagnosis's free parameters (G and mu, and the porosity when ticked) on the calibration specimen; "
                             "the curves follow the best model so far");
     m_cancelButton->setObjectName("cancelCalibration");
     m_cancelButton->setToolTip("Stop the calibration after the running simulation");
@@ -351,7 +357,8 @@ void CompareWindow::showCurves(const std::vector<io::MeasuredTest>& measured, co
 
 void CompareWindow::diagnose() {
     if (m_busy || m_files.isEmpty()) return;
-    setBusy(true, "diagnosing: calibrating G and mu, then probing each missing effect (see Log)...");
+    const std::vector<std::string> params = freeParameterPaths();
+    setBusy(true, QString("diagnosing: calibrating %1, then probing each missing effect (see Log)...").arg(describeParameters(params)));
     m_tabs->setCurrentWidget(m_log);
     const auto files = toStd(m_files);
     const SimulationConfig config = m_config;   // the worker makes the calibration specimen
@@ -361,13 +368,14 @@ void CompareWindow::diagnose() {
     options.effects = toStd(m_diagnosedEffects);
     QPointer<CompareWindow> self(this);
     auto alive = m_alive;
-    std::thread([self, alive, files, config, cache, options] {
+    std::thread([self, alive, files, config, cache, options, params] {
         auto post = [&](auto fn) {
             if (*alive) QMetaObject::invokeMethod(qApp, [self, fn] { if (self) fn(*self); }, Qt::QueuedConnection);
         };
         try {
             io::ModelEvaluator model(io::calibrationSpecimen(config), io::readMeasurementSet(files), cache, 0);
-            const std::vector<io::FreeParameter> free{io::freeParameter("material.shear_modulus_Pa"), io::freeParameter("material.friction")};
+            std::vector<io::FreeParameter> free;
+            for (const std::string& p : params) free.push_back(io::freeParameter(p));
             auto d = std::make_shared<const io::Diagnosis>(io::diagnose(model, free, options, [&](const std::string& line) {
                 post([line](CompareWindow& w) { w.m_log->append(QString::fromStdString(line)); });
             }));
@@ -456,20 +464,30 @@ void CompareWindow::addAndCalibrate() {
     request.effect = m_effectBox->currentText().toStdString();
     request.maxEvaluations = m_maxEvaluations->value();
     request.cacheDir = cacheDir().toStdString();
-    // After a diagnosis of this set: start where it calibrated G and mu, at the effect's
-    // interpolated strength.
+    // After a diagnosis of this set: start where it calibrated its free parameters, at the
+    // effect's interpolated strength.
+    request.params = freeParameterPaths();
     if (m_diagnosis && m_diagnosisFiles == m_files) {
         request.start = m_diagnosis->calibration.parameters;
+        request.params.clear();
+        for (const auto& [path, value] : request.start) request.params.push_back(path);
         for (const io::EffectScore& s : m_diagnosis->ranking)
             if (s.effect == request.effect && s.strength > 0) request.startStrength = s.interpolatedStrength;
     }
-    setBusy(true, QString("adding %1 and calibrating it with G and mu (see the Curves tab)...").arg(m_effectBox->currentText()));
+    setBusy(true, QString("adding %1 and calibrating it with %2 (see the Curves tab)...")
+                      .arg(m_effectBox->currentText(), describeParameters(request.params)));
     m_progress->setRange(0, request.maxEvaluations);
     m_progress->setValue(0);
     m_cancelButton->setEnabled(true);
     m_log->append(QString("add and calibrate %1").arg(m_effectBox->currentText()));
     m_tabs->setCurrentIndex(0);
     m_calibration->start(request);
+}
+
+std::vector<std::string> CompareWindow::freeParameterPaths() const {
+    std::vector<std::string> paths{"material.shear_modulus_Pa", "material.friction"};
+    if (m_calibrateState->isChecked()) paths.push_back("specimen.porosity_offset");
+    return paths;
 }
 
 void CompareWindow::cancelCalibration() {

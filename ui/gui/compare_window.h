@@ -22,6 +22,7 @@ class QListWidget;
 class QProgressBar;
 class QPushButton;
 class QSpinBox;
+class QCheckBox;
 class QTableWidget;
 class QTabWidget;
 class QTextEdit;
@@ -85,12 +86,15 @@ private:
     void showCurves(const std::vector<io::MeasuredTest>& measured, const io::Evaluation& evaluation);
     void showDiagnosis(const io::Diagnosis& diagnosis, std::vector<plots::Fingerprint> fingerprints);
     void fillEffectBox();
+    /// The diagnosis's free parameters: G and mu, and the porosity offset when asked for.
+    std::vector<std::string> freeParameterPaths() const;
     SimulationConfig m_config;
     QStringList m_files;
     QListWidget* m_list;
     QPushButton *m_compareButton, *m_diagnoseButton, *m_addButton, *m_cancelButton, *m_saveFingerprints;
     QComboBox* m_effectBox;
     QSpinBox* m_maxEvaluations;
+    QCheckBox* m_calibrateState;   ///< the porosity offset is a free parameter too (a nuisance)
     QProgressBar* m_progress;
     QLabel* m_status;
     QTabWidget* m_tabs;

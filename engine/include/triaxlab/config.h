@@ -36,6 +36,10 @@ struct SpecimenConfig {
     /// Void ratio at the start of shearing of each test, in the order of protocol.confining_kPa
     /// (one value: every test); empty = from `porosity` [-].
     std::vector<double> voidRatio;
+    /// Added to every test's porosity at shearing (from `porosity` or `voidRatio`): the
+    /// specimen's state as a calibration's nuisance parameter. The grain count stays that of
+    /// the state without it, so the specimen's volume changes with it [-].
+    double porosityOffset = 0.0;
     std::int64_t seed = 1;          ///< random seed of the placement
 };
 
@@ -60,6 +64,7 @@ struct ContactConfig {
     double localDamping = 0.7;           ///< Cundall local damping alpha [-]
     double restitution = 1.0;            ///< viscous damping from restitution e; 1 = none [-]
     double yieldPressure = 0.0;          ///< Thornton mean contact yield pressure p_y; 0 = elastic Hertz [Pa]
+    double roughness = 0.0;              ///< asperity overlap over R* of rough Hertz contacts; 0 = smooth [-]
     double waterContent = 0.0;           ///< mass of water / mass of solids w; 0 = dry [-]
     double surfaceTension = 0.072;       ///< liquid surface tension gamma (water 0.072) [N/m]
     double contactAngle_deg = 0.0;       ///< liquid-solid contact angle theta [deg]
@@ -180,6 +185,10 @@ void visitFields(Config& c, Visitor&& v) {
                 "void ratio at the start of shearing of each test, in the order of protocol.confining_kPa (one value: all "
                 "tests); replaces specimen.porosity when given"},
       c.specimen.voidRatio);
+    v(FieldSpec{"specimen.porosity_offset", "-", -0.1, 0.1,
+                "added to every test's porosity at shearing (specimen.porosity or specimen.void_ratio): the state as a "
+                "nuisance parameter to calibrate (--params porosity_offset); the grain count stays that of the state without it"},
+      c.specimen.porosityOffset);
     v(FieldSpec{"specimen.seed", "-", 0, 4e18, "random seed of the placement"}, c.specimen.seed);
     v(FieldSpec{"boundary.lateral", "", 0, 0, "lateral boundary", {"rigid", "segmented", "membrane"}}, c.boundary.lateral);
     v(FieldSpec{"boundary.segments", "-", 1, 200, "stacked servo segments (segmented); they take over the rigid cylinder at the end of consolidation, which re-settles under them"}, c.boundary.segments);
@@ -201,6 +210,12 @@ void visitFields(Config& c, Visitor&& v) {
                 "Thornton (1997) contact yield between grains: mean contact pressure p_y beyond which Hertz contacts "
                 "grow plastically, Fn = F_y + pi p_y R* (d - d_y), and unload elastically (0 = elastic Hertz; walls never yield). The specimen consolidates elastic, then re-consolidates with yield on"},
       c.contact.yieldPressure);
+    v(FieldSpec{"contact.roughness", "-", 0, 0.2,
+                "surface roughness of the grains as the overlap d_c / R* over which asperities carry the contact "
+                "(0 = smooth Hertz): below it the force grows as a cone's, F ~ d^2 (Goddard 1990), so stiffness grows "
+                "as p^1/2 at low stress, and beyond it as Hertz's (docs/physics.md, Rough contacts). The specimen "
+                "consolidates smooth, then re-consolidates rough"},
+      c.contact.roughness);
     v(FieldSpec{"contact.water_content", "-", 0, 0.3,
                 "water mass / solid mass w (paper: 0.05; 0 = dry). At the start of shearing the water volume "
                 "w M_solid / 1000 kg/m^3 is shared equally over the touching pairs as liquid bridges; bridges that form "
@@ -275,7 +290,11 @@ void checkGrainSizeCurve(const GrainSizeConfig& curve);
 void validate(const SimulationConfig& config);
 
 /// Target porosity at the start of shearing of test `index` (protocol.confining_kPa order):
-/// specimen.void_ratio e as e / (1 + e) when given, else specimen.porosity.
+/// specimen.void_ratio e as e / (1 + e) when given, else specimen.porosity, plus
+/// specimen.porosity_offset.
 double targetPorosity(const SimulationConfig& config, std::size_t index);
+
+/// The same without specimen.porosity_offset: the state the grain count is computed for.
+double statedPorosity(const SimulationConfig& config, std::size_t index);
 
 }  // namespace triaxlab

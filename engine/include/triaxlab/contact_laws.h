@@ -98,8 +98,35 @@ struct ThorntonNormal {
     }
 };
 
+/// Rough Hertz contacts (docs/physics.md, "Rough contacts"): grains whose surface asperities
+/// carry the contact over the first overlap d_c = roughness R*. There the force grows as a
+/// cone's indentation, F ~ d^2 (Sneddon 1965), whose stiffness grows as F^1/2, so a packing's
+/// stiffness grows as p^1/2 at low confining stress (Goddard 1990) against Hertz's p^1/3.
+/// Beyond d_c it is Hertz's with the overlap shifted by d_c / 4:
+///   d <= d_c: F = F_c (d / d_c)^2,            F_c = 4/3 E* sqrt(R*) (3 d_c / 4)^1.5
+///   d >  d_c: F = 4/3 E* sqrt(R*) (d - d_c / 4)^1.5,
+/// with the force and its stiffness continuous at d_c (the shift d_c / 4 is what makes both
+/// meet). Elastic: the force is a function of the overlap alone. The tangential spring keeps
+/// Mindlin's ratio to the normal stiffness, kt = 4 G* / E* kn, as for smooth spheres.
+struct RoughHertzNormal {
+    HertzNormal smooth;
+    double roughness;   ///< d_c / R* [-], > 0
+    static RoughHertzNormal fromMaterial(double shearModulus, double poissonRatio, double roughness) {
+        return {HertzNormal::fromMaterial(shearModulus, poissonRatio), roughness};
+    }
+    /// overlap [m] > 0, effectiveRadius R* [m]
+    NormalResponse compute(double overlap, double effectiveRadius) const {
+        const double dc = roughness * effectiveRadius;
+        if (overlap > dc) return smooth.compute(overlap - 0.25 * dc, effectiveRadius);
+        const double fc = smooth.compute(0.75 * dc, effectiveRadius).force;
+        const double s = overlap / dc;
+        const double kn = 2.0 * fc * s / dc;
+        return {fc * s * s, kn, 4.0 * smooth.effectiveShear / smooth.effectiveModulus * kn};
+    }
+};
+
 /// Particle-particle normal laws. Walls take only the elastic ones (WallNormalLaw).
-using NormalLaw = std::variant<HertzNormal, LinearNormal, ThorntonNormal>;
+using NormalLaw = std::variant<HertzNormal, LinearNormal, ThorntonNormal, RoughHertzNormal>;
 using WallNormalLaw = std::variant<HertzNormal, LinearNormal>;
 
 /// Rolling resistance modes. Blocking (the paper's RF) acts on the integrator, the spring

@@ -72,7 +72,14 @@ const std::vector<EffectInfo>& effectCatalogue() {
          "Lateral boundary flexibility: N stacked servo-controlled wall segments instead of one rigid "
          "cylinder, so the specimen can bulge as a membrane-confined specimen does",
          "boundary.segments", "segments", 3, 41, false, true, {"boundary.lateral=\"segmented\""}, {5, 11},
-         [](const json& c) { return configValue(c, "boundary.lateral") == "segmented"; }, 1},
+         // Segments and the membrane are two forms of a flexible lateral boundary: either rules out the other.
+         [](const json& c) { return configValue(c, "boundary.lateral") != "rigid"; }, 1},
+        {"membrane",
+         "Lateral boundary flexibility as in the laboratory: a latex sleeve of bonded nodes under the cell pressure "
+         "(Bono et al. 2012) instead of a rigid cylinder, so the specimen bulges where it is weak; the strength is the "
+         "sleeve's E t, stiffer sleeves restrain it more (docs/physics.md, Membrane)",
+         "boundary.membrane_modulus_N_m", "N/m", 10, 1e5, true, false, {"boundary.lateral=\"membrane\""}, {420, 4200},
+         [](const json& c) { return configValue(c, "boundary.lateral") != "rigid"; }, std::numeric_limits<double>::infinity()},
         {"capillary_cohesion",
          "Liquid bridges between grains of a partially saturated sand (Willett force from the water content): an "
          "attraction that adds cohesion, largest in relative terms at low confining stress",
@@ -82,7 +89,15 @@ const std::vector<EffectInfo>& effectCatalogue() {
          "Contact yield or grain damage at high stress (Thornton 1997): normal contacts become plastic beyond a "
          "mean contact pressure, so stiffness and strength grow less than elastically with confining stress",
          "contact.yield_pressure_Pa", "Pa", 1e6, 1e10, true, false, {}, {1e8, 3e7},
-         [](const json& c) { return numberAt(c, "contact.yield_pressure_Pa") > 0; }, std::numeric_limits<double>::infinity()},
+         [](const json& c) { return numberAt(c, "contact.yield_pressure_Pa") > 0 || numberAt(c, "contact.roughness") > 0; },
+         std::numeric_limits<double>::infinity()},
+        {"contact_roughness",
+         "Rough grain surfaces (Goddard 1990, Otsubo et al. 2017): asperities carry the first overlap d_c = roughness R* "
+         "and give way as a cone does, so the specimen is softer at low confining stress and as stiff at high, and its "
+         "stiffness grows about as p^1/2, as sands' does, against smooth Hertz spheres' p^1/3 (docs/physics.md, Rough contacts)",
+         "contact.roughness", "-", 1e-4, 0.2, true, false, {}, {1e-2, 4e-2},
+         // Yield and roughness are two forms of the normal law: a model with either has no room for the other.
+         [](const json& c) { return numberAt(c, "contact.roughness") > 0 || numberAt(c, "contact.yield_pressure_Pa") > 0; }},
     };
     return catalogue;
 }
@@ -706,6 +721,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
     const int calibrationPackings = std::max(1, model.base().calibration.seeds);
     const double K = calibrationPackings;
     const double measuredDraw = options.measuredSpecimenScatters ? 1.0 : 0.0;
+    d.noise.measuredSpecimenScatters = options.measuredSpecimenScatters;
     const std::size_t testCount = star.tests.size();
     std::vector<Eigen::VectorXd> others;
     for (int j = 0; j < std::max(1, options.noisePackings); ++j) {
@@ -1179,7 +1195,7 @@ json Diagnosis::json() const {
         out["noise"] = {{"packings", noise.packings}, {"seeds", noise.seeds}, {"chi2", noise.chi2}, {"dof", noise.dof},
                         {"ratio", noise.ratio}, {"ratio_limit", noise.ratioLimit}, {"directions", noise.directions},
                         {"residual_scatter", noise.residualScatter}, {"placebo_fall", noise.placeboFall},
-                        {"scored_error", noise.scoredError}};
+                        {"scored_error", noise.scoredError}, {"measured_specimen_scatters", noise.measuredSpecimenScatters}};
     return out;
 }
 

@@ -40,6 +40,7 @@ std::vector<FreeParameter> freeParametersNamed(const std::vector<std::string>& n
         std::string path = n;
         if (n == "G") path = "material.shear_modulus_Pa";
         else if (n == "mu") path = "material.friction";
+        else if (n == "porosity_offset") path = "specimen.porosity_offset";
         else if (const EffectInfo* e = findEffect(n)) path = e->strengthPath;
         if (!paths.insert(path).second) throw ConfigError::located(path, "--params " + n + ": " + path + " is a free parameter twice");
         free.push_back(freeParameter(path));
@@ -54,6 +55,17 @@ std::string effectNames() {
 }
 
 namespace {
+// A state the measurements fix cannot be a free parameter too: the e0 they give replaces
+// specimen.porosity, whose calibration would change nothing. Its offset can move.
+void checkStateIsFree(const std::vector<FreeParameter>& free, const std::vector<MeasuredTest>& measured) {
+    const bool fixed = !measured.empty() && std::all_of(measured.begin(), measured.end(), [](const MeasuredTest& m) { return m.e0 > 0; });
+    for (const FreeParameter& p : free)
+        if (fixed && p.path == "specimen.porosity")
+            throw ConfigError::located("--params", "--params specimen.porosity: every measured test gives its e0, which sets the porosity at "
+                                                   "shearing (" + measured.front().source + " and the others); calibrate porosity_offset "
+                                                   "(specimen.porosity_offset) to move the state from them");
+}
+
 void reportSimulations(ModelEvaluator& model, const ModelRequest& r) {
     model.onSimulation = [log = r.log](const std::string& label, int n) {
         if (log) log("  simulation " + std::to_string(n + 1) + ": " + label);
@@ -65,6 +77,7 @@ json diagnoseMeasurements(const ModelRequest& r, Diagnosis* out) {
     for (const std::string& e : r.effects)
         if (!findEffect(e)) throw ConfigError::located("--effects", "--effects " + e + ": no such effect (known: " + effectNames() + ")");
     const auto free = freeParametersNamed(r.params);
+    checkStateIsFree(free, r.measured);
     ModelEvaluator model(r.config, r.measured, r.cache, r.cores);
     reportSimulations(model, r);
     DiagnoseOptions options;
@@ -72,6 +85,7 @@ json diagnoseMeasurements(const ModelRequest& r, Diagnosis* out) {
     options.calibration.stopRequested = r.stop;
     options.effects = r.effects;
     options.noisePackings = r.noisePackings;
+    options.measuredSpecimenScatters = r.measuredSpecimenScatters;
     const Diagnosis d = diagnose(model, free, options, r.log);
     json result = d.json();
     result["simulations"] = model.simulations();
@@ -131,6 +145,7 @@ json calibrateToMeasurements(const ModelRequest& r) {
     if (!r.add.empty() && !(added = findEffect(r.add)))
         throw ConfigError::located("--add", "--add " + r.add + ": no such effect (known: " + effectNames() + ")");
     AddedEffect problem{freeParametersNamed(r.params), {}};
+    checkStateIsFree(problem.free, r.measured);
     // An added effect starts at the probe the diagnosis would try first, or where a diagnosis
     // left it: at its calibrated point, with the effect's interpolated strength.
     const DiagnosisStart start = r.fromDiagnosis.empty() ? DiagnosisStart{} : readDiagnosisStart(r.fromDiagnosis, problem.free, r.add);

@@ -445,7 +445,7 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
     return s;
 }
 
-std::vector<MeasuredTest> synthesizeMeasurements(const SeriesResult& result, double noise_pct, std::int64_t seed) {
+std::vector<MeasuredTest> synthesizeMeasurements(const SeriesResult& result, double noise_pct, std::int64_t seed, bool withE0) {
     std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
     std::normal_distribution<double> gauss(0.0, 1.0);
     std::vector<MeasuredTest> set;
@@ -455,6 +455,7 @@ std::vector<MeasuredTest> synthesizeMeasurements(const SeriesResult& result, dou
         m.sigma3_kPa = t.sigma3 / 1e3;
         m.name = "test_" + std::to_string(std::llround(m.sigma3_kPa)) + "kPa";
         m.source = m.name + ".csv";
+        if (withE0) m.e0 = t.porosityAtShearing / (1.0 - t.porosityAtShearing);
         double qMax = 0, evMax = 0;
         for (const Measurement& row : t.measurements) {
             qMax = std::max(qMax, std::abs(row.q));

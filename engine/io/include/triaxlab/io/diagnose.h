@@ -205,6 +205,7 @@ struct NoiseModel {
     /// from the mean of packings, times sqrt(1/m + 1) for the mean of the m packings against one
     /// measured specimen (DiagnoseOptions::measuredSpecimenScatters).
     double residualScatter = 0;
+    bool measuredSpecimenScatters = true;   ///< DiagnoseOptions::measuredSpecimenScatters as used
     /// The error measure of the scored residual: the calibrated model's mean over the other
     /// packings against the measurement.
     double scoredError = 0;

@@ -29,6 +29,7 @@ struct ModelRequest {
     int cores = 0;
     int maxEvaluations = 30;
     int noisePackings = 3;                          ///< diagnose: other packings of the noise model (DiagnoseOptions)
+    bool measuredSpecimenScatters = true;           ///< diagnose: DiagnoseOptions::measuredSpecimenScatters
     std::function<void(const std::string&)> log;    ///< progress lines (simulations, iterations)
     std::function<bool()> stop;                     ///< true: end after the current simulation, with the best so far
 };

@@ -103,6 +103,8 @@ nlohmann::json summaryJson(const SimulationConfig& config, const SeriesResult& r
 /// A measurement set from a simulated series (finished tests only): Gaussian noise of
 /// `noise_pct` % of each curve's largest magnitude on q and eps_v, named test_<s3>kPa, with
 /// nothing that names the model's effects or parameters.
-std::vector<MeasuredTest> synthesizeMeasurements(const SeriesResult& result, double noise_pct, std::int64_t seed);
+/// With `withE0`, each test carries the void ratio it reached at shearing as its e0, as a
+/// laboratory reports it.
+std::vector<MeasuredTest> synthesizeMeasurements(const SeriesResult& result, double noise_pct, std::int64_t seed, bool withE0 = false);
 
 }  // namespace triaxlab::io
