@@ -214,8 +214,9 @@ int checkCommand(const std::string& path, const std::vector<std::string>& overri
                 test.world().particles().size(), d.diameter.front() * 1e3, d.diameter.back() * 1e3, d.d50 * 1e3);
     for (std::size_t i = 0; i < config.protocol.confining_kPa.size(); ++i) {
         const double n = targetPorosity(config, i);
-        std::printf("  sigma3 %6.0f kPa: porosity at shearing %.4f (void ratio %.4f%s), %s\n", config.protocol.confining_kPa[i], n,
+        std::printf("  sigma3 %6.0f kPa: porosity at shearing %.4f (void ratio %.4f%s%s), %s\n", config.protocol.confining_kPa[i], n,
                     n / (1 - n), config.specimen.voidRatio.empty() ? ", specimen.porosity" : ", from specimen.void_ratio",
+                    config.specimen.porosityOffset != 0 ? " plus specimen.porosity_offset" : "",
                     config.protocol.preparation == "porosity" ? "by lowering the preparation friction"
                                                               : "the target of the generation only (protocol.preparation = friction)");
     }

@@ -172,3 +172,16 @@ execute_process(COMMAND ${CLI} diagnose ${PRESET} --measured ${OUT}/e0set/test_1
 if(NOT rc EQUAL 2 OR NOT err MATCHES "--params specimen.porosity: every measured test gives its e0.*porosity_offset" OR EXISTS ${OUT}/state.json)
   message(FATAL_ERROR "a state fixed by e0 was taken as a free parameter (${rc}): ${out} ${err}")
 endif()
+# The measured specimen taken as scatter-free: recorded in the noise model (a short diagnosis:
+# one pressure, G alone, one effect, two packings).
+execute_process(COMMAND ${CLI} diagnose ${PRESET} --measured ${OUT}/e0set/test_100kPa.csv --json ${OUT}/lab.json
+                --cache ${OUT}/cache --params G --effects platen_friction --noise-packings 2 --max-evaluations 2
+                --measured-scatter none --quiet ${common} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "diagnose --measured-scatter none failed (${rc}): ${out} ${err}")
+endif()
+file(READ ${OUT}/lab.json lab)
+string(JSON scatters GET "${lab}" noise measured_specimen_scatters)
+if(NOT scatters STREQUAL "OFF")
+  message(FATAL_ERROR "--measured-scatter none gave noise.measured_specimen_scatters ${scatters}")
+endif()

@@ -10,6 +10,7 @@
 
 #include "triaxlab/io/config_json.h"
 #include "triaxlab/io/diagnose.h"
+#include "triaxlab/io/model_steps.h"
 #include "triaxlab/io/series_runner.h"
 
 namespace triaxlab {
@@ -117,6 +118,31 @@ TEST(Calibration, AddedEffectIsOneMoreFreeParameterStartingAtItsFirstProbe) {
 // proportion to the strength from the effect's absence: half of a platen friction of 0.4 is
 // 0.2; a rigid wall is one segment, so half of 11 segments is 6; a yield pressure's effect
 // fades as the pressure grows, so half the change of 3e7 Pa stands for 6e7 Pa.
+// A state parameter that would change nothing is refused before any simulation, naming why.
+TEST(StateParameters, AreRefusedWhereTheyWouldChangeNothing) {
+    auto refusal = [](const SimulationConfig& c, const std::string& path, const std::vector<io::MeasuredTest>& set) {
+        try {
+            io::checkStateIsFree(c, {io::freeParameter(path)}, set);
+        } catch (const ConfigError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    io::MeasuredTest withE0, without;
+    withE0.sigma3_kPa = without.sigma3_kPa = 100;
+    withE0.source = "lab.csv";
+    withE0.e0 = 0.7;
+    SimulationConfig c;
+    EXPECT_EQ(refusal(c, "specimen.porosity", {without}), "");   // the config's porosity is the state
+    EXPECT_EQ(refusal(c, "specimen.porosity_offset", {withE0}), "");   // the offset moves it from e0
+    EXPECT_NE(refusal(c, "specimen.porosity", {withE0}).find("every measured test gives its e0 (lab.csv"), std::string::npos);
+    c.specimen.voidRatio = {0.7};
+    EXPECT_NE(refusal(c, "specimen.porosity", {without}).find("the config gives specimen.void_ratio"), std::string::npos);
+    c.specimen.voidRatio.clear();
+    c.protocol.preparation = "friction";
+    EXPECT_NE(refusal(c, "specimen.porosity_offset", {without}).find("protocol.preparation = 'friction'"), std::string::npos);
+}
+
 TEST(EffectCatalogue, InterpolatesTheStrengthFromTheEffectsAbsence) {
     const io::EffectInfo& platen = *io::findEffect("platen_friction");
     EXPECT_DOUBLE_EQ(io::interpolatedStrength(platen, 0.4, 0.5), 0.2);
@@ -129,9 +155,13 @@ TEST(EffectCatalogue, InterpolatesTheStrengthFromTheEffectsAbsence) {
     const io::EffectInfo& yield = *io::findEffect("contact_yield");
     EXPECT_DOUBLE_EQ(io::interpolatedStrength(yield, 3e7, 0.5), 6e7);
     EXPECT_DOUBLE_EQ(io::interpolatedStrength(yield, 3e7, 0.0), yield.max);
+    // The membrane has no strength at which it is absent: its strength is the probe's.
+    const io::EffectInfo& membrane = *io::findEffect("membrane");
+    EXPECT_DOUBLE_EQ(io::interpolatedStrength(membrane, 420, 0.3), 420);
     // Under that proportion the diagnosis's share recovers the truth: a residual r = -t g of
     // a truth t against the probe's change d = s g gives the share -d.r / d.d = t / s.
     for (const io::EffectInfo& e : io::effectCatalogue()) {
+        if (std::isnan(e.off)) continue;
         const double probe = e.probes.back(), truth = std::isinf(e.off) ? 2 * probe : e.off + 0.5 * (probe - e.off);
         const double share = std::isinf(e.off) ? probe / truth : (truth - e.off) / (probe - e.off);
         const double found = io::interpolatedStrength(e, probe, share);

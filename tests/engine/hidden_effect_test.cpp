@@ -106,13 +106,14 @@ void diagnoseHidden(const HiddenEffect& hidden) {
             EXPECT_GT(offset->second, hidden.stateOffset / 1.5);
             EXPECT_LT(offset->second, hidden.stateOffset * 1.5);
             // Against G and mu alone, which can only bend the stiffness and strength towards a
-            // looser specimen's, the state's calibration ends lower.
+            // looser specimen's, the state's calibration removes at least a quarter of what
+            // they leave (0.253 against 0.461 measured).
             io::CalibrationOptions alone;
             alone.maxEvaluations = hidden.maxEvaluations;
             const io::Calibration gm = io::calibrate(model, {free[0], free[1]}, {}, alone);
             std::cout << "  G and mu alone: error " << gm.errorAfter << " (" << gm.parameters[0].second << " Pa, mu "
                       << gm.parameters[1].second << ")\n";
-            EXPECT_LT(d.errorCalibrated, gm.errorAfter);
+            EXPECT_LT(d.errorCalibrated, 0.75 * gm.errorAfter);
         }
         fs::remove_all(cache);
         return;

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "test_support.h"
 #include "triaxlab/io/series_runner.h"
@@ -73,16 +74,27 @@ TEST(RoughContact, WorldTakesItFromTheConfigAndRefusesItWithYieldOrLinearContact
                                 .compute(overlap, r1 * r2 / (r1 + r2)).force;
     EXPECT_NEAR(w.particles().force[1].x(), expected, 1e-9 * expected);
     EXPECT_LT(expected, HertzNormal::fromMaterial(c.material.shearModulus, c.material.poissonRatio).compute(overlap, r1 * r2 / (r1 + r2)).force);
+    EXPECT_NO_THROW(validate(c));
+    auto error = [](const SimulationConfig& bad) {
+        try {
+            validate(bad);
+        } catch (const ConfigError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
     c.contact.yieldPressure = 1e8;
-    EXPECT_THROW(validate(c), ConfigError);
+    EXPECT_NE(error(c).find("contact.roughness"), std::string::npos) << error(c);
     c.contact.yieldPressure = 0;
     c.contact.normal = "linear";
-    EXPECT_THROW(validate(c), ConfigError);
+    EXPECT_NE(error(c).find("contact.roughness"), std::string::npos) << error(c);
 }
 
-// The trend: at 50 kPa most contacts of this specimen sit on their asperities, at 800 kPa few
-// do. So the rough specimen is softer at 50 kPa and about as stiff at 800 kPa, and its E50
-// grows faster with the confining stress than the smooth one's.
+// The trend: with d_c = 0.04 R*, at 50 kPa most contacts of this specimen sit deep on their
+// asperities (the mean smooth overlap is about 0.005 R*, against the crossover's 0.03 R*), and
+// at 800 kPa the mean contact sits at the crossover, where the rough contact is as stiff as a
+// smooth one at the same force. So the rough specimen is softer at 50 kPa and about as stiff
+// at 800 kPa, and its E50 grows faster with the confining stress than the smooth one's.
 TEST(RoughContact, StiffnessGrowsFasterWithConfiningStressThanSmoothHertz) {
     SimulationConfig c = test::smallSpecimen();
     c.protocol.finalAxialStrain_pct = 2;

@@ -13,6 +13,7 @@
 
 #include "fingerprint_plots.h"
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/model_steps.h"
 
 namespace triaxlab::gui {
 
@@ -95,6 +96,7 @@ void CalibrationPanel::start(const CalibrationRequest& request) {
             summary->errorGiven = model.evaluate({}).error;
             std::vector<io::FreeParameter> free;
             for (const std::string& p : request.params) free.push_back(io::freeParameter(p));
+            io::checkStateIsFree(request.config, free, model.measured());
             const io::AddedEffect problem = io::addEffect(*effect, free, request.startStrength);
             io::CalibrationOptions options;
             options.start = request.start;   // the diagnosis's calibrated point

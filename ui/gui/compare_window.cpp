@@ -36,6 +36,7 @@
 #include "triaxlab/io/config_json.h"
 #include "triaxlab/io/diagnose.h"
 #include "triaxlab/io/measurements.h"
+#include "triaxlab/io/model_steps.h"
 
 namespace triaxlab::gui {
 
@@ -376,6 +377,7 @@ void CompareWindow::diagnose() {
             io::ModelEvaluator model(io::calibrationSpecimen(config), io::readMeasurementSet(files), cache, 0);
             std::vector<io::FreeParameter> free;
             for (const std::string& p : params) free.push_back(io::freeParameter(p));
+            io::checkStateIsFree(config, free, io::readMeasurementSet(files));
             auto d = std::make_shared<const io::Diagnosis>(io::diagnose(model, free, options, [&](const std::string& line) {
                 post([line](CompareWindow& w) { w.m_log->append(QString::fromStdString(line)); });
             }));

@@ -148,8 +148,9 @@ const std::vector<ContactLawInfo>& contactLawRegistry();
 const ContactLawInfo* findContactLaw(ContactRole role, std::string_view name);
 std::string_view roleName(ContactRole role);
 
-/// Builds the particle-particle normal law from the config (throws ConfigError): Thornton's
-/// when contact.yield_pressure_Pa > 0, else the one named by contact.normal.
+/// Builds the particle-particle normal law from the config (throws ConfigError): rough Hertz
+/// when contact.roughness > 0, Thornton's when contact.yield_pressure_Pa > 0, else the one
+/// named by contact.normal.
 NormalLaw makeParticleNormalLaw(const SimulationConfig& config);
 /// Builds the particle-wall normal law from the config (throws ConfigError); walls never yield.
 WallNormalLaw makeWallNormalLaw(const SimulationConfig& config);

@@ -77,9 +77,12 @@ const std::vector<EffectInfo>& effectCatalogue() {
         {"membrane",
          "Lateral boundary flexibility as in the laboratory: a latex sleeve of bonded nodes under the cell pressure "
          "(Bono et al. 2012) instead of a rigid cylinder, so the specimen bulges where it is weak; the strength is the "
-         "sleeve's E t, stiffer sleeves restrain it more (docs/physics.md, Membrane)",
+         "sleeve's E t, from the real latex sleeve's 420 N/m (docs/physics.md, Membrane)",
          "boundary.membrane_modulus_N_m", "N/m", 10, 1e5, true, false, {"boundary.lateral=\"membrane\""}, {420, 4200},
-         [](const json& c) { return configValue(c, "boundary.lateral") != "rigid"; }, std::numeric_limits<double>::infinity()},
+         [](const json& c) { return configValue(c, "boundary.lateral") != "rigid"; },
+         // No E t gives the rigid cylinder back (a stiff sleeve holds a fixed radius, not the
+         // servoed stress), so its strength is the probe's, not interpolated.
+         std::numeric_limits<double>::quiet_NaN()},
         {"capillary_cohesion",
          "Liquid bridges between grains of a partially saturated sand (Willett force from the water content): an "
          "attraction that adds cohesion, largest in relative terms at low confining stress",
@@ -89,7 +92,10 @@ const std::vector<EffectInfo>& effectCatalogue() {
          "Contact yield or grain damage at high stress (Thornton 1997): normal contacts become plastic beyond a "
          "mean contact pressure, so stiffness and strength grow less than elastically with confining stress",
          "contact.yield_pressure_Pa", "Pa", 1e6, 1e10, true, false, {}, {1e8, 3e7},
-         [](const json& c) { return numberAt(c, "contact.yield_pressure_Pa") > 0 || numberAt(c, "contact.roughness") > 0; },
+         // Both need Hertz contacts: with another normal law there is nothing to probe.
+         [](const json& c) {
+             return numberAt(c, "contact.yield_pressure_Pa") > 0 || numberAt(c, "contact.roughness") > 0 || configValue(c, "contact.normal") != "hertz";
+         },
          std::numeric_limits<double>::infinity()},
         {"contact_roughness",
          "Rough grain surfaces (Goddard 1990, Otsubo et al. 2017): asperities carry the first overlap d_c = roughness R* "
@@ -97,13 +103,16 @@ const std::vector<EffectInfo>& effectCatalogue() {
          "stiffness grows about as p^1/2, as sands' does, against smooth Hertz spheres' p^1/3 (docs/physics.md, Rough contacts)",
          "contact.roughness", "-", 1e-4, 0.2, true, false, {}, {1e-2, 4e-2},
          // Yield and roughness are two forms of the normal law: a model with either has no room for the other.
-         [](const json& c) { return numberAt(c, "contact.roughness") > 0 || numberAt(c, "contact.yield_pressure_Pa") > 0; }},
+         [](const json& c) {
+             return numberAt(c, "contact.roughness") > 0 || numberAt(c, "contact.yield_pressure_Pa") > 0 || configValue(c, "contact.normal") != "hertz";
+         }},
     };
     return catalogue;
 }
 
 double interpolatedStrength(const EffectInfo& effect, double probe, double share) {
     share = std::clamp(share, 0.0, 1.0);
+    if (std::isnan(effect.off)) return probe;   // no strength switches it off: nothing to interpolate towards
     double s = std::isinf(effect.off) ? (share > 0 ? probe / share : effect.max) : effect.off + share * (probe - effect.off);
     s = std::clamp(s, effect.min, effect.max);
     return effect.integer ? std::round(s) : s;
@@ -197,8 +206,19 @@ std::vector<std::string> ModelEvaluator::modelOverrides(const std::vector<std::s
 Evaluation ModelEvaluator::evaluateOne(const std::vector<std::string>& requested) {
     Evaluation ev;
     SweepCase c;
-    const std::vector<std::string> overrides = modelOverrides(requested);
-    c.config = parseConfig(toJson(m_base).dump(), "model", overrides);
+    std::vector<std::string> overrides;
+    try {
+        overrides = modelOverrides(requested);
+        c.config = parseConfig(toJson(m_base).dump(), "model", overrides);
+    } catch (const ConfigError& e) {
+        // A point the optimiser or a probe asks for that is no valid model (a porosity offset
+        // past the porosity's range, an effect that contradicts the model): a failed model,
+        // reported as such, never the end of the diagnosis.
+        ev.ok = false;
+        ev.failure = std::string("not a valid model: ") + e.what();
+        ev.error = 10.0;
+        return ev;
+    }
     c.hash = ev.hash = configHash(c.config);
     for (const std::string& o : overrides) {
         const auto eq = o.find('=');

@@ -48,6 +48,24 @@ std::vector<FreeParameter> freeParametersNamed(const std::vector<std::string>& n
     return free;
 }
 
+void checkStateIsFree(SimulationConfig config, const std::vector<FreeParameter>& free, const std::vector<MeasuredTest>& measured) {
+    const bool fromFiles = takeMeasuredState(config, measured);
+    for (const FreeParameter& p : free) {
+        // A void ratio, from the files' e0 or the config, replaces specimen.porosity, whose
+        // calibration would then change nothing; the offset moves the state from it.
+        if (p.path == "specimen.porosity" && !config.specimen.voidRatio.empty())
+            throw ConfigError::located("--params", std::string("--params specimen.porosity: ") +
+                                                       (fromFiles ? "every measured test gives its e0 (" + measured.front().source + " and the others)"
+                                                                  : "the config gives specimen.void_ratio") +
+                                                       ", which sets the porosity at shearing; calibrate porosity_offset "
+                                                       "(specimen.porosity_offset) to move the state from it");
+        if (p.path == "specimen.porosity_offset" && config.protocol.preparation != "porosity")
+            throw ConfigError::located("--params", "--params porosity_offset: with protocol.preparation = '" + config.protocol.preparation +
+                                                       "' the state is what the preparation friction gives, so there is no porosity "
+                                                       "to move; use protocol.preparation = porosity");
+    }
+}
+
 std::string effectNames() {
     std::string known;
     for (const auto& e : effectCatalogue()) known += (known.empty() ? "" : ", ") + e.name;
@@ -55,17 +73,6 @@ std::string effectNames() {
 }
 
 namespace {
-// A state the measurements fix cannot be a free parameter too: the e0 they give replaces
-// specimen.porosity, whose calibration would change nothing. Its offset can move.
-void checkStateIsFree(const std::vector<FreeParameter>& free, const std::vector<MeasuredTest>& measured) {
-    const bool fixed = !measured.empty() && std::all_of(measured.begin(), measured.end(), [](const MeasuredTest& m) { return m.e0 > 0; });
-    for (const FreeParameter& p : free)
-        if (fixed && p.path == "specimen.porosity")
-            throw ConfigError::located("--params", "--params specimen.porosity: every measured test gives its e0, which sets the porosity at "
-                                                   "shearing (" + measured.front().source + " and the others); calibrate porosity_offset "
-                                                   "(specimen.porosity_offset) to move the state from them");
-}
-
 void reportSimulations(ModelEvaluator& model, const ModelRequest& r) {
     model.onSimulation = [log = r.log](const std::string& label, int n) {
         if (log) log("  simulation " + std::to_string(n + 1) + ": " + label);
@@ -77,7 +84,7 @@ json diagnoseMeasurements(const ModelRequest& r, Diagnosis* out) {
     for (const std::string& e : r.effects)
         if (!findEffect(e)) throw ConfigError::located("--effects", "--effects " + e + ": no such effect (known: " + effectNames() + ")");
     const auto free = freeParametersNamed(r.params);
-    checkStateIsFree(free, r.measured);
+    checkStateIsFree(r.config, free, r.measured);
     ModelEvaluator model(r.config, r.measured, r.cache, r.cores);
     reportSimulations(model, r);
     DiagnoseOptions options;
@@ -145,7 +152,7 @@ json calibrateToMeasurements(const ModelRequest& r) {
     if (!r.add.empty() && !(added = findEffect(r.add)))
         throw ConfigError::located("--add", "--add " + r.add + ": no such effect (known: " + effectNames() + ")");
     AddedEffect problem{freeParametersNamed(r.params), {}};
-    checkStateIsFree(problem.free, r.measured);
+    checkStateIsFree(r.config, problem.free, train);
     // An added effect starts at the probe the diagnosis would try first, or where a diagnosis
     // left it: at its calibrated point, with the effect's interpolated strength.
     const DiagnosisStart start = r.fromDiagnosis.empty() ? DiagnosisStart{} : readDiagnosisStart(r.fromDiagnosis, problem.free, r.add);

@@ -677,7 +677,7 @@ SimulationConfig configForSpecimens(const SimulationConfig* config, const std::v
     const bool voidRatios = !run.specimen.voidRatio.empty();
     run.specimen.voidRatio.clear();
     if (voidRatios)
-        for (const Specimen& s : specimens) run.specimen.voidRatio.push_back(voidRatio(s.targetPorosity));
+        for (const Specimen& s : specimens) run.specimen.voidRatio.push_back(voidRatio(s.targetPorosity - run.specimen.porosityOffset));
     validate(run);
     return run;
 }

@@ -38,7 +38,8 @@ struct EffectInfo {
     /// True when the config already has the effect (it is then no candidate).
     std::function<bool(const nlohmann::json& config)> present;
     /// The strength at which the effect is absent (a rigid wall is 1 segment; infinity when
-    /// the effect fades as the strength grows, as a yield pressure does).
+    /// the effect fades as the strength grows, as a yield pressure does; NaN when no strength
+    /// switches it off, as for the membrane: its strength is then the best probe's).
     double off = 0;
 };
 

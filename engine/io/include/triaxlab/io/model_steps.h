@@ -46,9 +46,15 @@ struct Comparison {
 /// std::runtime_error when a model test fails.
 Comparison compareToMeasurements(SimulationConfig config, const std::vector<MeasuredTest>& measured, int cores = 0);
 
-/// "G" -> material.shear_modulus_Pa, "mu" -> material.friction, an effect's name -> its
-/// strength field, anything else as a config path (ConfigError when it is none).
+/// "G" -> material.shear_modulus_Pa, "mu" -> material.friction, "porosity_offset" ->
+/// specimen.porosity_offset, an effect's name -> its strength field, anything else as a
+/// config path (ConfigError when it is none).
 std::vector<FreeParameter> freeParametersNamed(const std::vector<std::string>& names);
+
+/// ConfigError (naming --params) when a free parameter of the state would change nothing:
+/// specimen.porosity where a void ratio (the files' e0, or the config's) sets the state, or
+/// the porosity offset where the preparation does not search a porosity.
+void checkStateIsFree(SimulationConfig config, const std::vector<FreeParameter>& free, const std::vector<MeasuredTest>& measured);
 
 /// Where `calibrate --from-diagnosis` starts: the diagnosis's calibrated parameters (each one
 /// of `free`, within its bounds) and, for `effect`, the interpolated strength of its ranking
