@@ -60,6 +60,7 @@ struct CompareOptions {
     std::string plot;         ///< PNG of the curves, failing ranges shaded (builds with the Qt plots)
     std::vector<std::string> overrides;
     int cores = 0;
+    std::string strainGrid = "log";   ///< the error's grid: log (the default) or linear (io/compare.h)
 };
 /// Runs the model at the measured confining stresses and compares (io/compare.h).
 int compareCommand(const CompareOptions& options);

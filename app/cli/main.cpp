@@ -137,6 +137,11 @@ int main(int argc, char** argv) {
     compareCmd->add_option("--plot", compare.plot, "Write the curves as PNG, failing ranges shaded");
     compareCmd->add_option("--set", compare.overrides, "Override a field: path.to.field=value (repeatable)");
     compareCmd->add_option("--cores", compare.cores, "Cores to use (0 = all)")->check(CLI::Range(0, 1024));
+    compareCmd->add_option("--strain-grid", compare.strainGrid,
+                           "The error's grid: log (uniform in ln(1 + eps_a/eps_50): stiffness, peak, dilatancy and residual "
+                           "each count; what calibrate and diagnose use) or linear (uniform in eps_a: the error before 2027)")
+        ->check(CLI::IsMember({"log", "linear"}))
+        ->capture_default_str();
 
     std::vector<std::string> measuredFiles;
     auto* measuredCmd = app.add_subcommand("measured", "Read laboratory tests (lab CSV or Karlsruhe .dat) and print their features");

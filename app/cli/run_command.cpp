@@ -128,7 +128,9 @@ int compareCommand(const CompareOptions& o) {
     const SimulationConfig config = io::loadConfig(o.config, o.overrides);
     io::checkOutputFile(o.json, "--json");
     if (!o.plot.empty()) io::checkOutputFile(o.plot, "--plot");
-    const io::Comparison comparison = io::compareToMeasurements(config, set, o.cores);
+    io::ComparisonOptions grid;
+    grid.grid = io::parseStrainGrid(o.strainGrid);
+    const io::Comparison comparison = io::compareToMeasurements(config, set, o.cores, grid);
     if (comparison.measuredState) std::printf("the model started shearing at each test's measured e0\n");
     const std::vector<io::TestComparison>& tests = comparison.tests;
     io::writeFileAtomically(o.json, io::comparisonJson(tests).dump(2) + "\n");
@@ -143,7 +145,7 @@ int compareCommand(const CompareOptions& o) {
         std::fprintf(stderr, "warning: no --plot: this triaxlab-cli was built without the Qt plots (-DTRIAXLAB_BUILD_GUI=ON)\n");
 #endif
     }
-    std::printf("error %.3f (mean of (error_q + error_ev) / 2)\n", io::overallError(tests));
+    std::printf("error %.3f (mean of (error_q + error_ev) / 2, %s strain grid)\n", io::overallError(tests), o.strainGrid.c_str());
     for (std::size_t i = 0; i < tests.size(); ++i) {
         const auto& c = tests[i];
         std::printf("%s, sigma3 %.0f kPa: error_q %.3f, error_ev %.3f; model vs lab: q_peak %.0f vs %.0f kPa, phi %.1f vs %.1f deg, psi %.1f vs %.1f deg\n",

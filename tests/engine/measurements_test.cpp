@@ -2,6 +2,8 @@
 // name file, line and column.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -66,6 +68,76 @@ TEST(Compare, SaysWhereTheComparedRangeEndsAndWhereEachCurveEnds) {
     const nlohmann::json j = io::comparisonJson({c});
     EXPECT_DOUBLE_EQ(j["tests"][0]["compared_eps_a_to_pct"].get<double>(), 5.0);
     EXPECT_DOUBLE_EQ(j["tests"][0]["measured_eps_a_end_pct"].get<double>(), 10.0);
+}
+
+// The log grid: 0 and the end included, increasing, and the share of its points below eps_50 is
+// ln 2 / ln(1 + end / eps_50), the closed form of a grid uniform in ln(1 + eps / eps_50).
+TEST(Compare, TheLogGridPutsAKnownShareOfItsPointsBeforeEps50) {
+    const double end = 0.2, eps50 = 0.005;
+    const std::vector<double> g = io::strainGrid(io::StrainGrid::log, end, eps50, 100);
+    ASSERT_EQ(g.size(), 100u);
+    EXPECT_EQ(g.front(), 0.0);
+    EXPECT_DOUBLE_EQ(g.back(), end);
+    for (std::size_t k = 1; k < g.size(); ++k) ASSERT_GT(g[k], g[k - 1]);
+    const double below = double(std::count_if(g.begin(), g.end(), [&](double e) { return e < eps50; })) / 100.0;
+    EXPECT_NEAR(below, std::log(2.0) / std::log1p(end / eps50), 0.011);   // 0.187
+    const std::vector<double> linear = io::strainGrid(io::StrainGrid::linear, end, eps50, 100);
+    EXPECT_NEAR(double(std::count_if(linear.begin(), linear.end(), [&](double e) { return e < eps50; })) / 100.0, 0.03, 1e-12);
+    // A reference outside [end/1000, end/5] (a noisy or flat measurement) is clamped.
+    EXPECT_DOUBLE_EQ(io::strainGrid(io::StrainGrid::log, end, 1.0, 100)[50], io::strainGrid(io::StrainGrid::log, end, end / 5, 100)[50]);
+    EXPECT_THROW(io::parseStrainGrid("logarithmic"), std::invalid_argument);
+}
+
+namespace {
+// A hyperbolic lab curve q = q_a e / (e_r + e) to 20 %, eps_v = 0.1 e, sampled every 0.05 %.
+io::MeasuredTest hyperbolicLab(double er) {
+    io::MeasuredTest lab;
+    lab.sigma3_kPa = 100;
+    for (int k = 0; k <= 400; ++k) {
+        const double e = 0.0005 * k;
+        lab.axialStrain.push_back(e);
+        lab.deviatoricStress.push_back(3e5 * e / (er + e));
+        lab.volumetricStrain.push_back(0.1 * e);
+    }
+    return lab;
+}
+TestCurve curveOfLab(const io::MeasuredTest& lab) {
+    TestCurve c;
+    c.axialStrain = lab.axialStrain;
+    c.deviatoricStress = lab.deviatoricStress;
+    c.volumetricStrain = lab.volumetricStrain;
+    c.confiningStress.assign(lab.axialStrain.size(), 1e5);
+    return c;
+}
+double errorQ(const TestCurve& model, const io::MeasuredTest& lab, io::StrainGrid grid) {
+    io::ComparisonOptions o;
+    o.grid = grid;
+    return io::compareTest(model, lab, o).errorQ;
+}
+}  // namespace
+
+// A model 40 % too stiff before the peak, with the same strength, is what the linear grid
+// barely sees (the Karlsruhe calibration's E50 stayed 40 % off while the error halved): the
+// log grid's error is nearly twice as large. A model wrong only in its residual state (15 %
+// softening after 5 %) still counts on the log grid, with at least half the linear error.
+TEST(Compare, TheLogGridSeesPrePeakStiffnessAndStillTheResidual) {
+    const io::MeasuredTest lab = hyperbolicLab(0.005);
+    const TestCurve stiff = curveOfLab(hyperbolicLab(0.005 / 1.4));
+    TestCurve soft = curveOfLab(lab);
+    for (std::size_t k = 0; k < soft.axialStrain.size(); ++k)
+        if (soft.axialStrain[k] > 0.05) soft.deviatoricStress[k] *= 1 - 0.15 * (soft.axialStrain[k] - 0.05) / 0.15;
+    const double stiffLinear = errorQ(stiff, lab, io::StrainGrid::linear), stiffLog = errorQ(stiff, lab, io::StrainGrid::log);
+    const double softLinear = errorQ(soft, lab, io::StrainGrid::linear), softLog = errorQ(soft, lab, io::StrainGrid::log);
+    EXPECT_GT(stiffLog, 1.5 * stiffLinear) << stiffLog << " against " << stiffLinear;
+    std::printf("40 %% too stiff: error_q %.4f (linear grid) -> %.4f (log); residual 15 %% low: %.4f -> %.4f\n", stiffLinear, stiffLog, softLinear, softLog);
+    EXPECT_GT(softLog, 0.5 * softLinear) << softLog << " against " << softLinear;
+    EXPECT_LT(softLog, softLinear);
+    EXPECT_NEAR(errorQ(curveOfLab(lab), lab, io::StrainGrid::log), 0.0, 1e-12);
+    // The reference strain is the measurement's, so every model of one lab test meets one grid.
+    const io::TestComparison a = io::compareTest(stiff, lab), b = io::compareTest(soft, lab);
+    EXPECT_EQ(a.grid, b.grid);
+    EXPECT_NEAR(a.referenceStrain, 0.005 * 0.5 * (3e5 * 0.2 / 0.205) / (3e5 - 0.5 * 3e5 * 0.2 / 0.205), 2e-4);
+    EXPECT_EQ(io::comparisonJson({a})["strain_grid"], "log");
 }
 
 TEST(Measurements, LabCsvRoundTrip) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 
 namespace triaxlab::io {
@@ -54,6 +55,28 @@ void curveFailures(const char* what, const std::vector<double>& grid, const std:
 
 }  // namespace
 
+std::vector<double> strainGrid(StrainGrid grid, double end, double reference, int points) {
+    std::vector<double> eps(static_cast<std::size_t>(std::max(points, 2)));
+    const double last = double(eps.size() - 1);
+    if (grid == StrainGrid::linear || !(end > 0)) {
+        for (std::size_t k = 0; k < eps.size(); ++k) eps[k] = end * double(k) / last;
+        return eps;
+    }
+    const double r = std::clamp(std::isfinite(reference) ? reference : end / 20, end / 1000, end / 5);
+    const double top = std::log1p(end / r);
+    for (std::size_t k = 0; k < eps.size(); ++k) eps[k] = r * std::expm1(top * double(k) / last);
+    eps.back() = end;
+    return eps;
+}
+
+const char* strainGridName(StrainGrid grid) { return grid == StrainGrid::log ? "log" : "linear"; }
+
+StrainGrid parseStrainGrid(const std::string& name) {
+    if (name == "log") return StrainGrid::log;
+    if (name == "linear") return StrainGrid::linear;
+    throw std::invalid_argument("unknown strain grid '" + name + "' (log or linear)");
+}
+
 TestComparison compareTest(const TestCurve& model, const MeasuredTest& measured, const ComparisonOptions& o) {
     TestComparison c;
     c.sigma3_kPa = measured.sigma3_kPa;
@@ -61,10 +84,26 @@ TestComparison compareTest(const TestCurve& model, const MeasuredTest& measured,
     c.comparedTo = end;
     c.modelEnd = model.axialStrain.back();
     c.measuredEnd = measured.axialStrain.back();
-    std::vector<double> grid, qm, qx, vm, vx;
-    for (int k = 0; k < o.gridPoints; ++k) {
-        const double e = end * k / (o.gridPoints - 1);
-        grid.push_back(e);
+    // Features of both, over the same strain range.
+    auto cut = [end](const TestCurve& in) {
+        TestCurve t;
+        for (std::size_t k = 0; k < in.axialStrain.size() && in.axialStrain[k] <= end; ++k) {
+            t.axialStrain.push_back(in.axialStrain[k]);
+            t.volumetricStrain.push_back(in.volumetricStrain[k]);
+            t.deviatoricStress.push_back(in.deviatoricStress[k]);
+            t.confiningStress.push_back(in.confiningStress[k]);
+        }
+        return t;
+    };
+    c.model = deriveFeatures(cut(model));
+    c.measured = deriveFeatures(cut(measured.curve()));
+    // eps_50 = (q_peak / 2) / E50, from the measurement only, so every model meets one grid.
+    c.referenceStrain = c.measured.E50_MPa > 0 ? 0.5 * c.measured.q_peak_kPa / (1e3 * c.measured.E50_MPa) : 0.0;
+    c.strainGrid = o.grid;
+    c.grid = strainGrid(o.grid, end, c.referenceStrain > 0 ? c.referenceStrain : NAN, o.gridPoints);
+    const std::vector<double>& grid = c.grid;
+    std::vector<double> qm, qx, vm, vx;
+    for (const double e : grid) {
         qm.push_back(interpolate(model.axialStrain, model.deviatoricStress, e));
         qx.push_back(interpolate(measured.axialStrain, measured.deviatoricStress, e));
         vm.push_back(interpolate(model.axialStrain, model.volumetricStrain, e));
@@ -83,19 +122,6 @@ TestComparison compareTest(const TestCurve& model, const MeasuredTest& measured,
     c.errorEv = std::sqrt(sv / grid.size()) / vScale;
     for (std::size_t k = 0; k < grid.size(); ++k) c.residuals.push_back((qm[k] - qx[k]) / qScale);
     for (std::size_t k = 0; k < grid.size(); ++k) c.residuals.push_back((vm[k] - vx[k]) / vScale);
-    // Features of both, over the same strain range.
-    auto cut = [end](const TestCurve& in) {
-        TestCurve t;
-        for (std::size_t k = 0; k < in.axialStrain.size() && in.axialStrain[k] <= end; ++k) {
-            t.axialStrain.push_back(in.axialStrain[k]);
-            t.volumetricStrain.push_back(in.volumetricStrain[k]);
-            t.deviatoricStress.push_back(in.deviatoricStress[k]);
-            t.confiningStress.push_back(in.confiningStress[k]);
-        }
-        return t;
-    };
-    c.model = deriveFeatures(cut(model));
-    c.measured = deriveFeatures(cut(measured.curve()));
     curveFailures("q", grid, qm, qx, qScale, o.curveTolerance, c.fails);
     curveFailures("eps_v", grid, vm, vx, vScale, o.curveTolerance, c.fails);
     const struct { const char* name; double m, x; } features[] = {
@@ -119,6 +145,7 @@ double overallError(const std::vector<TestComparison>& tests) {
 }
 
 nlohmann::json comparisonJson(const std::vector<TestComparison>& tests) {
+    const StrainGrid grid = tests.empty() ? StrainGrid::log : tests.front().strainGrid;
     using nlohmann::json;
     auto features = [](const TestFeatures& f) {
         return json{{"q_peak_kPa", f.q_peak_kPa}, {"eps_a_peak_pct", f.eps_a_peak_pct}, {"E50_MPa", f.E50_MPa},
@@ -133,17 +160,22 @@ nlohmann::json comparisonJson(const std::vector<TestComparison>& tests) {
             fails.push_back({{"what", f.what}, {"eps_a_from_pct", f.from_pct}, {"eps_a_to_pct", f.to_pct},
                              {"relative", f.relative}, {"text", f.text}});
         list.push_back({{"sigma3_kPa", t.sigma3_kPa}, {"error_q", t.errorQ}, {"error_ev", t.errorEv},
-                        {"compared_eps_a_to_pct", 100 * t.comparedTo}, {"model_eps_a_end_pct", 100 * t.modelEnd},
+                        {"compared_eps_a_to_pct", 100 * t.comparedTo}, {"eps_50_pct", 100 * t.referenceStrain}, {"model_eps_a_end_pct", 100 * t.modelEnd},
                         {"measured_eps_a_end_pct", 100 * t.measuredEnd},
                         {"features", {{"model", features(t.model)}, {"measured", features(t.measured)}}}, {"fails", fails}});
         model.push_back({1e3 * t.sigma3_kPa, 1e3 * (t.model.q_peak_kPa + t.sigma3_kPa)});
         measured.push_back({1e3 * t.sigma3_kPa, 1e3 * (t.measured.q_peak_kPa + t.sigma3_kPa)});
     }
     const FailureEnvelope em = fitFailureEnvelope(model), ex = fitFailureEnvelope(measured);
+    const std::string points = grid == StrainGrid::log
+                                   ? "on 100 points of eps_a uniform in ln(1 + eps_a / eps_50) from 0 to the shorter curve's end "
+                                     "(eps_50: the measured strain at half the measured peak, clamped to 1/1000-1/5 of the end), so "
+                                     "that stiffness, peak, dilatancy and residual each count"
+                                   : "on 100 points of eps_a uniform from 0 to the shorter curve's end";
     return json{{"error", overallError(tests)},
+                {"strain_grid", strainGridName(grid)},
                 {"error_definition", "mean over tests of (error_q + error_ev) / 2; error_q = RMS(q_model - q_meas) / max|q_meas|, "
-                                     "error_ev = RMS(ev_model - ev_meas) / max(max|ev_meas|, 0.5 %), on 100 points of eps_a from 0 "
-                                     "to the shorter curve's end"},
+                                     "error_ev = RMS(ev_model - ev_meas) / max(max|ev_meas|, 0.5 %), " + points},
                 {"tests", list},
                 {"envelope", {{"model", {{"phi_deg", em.phi_deg}, {"c_kPa", em.c_kPa}}}, {"measured", {{"phi_deg", ex.phi_deg}, {"c_kPa", ex.c_kPa}}}}}};
 }

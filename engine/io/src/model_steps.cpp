@@ -12,7 +12,8 @@
 namespace triaxlab::io {
 using nlohmann::json;
 
-Comparison compareToMeasurements(SimulationConfig config, const std::vector<MeasuredTest>& measured, int cores) {
+Comparison compareToMeasurements(SimulationConfig config, const std::vector<MeasuredTest>& measured, int cores,
+                                 const ComparisonOptions& options) {
     Comparison c;
     c.measuredState = takeMeasuredState(config, measured);
     validate(config);   // e.g. two measured tests at the same pressure
@@ -28,7 +29,7 @@ Comparison compareToMeasurements(SimulationConfig config, const std::vector<Meas
             throw ConfigError("", measured[i].source + ": the model's curve at " + std::to_string(std::lround(measured[i].sigma3_kPa)) +
                                       " kPa ends at " + std::to_string(100 * c.model.back().axialStrain.back()) +
                                       " % axial strain, before the third measured point: raise protocol.final_axial_strain_pct");
-        c.tests.push_back(compareTest(c.model.back(), measured[i]));
+        c.tests.push_back(compareTest(c.model.back(), measured[i], options));
     }
     return c;
 }

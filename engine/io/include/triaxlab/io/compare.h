@@ -1,6 +1,12 @@
 #pragma once
 // Model against measurement: both curves resampled on a common axial-strain grid, normalised
 // errors per curve and per test, features side by side, and where the model fails.
+//
+// The grid is log-spaced by default: uniform in ln(1 + eps_a / eps_50), eps_50 the measured
+// curve's strain at half its peak. On a linear grid 4-7 of 100 points lie before eps_50, so a
+// model 40 % too stiff costs almost nothing; on the log grid about a fifth of the points lie
+// before eps_50, two fifths between it and the peak and the rest after, so stiffness, peak,
+// dilatancy and the residual state each count (docs/measurements-and-diagnosis.md).
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -21,6 +27,10 @@ struct Failure {
     std::string text;        ///< "q 28 % low over eps_a 2.0-10.0 %"
 };
 
+/// How the grid's points are spread over [0, end]: uniform in ln(1 + eps_a / eps_50) (log, the
+/// default: pre-peak stiffness counts) or uniform in eps_a (linear: the error before 2027).
+enum class StrainGrid { log, linear };
+
 struct TestComparison {
     double sigma3_kPa = 0;
     double errorQ = 0;       ///< RMS(q_model - q_meas) / max|q_meas| on the grid [-]
@@ -34,15 +44,29 @@ struct TestComparison {
     /// The strain range compared, [0, comparedTo], and where each curve ends [-]: the longer
     /// curve is cut at the shorter one's end (said by `compare`, kept in the JSON).
     double comparedTo = 0, modelEnd = 0, measuredEnd = 0;
+    /// The measured curve's strain at half its peak q, the log grid's reference strain [-].
+    double referenceStrain = 0;
+    /// The grid's axial strains [-], gridPoints of them from 0 to comparedTo, and their spread.
+    std::vector<double> grid;
+    StrainGrid strainGrid = StrainGrid::log;
     /// Whether the curves end more than 2 % apart, so that the longer one was cut.
     bool longerCurveCut() const { return std::abs(modelEnd - measuredEnd) > 0.02 * std::max(modelEnd, measuredEnd); }
 };
 
 struct ComparisonOptions {
     int gridPoints = 100;
+    StrainGrid grid = StrainGrid::log;
     double curveTolerance = 0.10;     ///< residual beyond this share of the curve's scale fails
     double featureTolerance = 0.15;   ///< relative feature error beyond this fails
 };
+
+/// The grid's strains: `points` values from 0 to `end`, uniform in ln(1 + eps / reference) for
+/// the log grid (reference clamped to [end / 1000, end / 5]), uniform in eps for the linear one.
+std::vector<double> strainGrid(StrainGrid grid, double end, double reference, int points);
+
+/// "log" or "linear"; parseStrainGrid throws std::invalid_argument naming the accepted values.
+const char* strainGridName(StrainGrid grid);
+StrainGrid parseStrainGrid(const std::string& name);
 
 /// Compares one model curve with one measured test on eps_a in [0, min of both ends].
 TestComparison compareTest(const TestCurve& model, const MeasuredTest& measured, const ComparisonOptions& options = {});

@@ -44,7 +44,8 @@ struct Comparison {
 };
 /// ConfigError when the set does not make a valid series (two tests at one pressure);
 /// std::runtime_error when a model test fails.
-Comparison compareToMeasurements(SimulationConfig config, const std::vector<MeasuredTest>& measured, int cores = 0);
+Comparison compareToMeasurements(SimulationConfig config, const std::vector<MeasuredTest>& measured, int cores = 0,
+                                 const ComparisonOptions& options = {});
 
 /// "G" -> material.shear_modulus_Pa, "mu" -> material.friction, "porosity_offset" ->
 /// specimen.porosity_offset, an effect's name -> its strength field, anything else as a
