@@ -4,11 +4,22 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <string>
 
 #include "commands.h"
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/diagnose.h"
 #include "triaxlab/io/resources.h"
 #include "triaxlab/version.h"
+
+namespace {
+// The catalogue's effect names, comma-separated, for the help.
+std::string effectNames() {
+    std::string names;
+    for (const triaxlab::io::EffectInfo& e : triaxlab::io::effectCatalogue()) names += (names.empty() ? "" : ", ") + e.name;
+    return names;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
     using namespace triaxlab::cli;
@@ -139,7 +150,7 @@ int main(int argc, char** argv) {
     compareCmd->add_option("--cores", compare.cores, "Cores to use (0 = all)")->check(CLI::Range(0, 1024));
     compareCmd->add_option("--strain-grid", compare.strainGrid,
                            "The error's grid: log (uniform in ln(1 + eps_a/eps_50): stiffness, peak, dilatancy and residual "
-                           "each count; what calibrate and diagnose use) or linear (uniform in eps_a: the error before 2027)")
+                           "each count; what calibrate and diagnose use) or linear (uniform in eps_a: the error of earlier versions)")
         ->check(CLI::IsMember({"log", "linear"}))
         ->capture_default_str();
 
@@ -153,7 +164,8 @@ int main(int argc, char** argv) {
         cmd->add_option("--measured", m.measured, "Measurement files (lab CSV or Karlsruhe .dat)")->required()->check(CLI::ExistingFile);
         cmd->add_option("--json", m.json, "Write the result as JSON")->required();
         cmd->add_option("--set", m.overrides, "Override a field: path.to.field=value (repeatable)");
-        cmd->add_option("--params", m.params, "Free parameters: config paths, G, mu, porosity_offset (the state, a nuisance) or effect names")->delimiter(',')->capture_default_str();
+        cmd->add_option("--params", m.params, "Free parameters, comma-separated: G, mu, porosity_offset (the state at shearing, a nuisance), an effect's name "
+                        "(its strength; see diagnose --effects) or any numeric config path")->delimiter(',')->capture_default_str();
         cmd->add_option("--cache", m.cache, "Folder of cached simulations (by config hash)")->capture_default_str();
         cmd->add_option("--cores", m.cores, "Cores to use (0 = all)")->check(CLI::Range(0, 1024));
         cmd->add_option("--max-evaluations", m.maxEvaluations, "Simulations per calibration")->capture_default_str()
@@ -163,15 +175,15 @@ int main(int argc, char** argv) {
     };
     auto* diagCmd = app.add_subcommand("diagnose", "Calibrate the free parameters, then rank the missing physical effects by the residual each explains");
     modelOptions(diagCmd, diag);
-    diagCmd->add_option("--effects", diag.effects, "Candidate effects (default: every effect the model lacks)")->delimiter(',');
+    diagCmd->add_option("--effects", diag.effects, "Candidate effects, comma-separated (default: every effect the model lacks): " + effectNames())->delimiter(',');
     diagCmd->add_option("--noise-packings", diag.noisePackings,
                         "Other packings of the calibrated model that measure its scatter (the noise model; 1 = the single-packing "
                         "scatter and the explained-share rule of earlier versions)")
         ->capture_default_str()->check(CLI::Range(1, 64));
     diagCmd->add_option("--measured-scatter", diag.measuredScatter,
-                        "How the measured specimen scatters: 'model' (one more packing of the model, as a synthetic set from "
-                        "this engine; the residual's variance is one packing's times 1/m + 1) or 'none' (a laboratory "
-                        "specimen of far more grains: 1/m)")
+                        "How the measured specimen scatters, m = --noise-packings: 'model' (it is one more packing of the model, as "
+                        "in a synthetic set from this engine: the residual's variance is one packing's times 1 + 1/m) or 'none' "
+                        "(a laboratory specimen, of far more grains than the model: 1/m; use it for lab data)")
         ->capture_default_str()->check(CLI::IsMember({"model", "none"}));
     auto* calCmd = app.add_subcommand("calibrate", "Fit the free parameters (and an added effect) to a measurement set");
     modelOptions(calCmd, cal);

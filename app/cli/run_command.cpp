@@ -195,6 +195,42 @@ int measuredCommand(const std::vector<std::string>& files) {
     return 0;
 }
 
+namespace {
+// What the model's contacts and boundary are, in one line: what a user sets up and then forgets.
+std::string contactModelText(const SimulationConfig& c) {
+    char buf[512];
+    std::string normal = c.contact.normal;
+    if (c.contact.roughness > 0) {
+        std::snprintf(buf, sizeof buf, "rough hertz (asperities to d_c = %.3g R*)", c.contact.roughness);
+        normal = buf;
+    } else if (c.contact.yieldPressure > 0) {
+        std::snprintf(buf, sizeof buf, "hertz yielding at %.3g Pa", c.contact.yieldPressure);
+        normal = buf;
+    }
+    std::string rolling = c.contact.rolling;
+    if (rolling == "rrlinear") {
+        std::snprintf(buf, sizeof buf, "rrlinear (mu_r %.3g)", c.contact.rollingFriction);
+        rolling = buf;
+    } else if (rolling == "rf") {
+        rolling += " (" + std::to_string(c.contact.rollingFactor) + " blocked steps between free steps)";
+    }
+    std::string lateral = c.boundary.lateral;
+    if (lateral == "segmented") lateral += " (" + std::to_string(c.boundary.segments) + " segments)";
+    if (lateral == "membrane") {
+        std::snprintf(buf, sizeof buf, "membrane (E t %.3g N/m, %.3g N/m in the upscaled model)", c.boundary.membraneModulus,
+                      c.boundary.membraneModulus * c.grainSize.upscaling);
+        lateral = buf;
+    }
+    char water[64] = "dry";
+    if (c.contact.waterContent > 0) std::snprintf(water, sizeof water, "liquid bridges at w %.3g", c.contact.waterContent);
+    std::snprintf(buf, sizeof buf,
+                  "contacts: normal %s, tangential %s (mu %.3g), rolling %s, %s; lateral boundary %s, walls %s, platen friction %.3g",
+                  normal.c_str(), c.contact.tangential.c_str(), c.material.friction, rolling.c_str(), water, lateral.c_str(),
+                  c.boundary.wallContact.c_str(), c.boundary.platenFriction);
+    return buf;
+}
+}  // namespace
+
 int checkCommand(const std::string& path, const std::vector<std::string>& overrides) {
     const SimulationConfig config = io::loadConfig(path, overrides);
     // The count from the grain size curve, before any sphere is placed; a specimen this large
@@ -214,6 +250,7 @@ int checkCommand(const std::string& path, const std::vector<std::string>& overri
     const auto& d = test.distribution();
     std::printf("%s: valid\n  %zu particles, diameters %.3f-%.3f mm, d50 %.3f mm\n", path.c_str(),
                 test.world().particles().size(), d.diameter.front() * 1e3, d.diameter.back() * 1e3, d.d50 * 1e3);
+    std::printf("  %s\n", contactModelText(config).c_str());
     for (std::size_t i = 0; i < config.protocol.confining_kPa.size(); ++i) {
         const double n = targetPorosity(config, i);
         std::printf("  sigma3 %6.0f kPa: porosity at shearing %.4f (void ratio %.4f%s%s), %s\n", config.protocol.confining_kPa[i], n,

@@ -242,12 +242,15 @@ py::list measured(const std::vector<std::string>& files) {
     return out;
 }
 
-py::object compare(const py::object& config, const std::vector<std::string>& files, const py::object& overrides, int cores) {
+py::object compare(const py::object& config, const std::vector<std::string>& files, const py::object& overrides, int cores,
+                   const std::string& strainGrid) {
     const SimulationConfig c = configOf(config, overrides);
     const auto set = io::readMeasurementSet(files);
+    io::ComparisonOptions options;
+    options.grid = io::parseStrainGrid(strainGrid);   // ValueError naming log and linear
     io::Comparison result;
     std::atomic<bool> cancel{false};
-    interruptible([&] { result = io::compareToMeasurements(c, set, cores); }, cancel);
+    interruptible([&] { result = io::compareToMeasurements(c, set, cores, options); }, cancel);
     return fromJson(result.json());
 }
 
@@ -328,7 +331,9 @@ PYBIND11_MODULE(triaxlab, m) {
     m.def("read_run", &readRun, py::arg("folder"), "A run folder written by run() or `triaxlab-cli run`.");
     m.def("measured", &measured, py::arg("files"), "Laboratory tests: name, sigma3_kPa, e0, the curves and their features.");
     m.def("compare", &compare, py::arg("config"), py::arg("measured"), py::arg("overrides") = py::none(), py::arg("cores") = 0,
-          "The model at the measured tests' confining stresses against them (the JSON of `triaxlab-cli compare`).");
+          py::arg("strain_grid") = "log",
+          "The model at the measured tests' confining stresses against them (the JSON of `triaxlab-cli compare`); "
+          "strain_grid 'log' (q's points uniform in ln(1 + eps_a / eps_50), the default) or 'linear'.");
     m.def("diagnose", &diagnose, py::arg("config"), py::arg("measured"), py::arg("overrides") = py::none(),
           py::arg("params") = std::vector<std::string>{"G", "mu"}, py::arg("effects") = std::vector<std::string>{},
           py::arg("cache") = ".triaxlab-cache", py::arg("cores") = 0, py::arg("max_evaluations") = 30, py::arg("full_specimen") = false,

@@ -5,11 +5,22 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <vector>
 #include <string>
 
 
 namespace triaxlab {
+
+namespace {
+// A value as a user wrote it: 0.09, not 0.090000; -0.09, not -0.090000.
+std::string shortNumber(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
+}
+}  // namespace
+
 
 void validate(const SimulationConfig& c) {
     // Ranges of single fields are checked where they are read (config_json.cpp); these are the
@@ -29,7 +40,7 @@ void validate(const SimulationConfig& c) {
         for (const SizeClass& k : d.classes) count += k.count;
         if (count == 0) throw ConfigError("grain_size.upscaling", "gives no sphere in this specimen: the grains are too large");
         if (d.diameter.back() >= std::min(2 * r, h))
-            throw ConfigError("grain_size.upscaling", "makes the largest grain (" + std::to_string(1e3 * d.diameter.back()) +
+            throw ConfigError("grain_size.upscaling", "makes the largest grain (" + shortNumber(1e3 * d.diameter.back()) +
                                                           " mm) as large as the specimen");
         if (count > 20000000) throw ConfigError("grain_size.upscaling", "gives " + std::to_string(count) + " spheres: more than 20 million");
     }
@@ -50,11 +61,8 @@ void validate(const SimulationConfig& c) {
         throw ConfigError("contact.rolling", "unknown rolling law '" + c.contact.rolling + "'");
     if (c.contact.tangential == "none" && c.material.friction > 0)
         throw ConfigError("contact.tangential", "'none' (frictionless) contradicts material.friction = " +
-                                                    std::to_string(c.material.friction) + "; set the friction to 0");
-    if (c.contact.roughness > 0 && (c.contact.normal != "hertz" || c.contact.yieldPressure > 0))
-        throw ConfigError("contact.roughness", "rough contacts are elastic Hertz contacts: set contact.normal = hertz and contact.yield_pressure_Pa = 0");
-    if (c.contact.yieldPressure > 0 && c.contact.normal != "hertz")
-        throw ConfigError("contact.yield_pressure_Pa", "the yield limit applies to Hertz contacts; set contact.normal = hertz or the yield pressure to 0");
+                                                    shortNumber(c.material.friction) + "; set the friction to 0");
+    checkParticleNormalLaw(c);
     if (c.contact.waterContent > 0 && c.contact.surfaceTension <= 0)
         throw ConfigError("contact.surface_tension_N_m", "must be > 0 for liquid bridges (contact.water_content > 0)");
     if (c.specimen.height_mm < 0.5 * c.specimen.diameter_mm)
@@ -66,8 +74,8 @@ void validate(const SimulationConfig& c) {
     for (std::size_t i = 0; i < c.specimen.voidRatio.size(); ++i) {
         const double n = statedPorosity(c, i);
         if (n < 0.30 || n > 0.80)
-            throw ConfigError("specimen.void_ratio", "value " + std::to_string(c.specimen.voidRatio[i]) + " is porosity " +
-                                                         std::to_string(n) + ", outside 0.30-0.80");
+            throw ConfigError("specimen.void_ratio", "value " + shortNumber(c.specimen.voidRatio[i]) + " is porosity " +
+                                                         shortNumber(n) + ", outside 0.30-0.80");
     }
     if (c.specimen.porosityOffset != 0) {
         if (c.protocol.preparation != "porosity")
@@ -76,8 +84,8 @@ void validate(const SimulationConfig& c) {
         for (std::size_t i = 0; i < std::max<std::size_t>(1, c.protocol.confining_kPa.size()); ++i) {
             const double n = targetPorosity(c, i);
             if (n < 0.30 || n > 0.80)
-                throw ConfigError("specimen.porosity_offset", std::to_string(c.specimen.porosityOffset) + " makes the porosity at shearing " +
-                                                                  std::to_string(n) + ", outside 0.30-0.80");
+                throw ConfigError("specimen.porosity_offset", shortNumber(c.specimen.porosityOffset) + " makes the porosity at shearing " +
+                                                                  shortNumber(n) + ", outside 0.30-0.80");
         }
     }
     if (c.protocol.initialScale >= 1.0 && c.protocol.growthStages > 1)

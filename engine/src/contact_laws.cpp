@@ -59,15 +59,23 @@ static WallNormalLaw makeNormal(const std::string& name, const std::string& fiel
     return LinearNormal{c.boundary.wallStiffness};
 }
 
+void checkParticleNormalLaw(const SimulationConfig& c) {
+    if (c.contact.roughness > 0 && c.contact.normal != "hertz")
+        throw ConfigError("contact.roughness", "rough contacts are rough Hertz contacts, and contact.normal is '" + c.contact.normal +
+                                                   "': set contact.normal = hertz or the roughness to 0");
+    if (c.contact.roughness > 0 && c.contact.yieldPressure > 0)
+        throw ConfigError("contact.roughness", "rough contacts are elastic, and contact.yield_pressure_Pa makes them yield: "
+                                               "use one of the two (set the other to 0)");
+    if (c.contact.yieldPressure > 0 && c.contact.normal != "hertz")
+        throw ConfigError("contact.yield_pressure_Pa", "the yield limit applies to Hertz contacts, and contact.normal is '" +
+                                                           c.contact.normal + "': set contact.normal = hertz or the yield pressure to 0");
+}
+
 NormalLaw makeParticleNormalLaw(const SimulationConfig& c) {
-    if (c.contact.roughness > 0) {
-        if (c.contact.normal != "hertz" || c.contact.yieldPressure > 0)
-            throw ConfigError("contact.roughness", "rough contacts are elastic Hertz contacts: set contact.normal = hertz and contact.yield_pressure_Pa = 0");
+    checkParticleNormalLaw(c);
+    if (c.contact.roughness > 0)
         return RoughHertzNormal::fromMaterial(c.material.shearModulus, c.material.poissonRatio, c.contact.roughness);
-    }
     if (c.contact.yieldPressure > 0) {
-        if (c.contact.normal != "hertz")
-            throw ConfigError("contact.yield_pressure_Pa", "the yield limit applies to Hertz contacts (contact.normal = hertz)");
         return ThorntonNormal::fromMaterial(c.material.shearModulus, c.material.poissonRatio, c.contact.yieldPressure);
     }
     return std::visit([](const auto& law) -> NormalLaw { return law; }, makeNormal(c.contact.normal, "contact.normal", c, false));

@@ -3,18 +3,14 @@
 
 #include <string>
 
+#include "test_support.h"
 #include "triaxlab/io/config_json.h"
 
 namespace triaxlab {
 namespace {
 
 std::string errorOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
-    try {
-        io::parseConfig(text, "bad.json", overrides);
-    } catch (const ConfigError& e) {
-        return e.what();
-    }
-    return "";
+    return test::configErrorOf([&] { io::parseConfig(text, "bad.json", overrides); });
 }
 
 const char* kValidCurve = R"("grain_size": {"sieve_mm": [0.2, 0.4, 0.8], "passing_pct": [0, 50, 100]})";

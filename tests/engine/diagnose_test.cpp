@@ -8,6 +8,7 @@
 #include <iostream>
 #include <set>
 
+#include "test_support.h"
 #include "triaxlab/io/config_json.h"
 #include "triaxlab/io/diagnose.h"
 #include "triaxlab/io/model_steps.h"
@@ -121,12 +122,7 @@ TEST(Calibration, AddedEffectIsOneMoreFreeParameterStartingAtItsFirstProbe) {
 // A state parameter that would change nothing is refused before any simulation, naming why.
 TEST(StateParameters, AreRefusedWhereTheyWouldChangeNothing) {
     auto refusal = [](const SimulationConfig& c, const std::string& path, const std::vector<io::MeasuredTest>& set) {
-        try {
-            io::checkStateIsFree(c, {io::freeParameter(path)}, set);
-        } catch (const ConfigError& e) {
-            return std::string(e.what());
-        }
-        return std::string();
+        return test::configErrorOf([&] { io::checkStateIsFree(c, {io::freeParameter(path)}, set); });
     };
     io::MeasuredTest withE0, without;
     withE0.sigma3_kPa = without.sigma3_kPa = 100;

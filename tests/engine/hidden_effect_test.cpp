@@ -97,17 +97,18 @@ void diagnoseHidden(const HiddenEffect& hidden) {
         // The control: the truth is the baseline itself on another packing, so the residual is
         // two packings' difference and the measurement noise; the diagnosis must say that no
         // effect is needed. Where the truth's state differs too, the state is calibrated as a
-        // nuisance and must come out within a factor of 1.5 of the truth's offset.
+        // nuisance and must come out looser, within a factor of 3 of the truth's offset (see
+        // the case below for why not 1.5).
         EXPECT_EQ(d.verdict, "within_scatter") << d.conclusion;
         if (hidden.stateOffset != 0) {
             const auto offset = std::find_if(d.calibration.parameters.begin(), d.calibration.parameters.end(),
                                              [](const auto& p) { return p.first == "specimen.porosity_offset"; });
             ASSERT_NE(offset, d.calibration.parameters.end());
-            EXPECT_GT(offset->second, hidden.stateOffset / 1.5);
-            EXPECT_LT(offset->second, hidden.stateOffset * 1.5);
+            EXPECT_GT(offset->second, hidden.stateOffset / 3);
+            EXPECT_LT(offset->second, hidden.stateOffset * 3);
             // Against G and mu alone, which can only bend the stiffness and strength towards a
             // looser specimen's, the state's calibration removes at least a quarter of what
-            // they leave (0.253 against 0.461 measured).
+            // they leave (0.269 against 0.424 measured).
             io::CalibrationOptions alone;
             alone.maxEvaluations = hidden.maxEvaluations;
             const io::Calibration gm = io::calibrate(model, {free[0], free[1]}, {}, alone);
@@ -187,6 +188,13 @@ TEST(HiddenEffect, NoneIsNeededWhenTheTruthIsTheModelOnAnotherPacking) {
 // The truth is the baseline on another packing and 0.02 looser (0.43 against 0.41 at
 // shearing), with no e0 in its files: an effect is missing only if the state cannot explain
 // the residual, so the diagnosis calibrates the porosity offset with G and mu.
+// At 432 spheres the offset is found only to a factor of about 2.6 (0.0077): every offset
+// places the spheres anew, so the error is rough in it, and the truth's own point (G 1 GPa,
+// mu 0.25, offset 0.02) scores 0.276, no better than the calibrated 0.269. (On the evenly
+// spread error of earlier versions the offset came out at 0.014, with the truth's point at
+// 0.304 against a calibrated 0.253: luck of the packing as much as the measure.) The factor
+// of 1.5 of the acceptance study belongs to finer specimens and several packings per
+// evaluation (calibration.seeds).
 TEST(HiddenEffect, ALooserStateIsCalibratedNotTakenForAnEffect) {
     HiddenEffect state{"", {"specimen.seed=11", "specimen.porosity=0.43"}, "[50,150,400]", true, false};
     state.nuisance = {"specimen.porosity_offset"};

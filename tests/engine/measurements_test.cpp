@@ -101,14 +101,6 @@ io::MeasuredTest hyperbolicLab(double er) {
     }
     return lab;
 }
-TestCurve curveOfLab(const io::MeasuredTest& lab) {
-    TestCurve c;
-    c.axialStrain = lab.axialStrain;
-    c.deviatoricStress = lab.deviatoricStress;
-    c.volumetricStrain = lab.volumetricStrain;
-    c.confiningStress.assign(lab.axialStrain.size(), 1e5);
-    return c;
-}
 double errorQ(const TestCurve& model, const io::MeasuredTest& lab, io::StrainGrid grid) {
     io::ComparisonOptions o;
     o.grid = grid;
@@ -122,8 +114,8 @@ double errorQ(const TestCurve& model, const io::MeasuredTest& lab, io::StrainGri
 // softening after 5 %) still counts on the log grid, with at least half the linear error.
 TEST(Compare, TheLogGridSeesPrePeakStiffnessAndStillTheResidual) {
     const io::MeasuredTest lab = hyperbolicLab(0.005);
-    const TestCurve stiff = curveOfLab(hyperbolicLab(0.005 / 1.4));
-    TestCurve soft = curveOfLab(lab);
+    const TestCurve stiff = hyperbolicLab(0.005 / 1.4).curve();
+    TestCurve soft = lab.curve();
     for (std::size_t k = 0; k < soft.axialStrain.size(); ++k)
         if (soft.axialStrain[k] > 0.05) soft.deviatoricStress[k] *= 1 - 0.15 * (soft.axialStrain[k] - 0.05) / 0.15;
     const double stiffLinear = errorQ(stiff, lab, io::StrainGrid::linear), stiffLog = errorQ(stiff, lab, io::StrainGrid::log);
@@ -132,12 +124,26 @@ TEST(Compare, TheLogGridSeesPrePeakStiffnessAndStillTheResidual) {
     std::printf("40 %% too stiff: error_q %.4f (linear grid) -> %.4f (log); residual 15 %% low: %.4f -> %.4f\n", stiffLinear, stiffLog, softLinear, softLog);
     EXPECT_GT(softLog, 0.5 * softLinear) << softLog << " against " << softLinear;
     EXPECT_LT(softLog, softLinear);
-    EXPECT_NEAR(errorQ(curveOfLab(lab), lab, io::StrainGrid::log), 0.0, 1e-12);
+    EXPECT_NEAR(errorQ(lab.curve(), lab, io::StrainGrid::log), 0.0, 1e-12);
     // The reference strain is the measurement's, so every model of one lab test meets one grid.
     const io::TestComparison a = io::compareTest(stiff, lab), b = io::compareTest(soft, lab);
-    EXPECT_EQ(a.grid, b.grid);
-    EXPECT_NEAR(a.referenceStrain, 0.005 * 0.5 * (3e5 * 0.2 / 0.205) / (3e5 - 0.5 * 3e5 * 0.2 / 0.205), 2e-4);
+    EXPECT_EQ(a.gridQ, b.gridQ);
+    EXPECT_EQ(a.gridEv, io::strainGrid(io::StrainGrid::linear, 0.2, 0, 100));   // eps_v: even, a rate over the whole test
+    EXPECT_NEAR(a.referenceStrain, 0.005 * 0.5 * (3e5 * 0.2 / 0.205) / (3e5 - 0.5 * 3e5 * 0.2 / 0.205), 2e-5);
     EXPECT_EQ(io::comparisonJson({a})["strain_grid"], "log");
+    // A model that stops at 10 % meets the same reference (the whole measured curve's eps_50),
+    // on a grid that ends at 10 %.
+    TestCurve shorter = stiff;
+    const auto cut = std::find_if(shorter.axialStrain.begin(), shorter.axialStrain.end(), [](double e) { return e > 0.1 + 1e-12; });
+    const std::size_t n = static_cast<std::size_t>(cut - shorter.axialStrain.begin());
+    shorter.axialStrain.resize(n);
+    shorter.deviatoricStress.resize(n);
+    shorter.volumetricStrain.resize(n);
+    shorter.confiningStress.resize(n);
+    const io::TestComparison s = io::compareTest(shorter, lab);
+    EXPECT_DOUBLE_EQ(s.measuredEps50, a.measuredEps50);
+    EXPECT_DOUBLE_EQ(s.gridQ.back(), 0.1);
+    EXPECT_THROW(io::strainGrid(io::StrainGrid::log, 0.2, 0.005, 1), std::invalid_argument);
 }
 
 TEST(Measurements, LabCsvRoundTrip) {

@@ -75,19 +75,14 @@ TEST(RoughContact, WorldTakesItFromTheConfigAndRefusesItWithYieldOrLinearContact
     EXPECT_NEAR(w.particles().force[1].x(), expected, 1e-9 * expected);
     EXPECT_LT(expected, HertzNormal::fromMaterial(c.material.shearModulus, c.material.poissonRatio).compute(overlap, r1 * r2 / (r1 + r2)).force);
     EXPECT_NO_THROW(validate(c));
-    auto error = [](const SimulationConfig& bad) {
-        try {
-            validate(bad);
-        } catch (const ConfigError& e) {
-            return std::string(e.what());
-        }
-        return std::string();
-    };
+    auto error = [](const SimulationConfig& bad) { return test::configErrorOf([&] { validate(bad); }); };
     c.contact.yieldPressure = 1e8;
-    EXPECT_NE(error(c).find("contact.roughness"), std::string::npos) << error(c);
+    EXPECT_NE(error(c).find("contact.roughness: rough contacts are elastic"), std::string::npos) << error(c);
+    EXPECT_EQ(error(c), test::configErrorOf([&] { makeParticleNormalLaw(c); }));   // one check for both
     c.contact.yieldPressure = 0;
     c.contact.normal = "linear";
-    EXPECT_NE(error(c).find("contact.roughness"), std::string::npos) << error(c);
+    EXPECT_NE(error(c).find("contact.roughness: rough contacts are rough Hertz contacts, and contact.normal is 'linear'"), std::string::npos)
+        << error(c);
 }
 
 // The trend: with d_c = 0.04 R*, at 50 kPa most contacts of this specimen sit deep on their

@@ -1,9 +1,22 @@
 #pragma once
 // Small worlds and specimens shared by the engine tests.
+#include <string>
+
 #include "triaxlab/config.h"
 #include "triaxlab/world.h"
 
 namespace triaxlab::test {
+
+/// The message of the ConfigError that `action()` throws, or "" when it throws none.
+template <class Action>
+std::string configErrorOf(Action&& action) {
+    try {
+        action();
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "";
+}
 
 /// Material of the paper (G 1e9 Pa, nu 0.25), walls far away, no damping: for contact tests.
 inline SimulationConfig contactConfig() {

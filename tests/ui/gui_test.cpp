@@ -41,7 +41,8 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(window.plots()->pointCount() > 10, 120000);
         const auto pub = window.lastPublication();
         QVERIFY(pub->step > 300);
-        QVERIFY(window.framesDrawn() > 3);
+        // The view draws at its own pace; on an idle machine the plot can fill faster.
+        QTRY_VERIFY_WITH_TIMEOUT(window.framesDrawn() > 3, 20000);
         QMetaObject::invokeMethod(window.engine(), "pause", Qt::QueuedConnection);
         QTRY_VERIFY_WITH_TIMEOUT(!window.lastPublication()->running, 10000);
         QTest::qWait(300);

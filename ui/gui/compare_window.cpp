@@ -343,8 +343,8 @@ void CompareWindow::showComparison(const ComparisonResult& result) {
     }
     m_errors->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     m_lastError = ev.error;
-    setBusy(false, QString("error %1 (mean over tests of (error_q + error_ev) / 2); shaded: where the model misses by more than "
-                           "10 % of the curve's scale")
+    setBusy(false, QString("error %1 (mean over tests of (error_q + error_ev) / 2, q's points log-spaced in strain from eps_50 "
+                           "so that the stiffness counts); shaded: where the model misses by more than 10 % of the curve's scale")
                        .arg(ev.error, 0, 'f', 3));
     emit finished();
 }

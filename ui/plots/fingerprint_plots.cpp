@@ -93,7 +93,7 @@ QChart* fingerprintChart(const Fingerprint& f) {
     for (std::size_t j = 0; j < f.segments.size(); ++j) x->append(QString::fromStdString(f.segments[j]), double(j + 1));
     x->setLabelsPosition(QCategoryAxis::AxisLabelsPositionCenter);
     x->setRange(0, std::max<double>(1, f.segments.size()));
-    x->setTitleText("residual: q and eps_v of each test on the strain grid (eps_a from 0 to the end, uniform in ln(1 + eps_a / eps_50))");
+    x->setTitleText("residual: q (points uniform in ln(1 + eps_a / eps_50)) and eps_v (uniform in eps_a) of each test, eps_a from 0 to the end");
     auto* y = new QValueAxis;
     y->setTitleText("change / curve scale [-]");
     chart->addAxis(x, Qt::AlignBottom);

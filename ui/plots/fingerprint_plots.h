@@ -2,7 +2,7 @@
 // An effect's fingerprint as a figure, and the error of a calibration against its simulations.
 //
 // The fingerprint chart shows what the diagnosis computes with (io::diagnose): the residual
-// vector, the normalised q and eps_v residuals of every test on the common strain grid. One
+// vector, the normalised q and eps_v residuals of every test on its strain grids (q log-spaced, eps_v even; compare.h). One
 // dashed black line is the change the calibrated model needs (measured - model), and one line
 // per probe strength is the change the effect makes to the calibrated model at that strength.
 // Where a probe's line follows the needed one, the effect moves the model towards the

@@ -148,6 +148,10 @@ const std::vector<ContactLawInfo>& contactLawRegistry();
 const ContactLawInfo* findContactLaw(ContactRole role, std::string_view name);
 std::string_view roleName(ContactRole role);
 
+/// Throws ConfigError when the grains' normal-law options contradict each other: yield and
+/// roughness each modify Hertz contacts, and exclude each other. Called by validate() and by
+/// makeParticleNormalLaw, so a config that skipped validation fails the same way.
+void checkParticleNormalLaw(const SimulationConfig& config);
 /// Builds the particle-particle normal law from the config (throws ConfigError): rough Hertz
 /// when contact.roughness > 0, Thornton's when contact.yield_pressure_Pa > 0, else the one
 /// named by contact.normal.

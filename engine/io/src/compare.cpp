@@ -55,14 +55,20 @@ void curveFailures(const char* what, const std::vector<double>& grid, const std:
 
 }  // namespace
 
+double logGridReference(double end, double eps50) {
+    if (!(end > 0)) return 0;
+    return std::clamp(std::isfinite(eps50) && eps50 > 0 ? eps50 : end / 20, end / 1000, end / 5);
+}
+
 std::vector<double> strainGrid(StrainGrid grid, double end, double reference, int points) {
-    std::vector<double> eps(static_cast<std::size_t>(std::max(points, 2)));
+    if (points < 2) throw std::invalid_argument("a strain grid needs at least 2 points, got " + std::to_string(points));
+    std::vector<double> eps(static_cast<std::size_t>(points));
     const double last = double(eps.size() - 1);
     if (grid == StrainGrid::linear || !(end > 0)) {
         for (std::size_t k = 0; k < eps.size(); ++k) eps[k] = end * double(k) / last;
         return eps;
     }
-    const double r = std::clamp(std::isfinite(reference) ? reference : end / 20, end / 1000, end / 5);
+    const double r = logGridReference(end, reference);
     const double top = std::log1p(end / r);
     for (std::size_t k = 0; k < eps.size(); ++k) eps[k] = r * std::expm1(top * double(k) / last);
     eps.back() = end;
@@ -97,33 +103,39 @@ TestComparison compareTest(const TestCurve& model, const MeasuredTest& measured,
     };
     c.model = deriveFeatures(cut(model));
     c.measured = deriveFeatures(cut(measured.curve()));
-    // eps_50 = (q_peak / 2) / E50, from the measurement only, so every model meets one grid.
-    c.referenceStrain = c.measured.E50_MPa > 0 ? 0.5 * c.measured.q_peak_kPa / (1e3 * c.measured.E50_MPa) : 0.0;
+    // eps_50 = (q_peak / 2) / E50 of the whole measured curve, so that every model of one
+    // measured test, however far it runs, meets the same reference (the grid still ends at the
+    // shorter curve's end).
+    const TestFeatures whole = c.measuredEnd > end ? deriveFeatures(measured.curve()) : c.measured;
+    c.measuredEps50 = whole.E50_MPa > 0 ? 0.5 * whole.q_peak_kPa / (1e3 * whole.E50_MPa) : 0.0;
+    c.referenceStrain = logGridReference(end, c.measuredEps50);
     c.strainGrid = o.grid;
-    c.grid = strainGrid(o.grid, end, c.referenceStrain > 0 ? c.referenceStrain : NAN, o.gridPoints);
-    const std::vector<double>& grid = c.grid;
+    c.gridQ = strainGrid(o.grid, end, c.referenceStrain, o.gridPoints);
+    // Dilatancy is a rate over the whole of shearing: eps_v keeps the even grid (compare.h).
+    c.gridEv = strainGrid(StrainGrid::linear, end, 0, o.gridPoints);
     std::vector<double> qm, qx, vm, vx;
-    for (const double e : grid) {
+    for (const double e : c.gridQ) {
         qm.push_back(interpolate(model.axialStrain, model.deviatoricStress, e));
         qx.push_back(interpolate(measured.axialStrain, measured.deviatoricStress, e));
+    }
+    for (const double e : c.gridEv) {
         vm.push_back(interpolate(model.axialStrain, model.volumetricStrain, e));
         vx.push_back(interpolate(measured.axialStrain, measured.volumetricStrain, e));
     }
-    double qScale = 0, vScale = 0.005, sq = 0, sv = 0;
-    for (std::size_t k = 0; k < grid.size(); ++k) {
-        qScale = std::max(qScale, std::abs(qx[k]));
-        vScale = std::max(vScale, std::abs(vx[k]));
-    }
-    for (std::size_t k = 0; k < grid.size(); ++k) {
+    // q's scale: 1 Pa at least, so a flat measurement gives large errors, not a division by 0.
+    double qScale = 1.0, vScale = 0.005, sq = 0, sv = 0;
+    for (const double q : qx) qScale = std::max(qScale, std::abs(q));
+    for (const double v : vx) vScale = std::max(vScale, std::abs(v));
+    for (std::size_t k = 0; k < qx.size(); ++k) {
         sq += (qm[k] - qx[k]) * (qm[k] - qx[k]);
         sv += (vm[k] - vx[k]) * (vm[k] - vx[k]);
     }
-    c.errorQ = std::sqrt(sq / grid.size()) / qScale;
-    c.errorEv = std::sqrt(sv / grid.size()) / vScale;
-    for (std::size_t k = 0; k < grid.size(); ++k) c.residuals.push_back((qm[k] - qx[k]) / qScale);
-    for (std::size_t k = 0; k < grid.size(); ++k) c.residuals.push_back((vm[k] - vx[k]) / vScale);
-    curveFailures("q", grid, qm, qx, qScale, o.curveTolerance, c.fails);
-    curveFailures("eps_v", grid, vm, vx, vScale, o.curveTolerance, c.fails);
+    c.errorQ = std::sqrt(sq / double(qx.size())) / qScale;
+    c.errorEv = std::sqrt(sv / double(vx.size())) / vScale;
+    for (std::size_t k = 0; k < qx.size(); ++k) c.residuals.push_back((qm[k] - qx[k]) / qScale);
+    for (std::size_t k = 0; k < vx.size(); ++k) c.residuals.push_back((vm[k] - vx[k]) / vScale);
+    curveFailures("q", c.gridQ, qm, qx, qScale, o.curveTolerance, c.fails);
+    curveFailures("eps_v", c.gridEv, vm, vx, vScale, o.curveTolerance, c.fails);
     const struct { const char* name; double m, x; } features[] = {
         {"q_peak_kPa", c.model.q_peak_kPa, c.measured.q_peak_kPa}, {"E50_MPa", c.model.E50_MPa, c.measured.E50_MPa},
         {"psi_max_deg", c.model.psi_max_deg, c.measured.psi_max_deg}, {"phi_peak_deg", c.model.phi_peak_deg, c.measured.phi_peak_deg},
@@ -160,18 +172,21 @@ nlohmann::json comparisonJson(const std::vector<TestComparison>& tests) {
             fails.push_back({{"what", f.what}, {"eps_a_from_pct", f.from_pct}, {"eps_a_to_pct", f.to_pct},
                              {"relative", f.relative}, {"text", f.text}});
         list.push_back({{"sigma3_kPa", t.sigma3_kPa}, {"error_q", t.errorQ}, {"error_ev", t.errorEv},
-                        {"compared_eps_a_to_pct", 100 * t.comparedTo}, {"eps_50_pct", 100 * t.referenceStrain}, {"model_eps_a_end_pct", 100 * t.modelEnd},
+                        {"compared_eps_a_to_pct", 100 * t.comparedTo}, {"eps_50_pct", 100 * t.measuredEps50},
+                        {"q_grid_reference_pct", 100 * t.referenceStrain}, {"model_eps_a_end_pct", 100 * t.modelEnd},
                         {"measured_eps_a_end_pct", 100 * t.measuredEnd},
                         {"features", {{"model", features(t.model)}, {"measured", features(t.measured)}}}, {"fails", fails}});
         model.push_back({1e3 * t.sigma3_kPa, 1e3 * (t.model.q_peak_kPa + t.sigma3_kPa)});
         measured.push_back({1e3 * t.sigma3_kPa, 1e3 * (t.measured.q_peak_kPa + t.sigma3_kPa)});
     }
     const FailureEnvelope em = fitFailureEnvelope(model), ex = fitFailureEnvelope(measured);
+    const std::string n = std::to_string(tests.empty() ? 0 : tests.front().gridQ.size());
     const std::string points = grid == StrainGrid::log
-                                   ? "on 100 points of eps_a uniform in ln(1 + eps_a / eps_50) from 0 to the shorter curve's end "
-                                     "(eps_50: the measured strain at half the measured peak, clamped to 1/1000-1/5 of the end), so "
-                                     "that stiffness, peak, dilatancy and residual each count"
-                                   : "on 100 points of eps_a uniform from 0 to the shorter curve's end";
+                                   ? "on " + n + " points of eps_a from 0 to the shorter curve's end: for q uniform in ln(1 + eps_a / "
+                                     "eps_50) (eps_50: the measured strain at half the measured peak, clamped to 1/1000-1/5 of the "
+                                     "end), so that the pre-peak stiffness counts as the peak and the residual do; for eps_v, "
+                                     "whose dilatancy is a rate over the whole test, uniform in eps_a"
+                                   : "on " + n + " points of eps_a uniform from 0 to the shorter curve's end, for q and eps_v";
     return json{{"error", overallError(tests)},
                 {"strain_grid", strainGridName(grid)},
                 {"error_definition", "mean over tests of (error_q + error_ev) / 2; error_q = RMS(q_model - q_meas) / max|q_meas|, "

@@ -82,7 +82,9 @@ struct Binder {
             if (!v.is_boolean()) throw ConfigError(f.path, "must be true or false, got " + v.dump());
             ref = v.get<bool>();
         } else if constexpr (std::is_same_v<T, std::vector<double>>) {
-            if (!v.is_array()) throw ConfigError(f.path, "must be a list of numbers, got " + v.dump());
+            if (!v.is_array())
+                throw ConfigError(f.path, "must be a list of numbers, got " + v.dump() +
+                                              (v.is_number() ? " (one value is a list of one: [" + v.dump() + "])" : ""));
             ref.clear();
             for (std::size_t k = 0; k < v.size(); ++k) {
                 if (!v[k].is_number()) throw ConfigError(f.path, "entry " + std::to_string(k) + " is not a number: " + v[k].dump());

@@ -48,6 +48,15 @@ double numberAt(const json& config, const std::string& path) {
     return v.is_number() ? v.get<double>() : 0.0;
 }
 
+// Segments and the membrane are two forms of a flexible lateral boundary: either rules out the other.
+bool lateralBoundaryIsFlexible(const json& c) { return configValue(c, "boundary.lateral") != "rigid"; }
+
+// Yield and roughness are two forms of the Hertz normal law: a model with either has no room for
+// the other, and with another normal law there is nothing to probe.
+bool normalLawIsTaken(const json& c) {
+    return numberAt(c, "contact.yield_pressure_Pa") > 0 || numberAt(c, "contact.roughness") > 0 || configValue(c, "contact.normal") != "hertz";
+}
+
 std::string number(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.6g", v);
@@ -72,14 +81,13 @@ const std::vector<EffectInfo>& effectCatalogue() {
          "Lateral boundary flexibility: N stacked servo-controlled wall segments instead of one rigid "
          "cylinder, so the specimen can bulge as a membrane-confined specimen does",
          "boundary.segments", "segments", 3, 41, false, true, {"boundary.lateral=\"segmented\""}, {5, 11},
-         // Segments and the membrane are two forms of a flexible lateral boundary: either rules out the other.
-         [](const json& c) { return configValue(c, "boundary.lateral") != "rigid"; }, 1},
+         lateralBoundaryIsFlexible, 1},
         {"membrane",
          "Lateral boundary flexibility as in the laboratory: a latex sleeve of bonded nodes under the cell pressure "
          "(Bono et al. 2012) instead of a rigid cylinder, so the specimen bulges where it is weak; the strength is the "
          "sleeve's E t, from the real latex sleeve's 420 N/m (docs/physics.md, Membrane)",
          "boundary.membrane_modulus_N_m", "N/m", 10, 1e5, true, false, {"boundary.lateral=\"membrane\""}, {420, 4200},
-         [](const json& c) { return configValue(c, "boundary.lateral") != "rigid"; },
+         lateralBoundaryIsFlexible,
          // No E t gives the rigid cylinder back (a stiff sleeve holds a fixed radius, not the
          // servoed stress), so its strength is the probe's, not interpolated.
          std::numeric_limits<double>::quiet_NaN()},
@@ -92,20 +100,13 @@ const std::vector<EffectInfo>& effectCatalogue() {
          "Contact yield or grain damage at high stress (Thornton 1997): normal contacts become plastic beyond a "
          "mean contact pressure, so stiffness and strength grow less than elastically with confining stress",
          "contact.yield_pressure_Pa", "Pa", 1e6, 1e10, true, false, {}, {1e8, 3e7},
-         // Both need Hertz contacts: with another normal law there is nothing to probe.
-         [](const json& c) {
-             return numberAt(c, "contact.yield_pressure_Pa") > 0 || numberAt(c, "contact.roughness") > 0 || configValue(c, "contact.normal") != "hertz";
-         },
-         std::numeric_limits<double>::infinity()},
+         normalLawIsTaken, std::numeric_limits<double>::infinity()},
         {"contact_roughness",
          "Rough grain surfaces (Goddard 1990, Otsubo et al. 2017): asperities carry the first overlap d_c = roughness R* "
          "and give way as a cone does, so the specimen is softer at low confining stress and as stiff at high, and its "
          "stiffness grows about as p^1/2, as sands' does, against smooth Hertz spheres' p^1/3 (docs/physics.md, Rough contacts)",
          "contact.roughness", "-", 1e-4, 0.2, true, false, {}, {1e-2, 4e-2},
-         // Yield and roughness are two forms of the normal law: a model with either has no room for the other.
-         [](const json& c) {
-             return numberAt(c, "contact.roughness") > 0 || numberAt(c, "contact.yield_pressure_Pa") > 0 || configValue(c, "contact.normal") != "hertz";
-         }},
+         normalLawIsTaken},
     };
     return catalogue;
 }
@@ -216,7 +217,7 @@ Evaluation ModelEvaluator::evaluateOne(const std::vector<std::string>& requested
         // reported as such, never the end of the diagnosis.
         ev.ok = false;
         ev.failure = std::string("not a valid model: ") + e.what();
-        ev.error = 10.0;
+        ev.error = kFailedModelError;
         return ev;
     }
     c.hash = ev.hash = configHash(c.config);
@@ -251,7 +252,7 @@ Evaluation ModelEvaluator::evaluateOne(const std::vector<std::string>& requested
     }
     // A run that failed (unstable, not consolidated) is a bad model, not a result: a large error
     // steers the optimiser away, and the diagnosis leaves it out.
-    ev.error = ev.ok ? overallError(ev.tests) : 10.0;
+    ev.error = ev.ok ? overallError(ev.tests) : kFailedModelError;
     return ev;
 }
 
@@ -347,7 +348,7 @@ struct CalibrationFunctor : Eigen::DenseFunctor<double> {
         }
         // A failed run has no curve: a large residual steers away from it.
         const double scale = 1.0 / std::sqrt(double(values()));
-        if (!e.ok || static_cast<int>(e.residual.size()) != values()) return Eigen::VectorXd::Constant(values(), 10.0 * scale);
+        if (!e.ok || static_cast<int>(e.residual.size()) != values()) return Eigen::VectorXd::Constant(values(), kFailedModelError * scale);
         return asVector(e.residual) * scale;
     }
     // Out of simulations, or the caller asked to stop: a negative return tells lmder to stop.
@@ -552,7 +553,9 @@ namespace {
 
 // One packing's per-point variance, averaged along each curve (each test's q and eps_v halves
 // of the residual) over a window of +-w points: with k = 3 packings a single point's variance
-// has 2 degrees of freedom, its neighbours' are nearly the same quantity. A floor of 5 % of
+// has 2 degrees of freedom, its neighbours' are nearly the same quantity. The window counts
+// points, not strain: on q's log grid it spans a narrow strain range before eps_50, where the
+// variance changes fast, and a wide one at the end, where it changes slowly. A floor of 5 % of
 // the curve's mean keeps the first points (where every curve starts at zero) from weighing
 // without limit.
 std::vector<double> pooledVariance(const std::vector<double>& variance, std::size_t tests) {
@@ -585,12 +588,15 @@ std::string separatingTest(const Eigen::VectorXd& difference, const std::vector<
     const double total = difference.squaredNorm();
     if (!(total > 0) || half == 0) return "";
     std::vector<double> share(count, 0.0);
-    double late = 0;   // the last quarter of each curve
+    double late = 0;   // the last quarter of each curve's strain range
     for (std::size_t t = 0; t < count; ++t)
         for (std::size_t k = 0; k < perTest; ++k) {
             const double v = difference[static_cast<Eigen::Index>(t * perTest + k)];
             share[t] += v * v / total;
-            if (k % half >= half - half / 4) late += v * v / total;
+            // q's points are log-spaced, eps_v's even (compare.h): the quarter is one of strain.
+            const std::vector<double>& grid = k < half ? tests[t].gridQ : tests[t].gridEv;
+            const double strain = k % half < grid.size() ? grid[k % half] : 0.0;
+            if (strain >= 0.75 * tests[t].comparedTo) late += v * v / total;
         }
     const std::size_t top = static_cast<std::size_t>(std::max_element(share.begin(), share.end()) - share.begin());
     char buf[320];
@@ -1102,12 +1108,16 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
             d.conclusion = buf;
         } else if (!significant) {
             d.verdict = "unexplained";
+            // With the porosity offset calibrated, the state was free to move: not a cause to name.
+            const bool stateCalibrated = std::any_of(d.calibration.parameters.begin(), d.calibration.parameters.end(), [](const auto& p) {
+                return p.first == "specimen.porosity_offset" || p.first == "specimen.porosity";
+            });
             std::snprintf(buf, sizeof buf,
                           "the calibrated model's residual over the other packings (error %.3f) is beyond %s, but no effect of the catalogue explains it "
                           "significantly (best: %s, %.0f %%, %s): more packings (--noise-packings) may tell whether it is that effect; "
-                          "else the missing physics (grain shape, breakage, ageing...) is outside the catalogue, or the measured "
-                          "specimen's state differs from the model's",
-                          scoredError, scatterText, best.effect.c_str(), 100 * best.explained, pText(best.pValue).c_str());
+                          "else the missing physics (grain shape, breakage, ageing...) is outside the catalogue%s",
+                          scoredError, scatterText, best.effect.c_str(), 100 * best.explained, pText(best.pValue).c_str(),
+                          stateCalibrated ? "" : ", or the measured specimen's state differs from the model's (calibrate porosity_offset too)");
             d.conclusion = buf;
         } else if (second && best.significance - second->significance < options.separation) {
             d.verdict = "indistinguishable";

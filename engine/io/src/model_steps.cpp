@@ -56,7 +56,7 @@ void checkStateIsFree(SimulationConfig config, const std::vector<FreeParameter>&
         // calibration would then change nothing; the offset moves the state from it.
         if (p.path == "specimen.porosity" && !config.specimen.voidRatio.empty())
             throw ConfigError::located("--params", std::string("--params specimen.porosity: ") +
-                                                       (fromFiles ? "every measured test gives its e0 (" + measured.front().source + " and the others)"
+                                                       (fromFiles ? "every measured test gives its e0 (" + measured.front().source + (measured.size() > 1 ? " and the others)" : ")")
                                                                   : "the config gives specimen.void_ratio") +
                                                        ", which sets the porosity at shearing; calibrate porosity_offset "
                                                        "(specimen.porosity_offset) to move the state from it");

@@ -1,12 +1,15 @@
 #pragma once
-// Model against measurement: both curves resampled on a common axial-strain grid, normalised
+// Model against measurement: both curves resampled on axial-strain grids shared by every model
+// of one measured test, normalised
 // errors per curve and per test, features side by side, and where the model fails.
 //
-// The grid is log-spaced by default: uniform in ln(1 + eps_a / eps_50), eps_50 the measured
-// curve's strain at half its peak. On a linear grid 4-7 of 100 points lie before eps_50, so a
+// q's grid is log-spaced by default: uniform in ln(1 + eps_a / eps_50), eps_50 the measured
+// curve's strain at half its peak. On an even grid 4-7 of 100 points lie before eps_50, so a
 // model 40 % too stiff costs almost nothing; on the log grid about a fifth of the points lie
-// before eps_50, two fifths between it and the peak and the rest after, so stiffness, peak,
-// dilatancy and the residual state each count (docs/measurements-and-diagnosis.md).
+// before eps_50, two fifths between it and the peak and the rest after, so stiffness, peak and
+// the residual state each count. eps_v keeps the even grid: its dilatancy is a rate over the
+// whole test, and its first part, the small contraction, carries little of it
+// (docs/measurements-and-diagnosis.md).
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -27,8 +30,9 @@ struct Failure {
     std::string text;        ///< "q 28 % low over eps_a 2.0-10.0 %"
 };
 
-/// How the grid's points are spread over [0, end]: uniform in ln(1 + eps_a / eps_50) (log, the
-/// default: pre-peak stiffness counts) or uniform in eps_a (linear: the error before 2027).
+/// How q's grid points are spread over [0, end]: uniform in ln(1 + eps_a / eps_50) (log, the
+/// default: pre-peak stiffness counts) or uniform in eps_a (linear: evenly spread, as the error of earlier commits).
+/// eps_v's grid is uniform in eps_a either way.
 enum class StrainGrid { log, linear };
 
 struct TestComparison {
@@ -37,17 +41,19 @@ struct TestComparison {
     double errorEv = 0;      ///< RMS(ev_model - ev_meas) / max(max|ev_meas|, 0.5 %) [-]
     TestFeatures model, measured;
     std::vector<Failure> fails;
-    /// The normalised residuals on the grid: (q_model - q_meas) / q scale at every grid point,
+    /// The normalised residuals: (q_model - q_meas) / q scale at every point of gridQ,
     /// then (ev_model - ev_meas) / ev scale; errorQ and errorEv are the RMS of each half. Always
     /// 2 x gridPoints long, so the residual vectors of two models can be compared point by point.
     std::vector<double> residuals;
     /// The strain range compared, [0, comparedTo], and where each curve ends [-]: the longer
     /// curve is cut at the shorter one's end (said by `compare`, kept in the JSON).
     double comparedTo = 0, modelEnd = 0, measuredEnd = 0;
-    /// The measured curve's strain at half its peak q, the log grid's reference strain [-].
-    double referenceStrain = 0;
-    /// The grid's axial strains [-], gridPoints of them from 0 to comparedTo, and their spread.
-    std::vector<double> grid;
+    /// The measured curve's strain at half its peak q (of the whole measured curve; 0 when it
+    /// has none), and the log grid's reference strain: it, clamped to 1/1000-1/5 of comparedTo [-].
+    double measuredEps50 = 0, referenceStrain = 0;
+    /// The grids' axial strains [-], gridPoints each from 0 to comparedTo: q's (log-spaced by
+    /// default), eps_v's (even), and how q's is spread.
+    std::vector<double> gridQ, gridEv;
     StrainGrid strainGrid = StrainGrid::log;
     /// Whether the curves end more than 2 % apart, so that the longer one was cut.
     bool longerCurveCut() const { return std::abs(modelEnd - measuredEnd) > 0.02 * std::max(modelEnd, measuredEnd); }
@@ -60,8 +66,13 @@ struct ComparisonOptions {
     double featureTolerance = 0.15;   ///< relative feature error beyond this fails
 };
 
-/// The grid's strains: `points` values from 0 to `end`, uniform in ln(1 + eps / reference) for
-/// the log grid (reference clamped to [end / 1000, end / 5]), uniform in eps for the linear one.
+/// The log grid's reference strain for a measured eps_50: clamped to [end / 1000, end / 5],
+/// end / 20 when eps_50 is not positive or not finite (a measurement without a rise in q).
+double logGridReference(double end, double eps50);
+
+/// The grid's strains: `points` (>= 2, else std::invalid_argument) values from 0 to `end`,
+/// uniform in ln(1 + eps / logGridReference(end, reference)) for the log grid, uniform in eps
+/// for the linear one.
 std::vector<double> strainGrid(StrainGrid grid, double end, double reference, int points);
 
 /// "log" or "linear"; parseStrainGrid throws std::invalid_argument naming the accepted values.

@@ -64,6 +64,10 @@ struct FreeParameter {
 /// the field's declared range otherwise. Throws ConfigError for unknown or non-numeric fields.
 FreeParameter freeParameter(const std::string& path);
 
+/// The error given to a model that did not run (unstable, not consolidated, no valid config):
+/// far above any real model's (a few tenths), so the optimiser steers away from it.
+inline constexpr double kFailedModelError = 10.0;
+
 /// One simulation of the model against the measurement set.
 struct Evaluation {
     bool ok = false;
