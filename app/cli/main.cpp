@@ -149,8 +149,9 @@ int main(int argc, char** argv) {
     compareCmd->add_option("--set", compare.overrides, "Override a field: path.to.field=value (repeatable)");
     compareCmd->add_option("--cores", compare.cores, "Cores to use (0 = all)")->check(CLI::Range(0, 1024));
     compareCmd->add_option("--strain-grid", compare.strainGrid,
-                           "The error's grid: log (uniform in ln(1 + eps_a/eps_50): stiffness, peak, dilatancy and residual "
-                           "each count; what calibrate and diagnose use) or linear (uniform in eps_a: the error of earlier versions)")
+                           "The error's grid for q: log (points uniform in ln(1 + eps_a/eps_50), so the pre-peak stiffness counts as "
+                           "the peak and the residual do; what calibrate and diagnose use) or linear (uniform in eps_a, the error "
+                           "of earlier versions). eps_v's points are uniform in eps_a either way")
         ->check(CLI::IsMember({"log", "linear"}))
         ->capture_default_str();
 

@@ -72,7 +72,9 @@ void diagnoseHidden(const HiddenEffect& hidden) {
     for (std::size_t k = 0; k < measured.size(); ++k) own.push_back(io::compareTest(curveOf(synthetic.tests[k].measurements), measured[k]));
     const double floor = io::overallError(own);
 
-    const fs::path cache = fs::temp_directory_path() / ("triaxlab_hidden_" + (hidden.effect.empty() ? std::string("none") : hidden.effect));
+    // One cache per test: the control and the looser state share an (empty) effect name, and
+    // under ctest -j2 one's clean-up would delete the other's simulations mid-run.
+    const fs::path cache = fs::temp_directory_path() / (std::string("triaxlab_hidden_") + testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(cache);
     io::ModelEvaluator model(io::loadConfig(kPreset, baseline), measured, cache.string(), 1);
     std::vector<io::FreeParameter> free{io::freeParameter("material.shear_modulus_Pa"), io::freeParameter("material.friction")};

@@ -6,7 +6,7 @@
 // q's grid is log-spaced by default: uniform in ln(1 + eps_a / eps_50), eps_50 the measured
 // curve's strain at half its peak. On an even grid 4-7 of 100 points lie before eps_50, so a
 // model 40 % too stiff costs almost nothing; on the log grid about a fifth of the points lie
-// before eps_50, two fifths between it and the peak and the rest after, so stiffness, peak and
+// before eps_50, nearly half between it and the peak and a third after, so stiffness, peak and
 // the residual state each count. eps_v keeps the even grid: its dilatancy is a rate over the
 // whole test, and its first part, the small contraction, carries little of it
 // (docs/measurements-and-diagnosis.md).
