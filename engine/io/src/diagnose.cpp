@@ -275,7 +275,14 @@ std::string parameterOverride(const FreeParameter& p, double v) {
 
 std::vector<std::string> overridesAt(const std::vector<FreeParameter>& free, const std::vector<double>& x,
                                      const std::vector<std::string>& fixed) {
-    std::vector<std::string> o = fixed;
+    // A fixed override of a free parameter (an added effect's starting strength) gives way to
+    // its value here: the config is the same (the later one wins), the label and the JSON's
+    // override list then name each field once.
+    std::vector<std::string> o;
+    for (const std::string& f : fixed) {
+        const std::string path = f.substr(0, f.find('='));
+        if (std::none_of(free.begin(), free.end(), [&](const FreeParameter& p) { return p.path == path; })) o.push_back(f);
+    }
     for (std::size_t k = 0; k < free.size(); ++k) o.push_back(parameterOverride(free[k], toValue(free[k], x[k])));
     return o;
 }
