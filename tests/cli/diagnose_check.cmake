@@ -11,10 +11,27 @@ if(NOT rc EQUAL 0)
 endif()
 set(measured --measured ${OUT}/set/test_100kPa.csv ${OUT}/set/test_300kPa.csv)
 execute_process(COMMAND ${CLI} diagnose ${PRESET} ${measured} --json ${OUT}/diagnose.json --cache ${OUT}/cache
-                --max-evaluations 5 --quiet ${common} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+                --max-evaluations 5 ${common} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message(STATUS "${out}")
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "diagnose failed (${rc}): ${out} ${err}")
+endif()
+# Progress with the time left, after every evaluation, to the last probe: the plan is the
+# calibration's budget (5, or what it used), 3 other packings, 2 sensitivities, 2 probes per candidate.
+string(REGEX MATCHALL "progress: [0-9]+ of at most [0-9]+ evaluations \\([a-z]+\\), [0-9.]+ min elapsed, about [0-9.]+ min left"
+       steps "${err}")
+list(LENGTH steps n)
+if(n LESS 8)
+  message(FATAL_ERROR "diagnose shows ${n} progress lines, not one per evaluation: ${err}")
+endif()
+list(GET steps -1 last)
+string(REGEX REPLACE "progress: ([0-9]+) of at most ([0-9]+) evaluations \\(([a-z]+)\\).*min elapsed, about ([0-9.]+) min left" "\\1;\\2;\\3;\\4" last "${last}")
+list(GET last 0 done)
+list(GET last 1 planned)
+list(GET last 2 stage)
+list(GET last 3 left)
+if(NOT done EQUAL planned OR NOT stage STREQUAL "fingerprints" OR NOT left STREQUAL "0.0")
+  message(FATAL_ERROR "the last progress line should be the last probe's, with nothing left: ${done} of ${planned} (${stage}), ${left} min left")
 endif()
 file(READ ${OUT}/diagnose.json d)
 foreach(key error_before error_calibrated seed_scatter ranking verdict conclusion calibrated_parameters
@@ -112,11 +129,14 @@ endif()
 # very simulation the diagnosis ended with, from the cache: the same error) and at the added
 # effect's interpolated strength.
 execute_process(COMMAND ${CLI} calibrate ${PRESET} ${measured} --json ${OUT}/from.json --cache ${OUT}/cache
-                --add platen_friction --from-diagnosis ${OUT}/diagnose.json --max-evaluations 3 --quiet ${common}
+                --add platen_friction --from-diagnosis ${OUT}/diagnose.json --max-evaluations 3 ${common}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message(STATUS "${out}")
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "calibrate --from-diagnosis failed (${rc}): ${out} ${err}")
+endif()
+if(NOT err MATCHES "iteration [0-9]+: error [0-9.]+ \\(best [0-9.]+\\); [1-3] of at most 3 evaluations \\(calibration\\), [0-9.]+ min elapsed, about [0-9.]+ min left")
+  message(FATAL_ERROR "calibrate shows no time left: ${err}")
 endif()
 file(READ ${OUT}/from.json f)
 foreach(p material.shear_modulus_Pa material.friction)

@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <set>
+#include <thread>
 
 #include "test_support.h"
 #include "triaxlab/io/config_json.h"
@@ -163,6 +165,29 @@ TEST(EffectCatalogue, InterpolatesTheStrengthFromTheEffectsAbsence) {
         const double found = io::interpolatedStrength(e, probe, share);
         EXPECT_NEAR(found, e.integer ? std::round(truth) : truth, 1e-12 * truth) << e.name;
     }
+}
+
+// The time left is the mean time per evaluation so far times the evaluations to come; the plan
+// can shrink (a calibration that converged early) but never below what is done.
+TEST(WorkClock, EstimatesTheTimeLeftFromTheMeanEvaluationAndRevisesThePlan) {
+    io::WorkClock clock(10);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const io::WorkProgress first = clock.step("calibration");
+    EXPECT_EQ(first.done, 1);
+    EXPECT_EQ(first.planned, 10);
+    EXPECT_GE(first.elapsedSeconds, 0.02);
+    EXPECT_NEAR(first.secondsLeft, 9 * first.elapsedSeconds, 1e-12);
+    const io::WorkProgress revised = clock.step("scatter", 3);
+    EXPECT_EQ(revised.planned, 3);
+    EXPECT_NEAR(revised.secondsLeft, revised.elapsedSeconds / 2, 1e-12);
+    clock.step("fingerprints");
+    const io::WorkProgress over = clock.step("fingerprints");   // a retried probe: one more than planned
+    EXPECT_EQ(over.done, 4);
+    EXPECT_EQ(over.planned, 4);
+    EXPECT_EQ(over.secondsLeft, 0.0);
+    EXPECT_EQ(over.text().substr(0, 44), "4 of at most 4 evaluations (fingerprints), 0");
+    EXPECT_NE(over.text().find("min elapsed, about 0.0 min left"), std::string::npos) << over.text();
+    EXPECT_EQ(io::WorkProgress{}.text().find("left"), std::string::npos);   // no estimate before the first evaluation
 }
 
 TEST(Calibration, StartsAtTheGivenValues) {

@@ -360,6 +360,8 @@ void CompareWindow::diagnose() {
     if (m_busy || m_files.isEmpty()) return;
     const std::vector<std::string> params = freeParameterPaths();
     setBusy(true, QString("diagnosing: calibrating %1, then probing each missing effect (see Log)...").arg(describeParameters(params)));
+    m_diagnosisProgress = {};
+    m_diagnosisProgressUpdates = 0;
     m_tabs->setCurrentWidget(m_log);
     const auto files = toStd(m_files);
     const SimulationConfig config = m_config;   // the worker makes the calibration specimen
@@ -369,9 +371,20 @@ void CompareWindow::diagnose() {
     options.effects = toStd(m_diagnosedEffects);
     QPointer<CompareWindow> self(this);
     auto alive = m_alive;
-    std::thread([self, alive, files, config, cache, options, params] {
+    std::thread([self, alive, files, config, cache, options, params]() mutable {
         auto post = [&](auto fn) {
             if (*alive) QMetaObject::invokeMethod(qApp, [self, fn] { if (self) fn(*self); }, Qt::QueuedConnection);
+        };
+        // The progress bar counts the diagnosis's evaluations; the status says the time left.
+        options.onProgress = [&](const io::WorkProgress& p) {
+            const QString text = "diagnosing: " + QString::fromStdString(p.text());
+            post([p, text](CompareWindow& w) {
+                w.m_progress->setRange(0, p.planned);
+                w.m_progress->setValue(p.done);
+                w.m_status->setText(text);
+                w.m_diagnosisProgress = p;
+                ++w.m_diagnosisProgressUpdates;
+            });
         };
         try {
             io::ModelEvaluator model(io::calibrationSpecimen(config), io::readMeasurementSet(files), cache, 0);

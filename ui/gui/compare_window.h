@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "triaxlab/config.h"
+#include "triaxlab/io/diagnose.h"
 #include "triaxlab/io/measurements.h"
 
 class QComboBox;
@@ -68,6 +69,9 @@ public:
     const CalibrationPanel* calibration() const { return m_calibration; }
     QtCharts::QChart* curvesChart() const;   ///< the q - eps_a comparison
     int curveRedraws() const { return m_curveRedraws; }   ///< comparison charts drawn so far
+    /// The last diagnosis's progress as the status bar showed it (evaluations done, planned).
+    const io::WorkProgress& diagnosisProgress() const { return m_diagnosisProgress; }
+    int diagnosisProgressUpdates() const { return m_diagnosisProgressUpdates; }
 
 signals:
     void finished();   ///< a compare, a diagnosis or a calibration is done (or failed)
@@ -105,6 +109,8 @@ private:
     bool m_busy = false;
     double m_lastError = -1;
     int m_curveRedraws = 0;
+    io::WorkProgress m_diagnosisProgress;
+    int m_diagnosisProgressUpdates = 0;
     QStringList m_diagnosedEffects;
     std::shared_ptr<const io::Diagnosis> m_diagnosis;   // the last, with the files it was made for
     QStringList m_diagnosisFiles;

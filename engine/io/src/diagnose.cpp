@@ -732,17 +732,61 @@ Probe probeEffect(const EvaluateFn& evaluate, const EffectInfo& effect, double s
     return p;
 }
 
+std::string WorkProgress::text() const {
+    char buf[160];
+    const int n = std::snprintf(buf, sizeof buf, "%d of at most %d evaluations (%s), %.1f min elapsed", done, planned, stage.c_str(),
+                                elapsedSeconds / 60);
+    if (secondsLeft >= 0 && n > 0 && n < static_cast<int>(sizeof buf))
+        std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n), ", about %.1f min left", secondsLeft / 60);
+    return buf;
+}
+
+WorkClock::WorkClock(int planned) : m_start(std::chrono::steady_clock::now()), m_planned(std::max(1, planned)) {}
+
+WorkProgress WorkClock::step(const std::string& stage, int planned) {
+    ++m_done;
+    if (planned >= 0) m_planned = planned;
+    m_planned = std::max(m_planned, m_done);
+    WorkProgress p;
+    p.done = m_done;
+    p.planned = m_planned;
+    p.stage = stage;
+    p.elapsedSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
+    p.secondsLeft = p.elapsedSeconds / m_done * (m_planned - m_done);
+    return p;
+}
+
 Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free, const DiagnoseOptions& options,
                    const std::function<void(const std::string&)>& log) {
     auto say = [&](const std::string& s) { if (log) log(s); };
     Diagnosis d;
+    // The candidates: the effects asked for that the model lacks.
+    const json baseJson = toJson(model.base());
+    std::vector<const EffectInfo*> candidates;
+    for (const EffectInfo& e : effectCatalogue()) {
+        const bool named = options.effects.empty() || std::find(options.effects.begin(), options.effects.end(), e.name) != options.effects.end();
+        if (named && !e.present(baseJson)) candidates.push_back(&e);
+    }
+    // The plan, in evaluations: the calibration's budget, the other packings, a sensitivity
+    // per free parameter, each candidate's probes.
+    const int packingsPlanned = std::max(1, options.noisePackings);
+    int afterCalibration = packingsPlanned + static_cast<int>(free.size());
+    for (const EffectInfo* e : candidates) afterCalibration += static_cast<int>(e->probes.size());
+    WorkClock clock(options.calibration.maxEvaluations + afterCalibration);
+    int planned = -1;   // revised once the calibration has ended
+    auto progress = [&](const char* stage) {
+        const WorkProgress p = clock.step(stage, planned);
+        if (options.onProgress) options.onProgress(p);
+    };
     // 1. What the current physics can reach: calibrate its free parameters.
     say("calibrating the free parameters");
     d.calibration = calibrate(model, free, {}, options.calibration, [&](int it, double e, double best) {
         char buf[96];
         std::snprintf(buf, sizeof buf, "  calibration evaluation %d: error %.4f (best %.4f)", it, e, best);
         say(buf);
+        progress("calibration");
     });
+    planned = static_cast<int>(d.calibration.history.size()) + afterCalibration;
     d.errorBefore = d.calibration.errorBefore;
     d.errorCalibrated = d.calibration.errorAfter;
     const Evaluation& star = d.calibration.best;
@@ -764,6 +808,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         say("seed-to-seed scatter of the calibrated model: packing " + std::to_string(j + 1) + " of " +
             std::to_string(std::max(1, options.noisePackings)) + " (seed " + std::to_string(seed) + ")");
         const Evaluation other = model.evaluate(o);
+        progress("scatter");
         if (!other.ok || other.residual.size() != star.residual.size()) {
             say("  that packing does not run: " + other.failure);
             continue;
@@ -832,6 +877,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         xk[k] += h;
         say("sensitivity to " + free[k].path);
         const Evaluation e = model.evaluate(overridesAt(free, xk, {}));
+        progress("sensitivities");
         if (e.ok && e.residual.size() == star.residual.size()) J.col(static_cast<Eigen::Index>(k)) = (asVector(e.residual) - r) / h;
         else J.col(static_cast<Eigen::Index>(k)).setZero();
     }
@@ -937,12 +983,6 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
     const std::vector<Change> needs = changes(starFeatures, measuredFeatures);
 
     // 3. Fingerprints: each candidate effect at its probe strengths.
-    const json baseJson = toJson(model.base());
-    std::vector<const EffectInfo*> candidates;
-    for (const EffectInfo& e : effectCatalogue()) {
-        const bool named = options.effects.empty() || std::find(options.effects.begin(), options.effects.end(), e.name) != options.effects.end();
-        if (named && !e.present(baseJson)) candidates.push_back(&e);
-    }
     // Each effect's best probe, whitened and projected, for re-scoring on the other packings.
     std::vector<std::vector<Eigen::VectorXd>> directions;
     std::vector<Eigen::VectorXd> bestDirections;   // of the probe that scores best
@@ -961,6 +1001,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
             say("fingerprint of " + effect->name + " at " + number(s) + (effect->unit == "-" ? "" : " " + effect->unit));
             const Probe run = probeEffect([&](const std::vector<std::string>& o) { return model.evaluate(o); }, *effect, s,
                                           effect->probes, d.calibration.bestOverrides, star, model.base().grainSize.upscaling);
+            progress("fingerprints");
             const Evaluation& e = run.withEffect;
             if (run.ok && run.strength != s &&
                 std::find(simulated.begin(), simulated.end(), run.strength) != simulated.end()) {

@@ -94,6 +94,9 @@ json diagnoseMeasurements(const ModelRequest& r, Diagnosis* out) {
     options.effects = r.effects;
     options.noisePackings = r.noisePackings;
     options.measuredSpecimenScatters = r.measuredSpecimenScatters;
+    options.onProgress = [log = r.log](const WorkProgress& p) {
+        if (log) log("  progress: " + p.text());
+    };
     const Diagnosis d = diagnose(model, free, options, r.log);
     json result = d.json();
     result["simulations"] = model.simulations();
@@ -167,10 +170,12 @@ json calibrateToMeasurements(const ModelRequest& r) {
     options.maxEvaluations = r.maxEvaluations;
     options.stopRequested = r.stop;
     options.start = start.parameters;
-    const Calibration cal = calibrate(model, free, fixed, options, [log = r.log](int it, double e, double best) {
+    WorkClock clock(r.maxEvaluations);
+    const Calibration cal = calibrate(model, free, fixed, options, [log = r.log, &clock](int it, double e, double best) {
         char line[96];
-        std::snprintf(line, sizeof line, "  iteration %d: error %.4f (best %.4f)", it, e, best);
-        if (log) log(line);
+        std::snprintf(line, sizeof line, "  iteration %d: error %.4f (best %.4f); ", it, e, best);
+        const WorkProgress p = clock.step("calibration");
+        if (log) log(line + p.text());
     });
     json params = json::object();
     for (const auto& [p, v] : cal.parameters) params[p] = v;

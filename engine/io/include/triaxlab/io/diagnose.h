@@ -10,6 +10,7 @@
 // |P (r + alpha d)|^2 small for some 0 <= alpha <= 1 explains 1 - |P (r + alpha d)|^2 / |P r|^2 of
 // the residual. No rule here knows what any effect "should" do: the catalogue below only says
 // which config fields switch an effect on, so adding an effect does not touch this code.
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -117,6 +118,30 @@ struct CalibrationStep {
     const Evaluation& evaluation;      ///< the simulation just finished
     const Calibration& sofar;          ///< history, best evaluation and its overrides so far
     bool improved = false;             ///< this simulation is the new best
+};
+
+/// How far a long piece of work (a calibration, a diagnosis) is, counted in evaluations of the
+/// model; the time left is the mean time of the evaluations so far times those to come.
+struct WorkProgress {
+    int done = 0;
+    int planned = 0;             ///< at most: a calibration may converge before its budget
+    std::string stage;           ///< what runs now (calibration, scatter, sensitivities, fingerprints)
+    double elapsedSeconds = 0;
+    double secondsLeft = -1;     ///< -1 before the first evaluation
+    /// "12 of at most 40 evaluations (fingerprints), 3.2 min elapsed, about 6.1 min left"
+    std::string text() const;
+};
+
+/// Times a piece of work of a planned number of evaluations from its construction on.
+class WorkClock {
+public:
+    explicit WorkClock(int planned);
+    /// One evaluation more; `planned` can be revised (a calibration that converged early, a
+    /// probe retried), never below what is done.
+    WorkProgress step(const std::string& stage, int planned = -1);
+private:
+    std::chrono::steady_clock::time_point m_start;
+    int m_done = 0, m_planned;
 };
 
 struct CalibrationOptions {
@@ -292,6 +317,9 @@ struct DiagnoseOptions {
     bool fixedScatterRatio = false;
     double scatterRatio = 2.25;
     std::vector<std::string> effects;  ///< candidates (empty = every effect absent from the model)
+    /// Called after each evaluation of the model with how far the diagnosis is and the time
+    /// left; on the diagnosing thread.
+    std::function<void(const WorkProgress&)> onProgress;
 };
 
 Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free, const DiagnoseOptions& options,
