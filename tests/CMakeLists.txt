@@ -82,6 +82,13 @@ endif()
 add_test(NAME install_tree_finds_its_resources
   COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-test -DGUI=${install_gui}
           -DPYTHON=$<$<BOOL:${TRIAXLAB_BUILD_PYTHON}>:${Python_EXECUTABLE}> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_check.cmake)
+# The acceptance study's scoring (scripts/acceptance_study.py) on made-up diagnoses.
+find_program(TRIAXLAB_PYTHON3 NAMES python3)
+if(TRIAXLAB_PYTHON3)
+  add_test(NAME acceptance_study_scores_hits_and_false_alarms
+    COMMAND ${TRIAXLAB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli/acceptance_table_check.py ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/acceptance_table)
+endif()
 # Files, folders and readers: the cases of tests/cli/hostile that run in seconds.
 add_test(NAME cli_hostile_inputs_fast
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile/hostile_check.sh $<TARGET_FILE:triaxlab-cli> ${PROJECT_SOURCE_DIR}
