@@ -71,11 +71,13 @@ int diagnoseCommand(const ModelOptions& o) {
             continue;
         }
         char pValue[32];
-        if (s.pValue < 1e-4) std::snprintf(pValue, sizeof pValue, "p < 1e-4");
-        else std::snprintf(pValue, sizeof pValue, "p = %.2g", s.pValue);
+        // A re-tuned leader's score is the re-tune's (the verdict's); its reason says so.
+        if (s.verdictP() < 1e-4) std::snprintf(pValue, sizeof pValue, "p < 1e-4");
+        else std::snprintf(pValue, sizeof pValue, "p = %.2g", s.verdictP());
         if (d.noise.ok())
             std::printf("%d. %-20s explains %5.1f %%  significance %6.1f, %-9s first on %3.0f %% of the packings  (%s)\n   %s\n",
-                        rank++, s.effect.c_str(), 100 * s.explained, s.significance, pValue, 100 * s.rankConfidence, probe, s.why.c_str());
+                        rank++, s.effect.c_str(), 100 * s.explained, s.verdictSignificance(), pValue, 100 * s.rankConfidence, probe,
+                        s.why.c_str());
         else
             std::printf("%d. %-20s explains %5.1f %%  (%s)\n   %s\n", rank++, s.effect.c_str(), 100 * s.explained, probe, s.why.c_str());
         for (const auto& p : s.fingerprint)

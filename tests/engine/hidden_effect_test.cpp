@@ -87,10 +87,23 @@ void diagnoseHidden(const HiddenEffect& hidden) {
               << d.errorCalibrated << " with G and mu calibrated (seed scatter " << d.seedScatter << ", chi^2 ratio " << d.noise.ratio
               << " against a limit of " << d.noise.ratioLimit << " over " << d.noise.packings << " packings, " << d.noise.directions
               << " directions)\n";
-    for (const io::EffectScore& s : d.ranking)
+    for (const io::EffectScore& s : d.ranking) {
         std::cout << "  " << s.effect << " explains " << s.explained << " at " << s.strength << " " << s.unit << ", significance "
                   << s.significance << " (p " << s.pValue << ", variance factor " << s.varianceFactor << "), first on "
                   << s.rankConfidence << " of the packings\n";
+        if (s.retune.done)
+            std::cout << "    re-tuned: " << s.retune.strength << " " << s.unit << ", error " << s.retune.error << " (over the packings "
+                      << s.retune.errorOverPackings << "), delta chi^2 " << s.retune.deltaChi2 << ", significance "
+                      << s.retune.significance << " (p " << s.retune.pValue << ", variance factor " << s.retune.varianceFactor << ")\n";
+    }
+    // Where there is something to explain (a residual beyond the scatter, or a significant
+    // leader), the two leaders are re-tuned before the verdict, and the first is one of them
+    // (a re-tune that cannot run on every packing keeps its probe's score and ranks after).
+    if (d.verdict != "within_scatter") {
+        ASSERT_GE(d.ranking.size(), 2u);
+        EXPECT_TRUE(d.ranking[0].retune.done) << d.verdict;
+        if (d.ranking[1].retune.done) EXPECT_GE(d.ranking[0].retune.significance, d.ranking[1].retune.significance);
+    }
     std::cout << "  verdict " << d.verdict << ": " << d.conclusion << "\n";
     for (std::size_t k = 0; k < d.calibration.parameters.size(); ++k)
         std::cout << "  calibrated " << d.calibration.parameters[k].first << " = " << d.calibration.parameters[k].second << " +- "

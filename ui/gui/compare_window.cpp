@@ -428,8 +428,11 @@ void CompareWindow::showDiagnosis(const io::Diagnosis& d, std::vector<plots::Fin
         m_ranking->setItem(r, 1, cell(s.probed ? QString("%1 %").arg(100 * s.explained, 0, 'f', 0) : QString("not probed")));
         int c = 2;
         if (noise) {
-            m_ranking->setItem(r, c++, cell(s.probed ? QString::number(s.significance, 'f', 1) : QString()));
-            m_ranking->setItem(r, c++, cell(!s.probed ? QString() : s.pValue < 1e-4 ? QString("< 1e-4") : QString::number(s.pValue, 'g', 2)));
+            // A re-tuned leader shows the re-tune's score, which the verdict uses.
+            const double p = s.verdictP();
+            const QString retuned = s.retune.done ? QString(" (re-tuned)") : QString();
+            m_ranking->setItem(r, c++, cell(s.probed ? QString::number(s.verdictSignificance(), 'f', 1) + retuned : QString()));
+            m_ranking->setItem(r, c++, cell(!s.probed ? QString() : p < 1e-4 ? QString("< 1e-4") : QString::number(p, 'g', 2)));
             m_ranking->setItem(r, c++, cell(s.probed ? QString("%1 % of %2 packings").arg(100 * s.rankConfidence, 0, 'f', 0).arg(d.noise.packings + 1)
                                                      : QString()));
         }

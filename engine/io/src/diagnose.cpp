@@ -1111,11 +1111,86 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         if (a.first.probed != b.first.probed) return a.first.probed;
         return noise ? a.first.significance > b.first.significance : a.first.explained > b.first.explained;
     });
+    const bool withinScatter = noise ? d.noise.ratio < scatterRatio : d.seedScatter > 0 && d.errorCalibrated < 1.5 * d.seedScatter;
+    // 4. The leaders re-tuned. The ranking scales one probe along a straight line, with the
+    // free parameters linearised about the calibrated point; an effect far from linear in its
+    // strength (a yield pressure) or one that trades off against mu (rolling resistance) is
+    // under-credited. Where there is something to explain (a significant leader, or a residual
+    // beyond the scatter), the leaders are each added and calibrated with the free parameters
+    // from the calibrated point, then run on the noise model's packings: the fall of chi^2 of
+    // those packings' mean residual is the effect's fit, free of the calibration packing's chaos,
+    // scored as a probe's is. The verdict uses it.
+    const bool somethingToExplain = !ranked.empty() && ranked.front().first.probed &&
+                                    (ranked.front().first.pValue < options.significanceLevel || !withinScatter);
+    if (noise && options.retuneLeaders > 0 && somethingToExplain) {
+        const std::size_t leaders = std::min<std::size_t>(static_cast<std::size_t>(options.retuneLeaders), ranked.size());
+        planned = clock.planned() + static_cast<int>(leaders) * (options.retuneEvaluations + m);
+        int retuned = 0;
+        for (std::size_t c = 0; c < leaders; ++c) {
+            EffectScore& s = ranked[c].first;
+            const EffectInfo* effect = s.probed ? findEffect(s.effect) : nullptr;
+            if (!effect) continue;
+            say("re-tuning " + s.effect + " with the free parameters, from " + number(s.interpolatedStrength) +
+                (effect->unit == "-" ? "" : " " + effect->unit));
+            const AddedEffect added = addEffect(*effect, free, s.interpolatedStrength);
+            CalibrationOptions retune = options.calibration;
+            retune.maxEvaluations = options.retuneEvaluations;
+            retune.start = d.calibration.parameters;
+            const Calibration cal = calibrate(model, added.free, added.fixed, retune, [&](int, double, double) { progress("re-tuning"); });
+            Eigen::VectorXd mean = Eigen::VectorXd::Zero(r.size());
+            int ran = 0;
+            for (std::int64_t seed : d.noise.seeds) {
+                std::vector<std::string> o = cal.bestOverrides;
+                o.push_back("specimen.seed=" + std::to_string(seed));
+                const Evaluation e = model.evaluate(o);
+                progress("re-tuning");
+                if (!e.ok || e.residual.size() != star.residual.size()) continue;
+                mean += asVector(e.residual);
+                ++ran;
+            }
+            if (ran < m || !cal.best.ok) {
+                say("  the re-tuned " + s.effect + " does not run on every packing; its probe's score stands");
+                continue;
+            }
+            mean /= ran;
+            const Eigen::VectorXd moved = w.cwiseProduct(mean);
+            ranked[c].second = moved - rw;   // the direction is now the re-tuned change itself
+            EffectScore::Retune& t = s.retune;
+            t.done = true;
+            t.parameters = cal.parameters;
+            t.strength = cal.parameters.back().second;
+            t.error = cal.errorAfter;
+            t.errorOverPackings = residualError(std::vector<double>(mean.data(), mean.data() + mean.size()), testCount);
+            t.deltaChi2 = rw.squaredNorm() - moved.squaredNorm();
+            t.left = reference > 0 ? project(moved).squaredNorm() / reference : 0;
+            t.varianceFactor = ranked[c].second.squaredNorm() > 0
+                                   ? std::max({1.0, varianceAlong(ranked[c].second.normalized()), placebo})
+                                   : 1.0;
+            t.significance = std::max(0.0, t.deltaChi2) / t.varianceFactor;
+            ++retuned;
+        }
+        // Bonferroni over every probe and every re-tune.
+        for (std::size_t c = 0; c < leaders; ++c) {
+            EffectScore::Retune& t = ranked[c].first.retune;
+            if (!t.done) continue;
+            t.pValue = std::min(1.0, oneSidedP(t.significance, m - 1) * std::max(1, probes + retuned));
+            char buf[240];
+            std::snprintf(buf, sizeof buf, "; re-tuned with the free parameters it reaches %s%s (error %.3f) and lowers chi^2 over the "
+                          "other packings by %.1f (significance %.1f, p %.2g)",
+                          number(t.strength).c_str(), ranked[c].first.unit == "-" ? "" : (" " + ranked[c].first.unit).c_str(),
+                          t.error, t.deltaChi2, t.significance, t.pValue);
+            ranked[c].first.why += buf;
+        }
+        // The re-tuned leaders first, by their re-tuned significance; the rest as probed.
+        std::stable_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(leaders), [](const auto& a, const auto& b) {
+            if (a.first.retune.done != b.first.retune.done) return a.first.retune.done;
+            return a.first.verdictSignificance() > b.first.verdictSignificance();
+        });
+    }
     for (std::size_t c = 0; c < ranked.size(); ++c) d.ranking[c] = ranked[c].first;
     std::string unprobed;
     for (const EffectScore& s : d.ranking)
         if (!s.probed) unprobed += (unprobed.empty() ? "" : ", ") + s.effect;
-    const bool withinScatter = noise ? d.noise.ratio < scatterRatio : d.seedScatter > 0 && d.errorCalibrated < 1.5 * d.seedScatter;
     // The error measure of the residual that was scored (the other packings' mean with a
     // noise model, the calibration packing's without).
     const double scoredError = residualError(std::vector<double>(scored.data(), scored.data() + scored.size()), testCount);
@@ -1144,7 +1219,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         unprobed.clear();
     } else if (noise) {
         const EffectScore& best = d.ranking.front();
-        const bool significant = best.pValue < options.significanceLevel;
+        const bool significant = best.verdictP() < options.significanceLevel;
         const EffectScore* second = d.ranking.size() > 1 && d.ranking[1].probed ? &d.ranking[1] : nullptr;
         char buf[900];
         if (!significant && withinScatter) {
@@ -1152,7 +1227,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
             std::snprintf(buf, sizeof buf,
                           "no effect is needed: the calibrated model's residual over the other packings (error %.3f) is within %s, and no effect's fit "
                           "is significant against it (best: %s, %s)",
-                          scoredError, scatterText, best.effect.c_str(), pText(best.pValue).c_str());
+                          scoredError, scatterText, best.effect.c_str(), pText(best.verdictP()).c_str());
             d.conclusion = buf;
         } else if (!significant) {
             d.verdict = "unexplained";
@@ -1164,35 +1239,46 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
                           "the calibrated model's residual over the other packings (error %.3f) is beyond %s, but no effect of the catalogue explains it "
                           "significantly (best: %s, %.0f %%, %s): more packings (--noise-packings) may tell whether it is that effect; "
                           "else the missing physics (grain shape, breakage, ageing...) is outside the catalogue%s",
-                          scoredError, scatterText, best.effect.c_str(), 100 * best.explained, pText(best.pValue).c_str(),
+                          scoredError, scatterText, best.effect.c_str(), 100 * best.explained, pText(best.verdictP()).c_str(),
                           stateCalibrated ? "" : ", or the measured specimen's state differs from the model's (calibrate porosity_offset too)");
             d.conclusion = buf;
-        } else if (second && best.significance - second->significance < options.separation) {
+        } else if (second && best.verdictSignificance() - second->verdictSignificance() < options.separation) {
             d.verdict = "indistinguishable";
             d.rival = second->effect;
             const Eigen::VectorXd& a = ranked[0].second;
             const Eigen::VectorXd& b = ranked[1].second;
-            // Their changes at the strength shares that fit best.
-            auto fitted = [&](const Eigen::VectorXd& pd) {
+            // Their changes at the strength shares that fit best (a re-tuned leader's change is
+            // its fit already).
+            auto fitted = [&](const Eigen::VectorXd& pd, const EffectScore& s) {
+                if (s.retune.done) return pd;
                 const double alpha = pd.squaredNorm() > 0 ? std::clamp(-pd.dot(pr) / pd.squaredNorm(), 0.0, 1.0) : 0.0;
                 return Eigen::VectorXd(alpha * pd);
             };
-            d.separatingTest = separatingTest(fitted(a) - fitted(b), star.tests);
+            d.separatingTest = separatingTest(fitted(a, ranked[0].first) - fitted(b, ranked[1].first), star.tests);
             std::snprintf(buf, sizeof buf,
                           "%s and %s cannot be told apart here: %s fits significantly (%s; %s: %s) and their fits differ by less "
                           "than the scatter allows (significance %.1f against %.1f); ",
-                          best.effect.c_str(), second->effect.c_str(), best.effect.c_str(), pText(best.pValue).c_str(),
-                          second->effect.c_str(), pText(second->pValue).c_str(), best.significance, second->significance);
+                          best.effect.c_str(), second->effect.c_str(), best.effect.c_str(), pText(best.verdictP()).c_str(),
+                          second->effect.c_str(), pText(second->verdictP()).c_str(), best.verdictSignificance(),
+                          second->verdictSignificance());
             d.conclusion = buf + d.separatingTest;
         } else {
             d.verdict = "add";
-            std::snprintf(buf, sizeof buf,
-                          "%s explains %.0f %% of the residual left after calibration (%s against %s; first on %.0f %% of the "
-                          "packings); add it and calibrate (triaxlab-cli calibrate ... --add %s)",
-                          best.effect.c_str(), 100 * best.explained, pText(best.pValue).c_str(), scatterText,
-                          100 * best.rankConfidence, best.effect.c_str());
+            if (best.retune.done)
+                std::snprintf(buf, sizeof buf,
+                              "%s is needed: added and calibrated with the free parameters (%s%s, error %.3f), it lowers chi^2 over "
+                              "the other packings by %.1f (%s against %s); add it and calibrate (triaxlab-cli calibrate ... --add %s "
+                              "--from-diagnosis)",
+                              best.effect.c_str(), number(best.retune.strength).c_str(), best.unit == "-" ? "" : (" " + best.unit).c_str(),
+                              best.retune.error, best.retune.deltaChi2, pText(best.verdictP()).c_str(), scatterText, best.effect.c_str());
+            else
+                std::snprintf(buf, sizeof buf,
+                              "%s explains %.0f %% of the residual left after calibration (%s against %s; first on %.0f %% of the "
+                              "packings); add it and calibrate (triaxlab-cli calibrate ... --add %s)",
+                              best.effect.c_str(), 100 * best.explained, pText(best.pValue).c_str(), scatterText,
+                              100 * best.rankConfidence, best.effect.c_str());
             d.conclusion = buf;
-            const double after = reference > 0 ? (remaining - best.deltaChi2) / reference : 0;
+            const double after = best.retune.done ? best.retune.left : reference > 0 ? (remaining - best.deltaChi2) / reference : 0;
             if (after >= scatterRatio) {
                 std::snprintf(buf, sizeof buf, "; what it leaves (chi^2 %.2f times the scatter's) is still beyond the scatter: more than this "
                               "effect is missing", after);
@@ -1240,6 +1326,14 @@ json Diagnosis::json() const {
         if (noise.ok())
             entry.update({{"delta_chi2", s.deltaChi2}, {"variance_factor", s.varianceFactor}, {"significance", s.significance},
                           {"p_value", s.pValue}, {"rank_confidence", s.rankConfidence}});
+        if (s.retune.done) {
+            nlohmann::json p = nlohmann::json::object();
+            for (const auto& [path, value] : s.retune.parameters) p[path] = value;
+            entry["retuned"] = {{"strength", s.retune.strength}, {"parameters", p}, {"error", s.retune.error},
+                                {"error_over_packings", s.retune.errorOverPackings}, {"delta_chi2", s.retune.deltaChi2},
+                                {"variance_factor", s.retune.varianceFactor}, {"significance", s.retune.significance},
+                                {"p_value", s.retune.pValue}, {"chi2_ratio_left", s.retune.left}};
+        }
         ranked.push_back(entry);
     }
     nlohmann::json params = nlohmann::json::object(), errors = nlohmann::json::object();
@@ -1263,7 +1357,10 @@ json Diagnosis::json() const {
                                            "effect's simulated change d (whitened), explained = 1 - |P(r + a d)|^2 / |P r|^2, 0 <= a <= 1, "
                                            "delta_chi2 = |P r|^2 - |P(r + a d)|^2, significance = delta_chi2 / max(1, the packings' variance "
                                            "along P d, the fall of a packing's own redraw), p one-sided Student t with m - 1 degrees of "
-                                           "freedom, Bonferroni over the probes"
+                                           "freedom, Bonferroni over the probes and re-tunes; where the residual is beyond the scatter "
+                                           "or the leader significant, the two leaders are each added and calibrated with the free "
+                                           "parameters and run on the other packings ('retuned': delta_chi2 = |W r|^2 - |W r_k|^2 of "
+                                           "those packings' mean residual, scored the same way), and the verdict uses that"
                                          : "r = normalised q and eps_v residuals of all tests; P removes the span of the free parameters' "
                                            "sensitivities; explained = 1 - |P(r + a d)|^2 / |P r|^2 for the effect's simulated change d, "
                                            "0 <= a <= 1"}};

@@ -131,8 +131,21 @@ DiagnosisStart readDiagnosisStart(const std::string& path, const std::vector<Fre
             if (s.is_object() && s.value("effect", "") == effect) score = &s;
     if (!score) fail("ranking", effect + " was not a candidate of this diagnosis");
     if (!score->value("probed", true)) fail("ranking." + effect, "no probe of it ran, so the diagnosis has no strength for it");
-    const char* key = score->contains("strength_interpolated") ? "strength_interpolated" : "strength";
     const EffectInfo* info = findEffect(effect);
+    // A re-tuned leader starts where its re-tune ended: its strength and free parameters.
+    if (score->contains("retuned") && (*score)["retuned"].is_object()) {
+        const json& t = (*score)["retuned"];
+        const std::string field = "ranking." + effect + ".retuned";
+        start.strength = numberWithin(t.value("strength", json()), info->min, info->max, field + ".strength", "a strength");
+        if (t.contains("parameters") && t["parameters"].is_object())
+            for (auto& [name, value] : start.parameters) {
+                const auto p = std::find_if(free.begin(), free.end(), [&](const FreeParameter& f) { return f.path == name; });
+                if (t["parameters"].contains(name))
+                    value = numberWithin(t["parameters"][name], p->min, p->max, field + ".parameters." + name, "a number");
+            }
+        return start;
+    }
+    const char* key = score->contains("strength_interpolated") ? "strength_interpolated" : "strength";
     start.strength = numberWithin((*score)[key], info->min, info->max, "ranking." + effect + "." + key, "a strength");
     return start;
 }

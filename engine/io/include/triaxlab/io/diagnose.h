@@ -139,6 +139,7 @@ public:
     /// One evaluation more; `planned` can be revised (a calibration that converged early, a
     /// probe retried), never below what is done.
     WorkProgress step(const std::string& stage, int planned = -1);
+    int planned() const { return m_planned; }
 private:
     std::chrono::steady_clock::time_point m_start;
     int m_done = 0, m_planned;
@@ -272,6 +273,21 @@ struct EffectScore {
     std::string why;            ///< plain-language reason from the fingerprint
     nlohmann::json fingerprint; ///< per probe: strength, error, explained, feature changes
     bool probed = true;         ///< false: no probe ran, even after the retries (`why` says why)
+    /// A leader re-tuned (DiagnoseOptions::retuneLeaders): the effect added and calibrated with
+    /// the free parameters from the calibrated point, then run on the noise model's packings.
+    /// Its fall of chi^2 there (the packings' mean residual, whitened, against the calibrated
+    /// model's), variance factor, significance and p-value as a probe's; the verdict uses them.
+    struct Retune {
+        bool done = false;
+        std::vector<std::pair<std::string, double>> parameters;   ///< the free parameters, then the strength
+        double strength = 0;
+        double error = 0;               ///< on the calibration packing
+        double errorOverPackings = 0;   ///< of the other packings' mean residual
+        double deltaChi2 = 0, varianceFactor = 1, significance = 0, pValue = 1;
+        double left = 0;                ///< chi^2 ratio (NoiseModel::ratio) of what it leaves
+    } retune;
+    double verdictSignificance() const { return retune.done ? retune.significance : significance; }
+    double verdictP() const { return retune.done ? retune.pValue : pValue; }
 };
 
 struct Diagnosis {
@@ -317,6 +333,11 @@ struct DiagnoseOptions {
     bool fixedScatterRatio = false;
     double scatterRatio = 2.25;
     std::vector<std::string> effects;  ///< candidates (empty = every effect absent from the model)
+    /// Where the residual is beyond the scatter or the leader significant, this many leaders
+    /// are re-tuned (EffectScore::Retune), each with at most retuneEvaluations simulations
+    /// of the calibration and one per packing of the noise model; 0 leaves the probes' scores.
+    int retuneLeaders = 2;
+    int retuneEvaluations = 8;
     /// Called after each evaluation of the model with how far the diagnosis is and the time
     /// left; on the diagnosing thread.
     std::function<void(const WorkProgress&)> onProgress;
