@@ -82,7 +82,7 @@ def run(cmd, log):
         raise RuntimeError(f"{' '.join(cmd[:2])} failed (exit {r.returncode}); see {log}")
 
 
-def run_case(cli, out, name, seed, diag_evals, add_evals):
+def run_case(cli, out, name, seed, diag_evals, add_evals, noise_packings=3):
     settings, pressures, dense, effects, strengths, nuisance, kind = CASES[name]
     folder = os.path.join(out, f"{name}-seed{seed}")
     os.makedirs(folder, exist_ok=True)
@@ -103,7 +103,8 @@ def run_case(cli, out, name, seed, diag_evals, add_evals):
     diag = os.path.join(folder, "diagnosis.json")
     if not os.path.exists(diag):
         run([cli, "diagnose", PRESET, "--measured"] + files + ["--json", diag, "--params", params, "--cache", cache, "--cores", "1",
-            "--max-evaluations", str(diag_evals), "--full-specimen", "--quiet"] + sets(base), log)
+            "--max-evaluations", str(diag_evals), "--noise-packings", str(noise_packings), "--full-specimen", "--quiet"] + sets(base),
+            log)
     # Add each true effect of the catalogue, from the diagnosis's calibrated point.
     for effect in effects:
         added = os.path.join(folder, f"add-{effect}.json")
@@ -241,6 +242,7 @@ def main():
     p.add_argument("--jobs", type=int, default=2, help="cases at once, one core each")
     p.add_argument("--diagnose-evaluations", type=int, default=16)
     p.add_argument("--add-evaluations", type=int, default=10)
+    p.add_argument("--noise-packings", type=int, default=3, help="other packings of the diagnosis's noise model")
     p.add_argument("--table", metavar="DIR", help="only print the table of the cases in DIR")
     a = p.parse_args()
     if a.table:
@@ -256,7 +258,7 @@ def main():
     started = time.time()
     failed = 0
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
-        futures = {pool.submit(run_case, a.cli, a.out, c, s, a.diagnose_evaluations, a.add_evaluations): (c, s) for c, s in jobs}
+        futures = {pool.submit(run_case, a.cli, a.out, c, s, a.diagnose_evaluations, a.add_evaluations, a.noise_packings): (c, s) for c, s in jobs}
         for n, f in enumerate(concurrent.futures.as_completed(futures), 1):
             c, s = futures[f]
             try:
