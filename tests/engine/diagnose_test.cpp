@@ -212,6 +212,31 @@ TEST(Calibration, StartsAtTheGivenValues) {
     fs::remove_all(cache);
 }
 
+// Two diagnoses sharing a cache folder (the acceptance study runs several at once) may ask
+// for the same case at the same moment: each runs it in a work folder of its own, and both
+// get the result. With one shared work folder, each cleared the other's files mid-run
+// ("cannot write: No such file or directory").
+TEST(ModelEvaluator, TwoEvaluatorsSharingACacheRunTheSameCaseAtOnce) {
+    const std::vector<std::string> coarse{"grain_size.upscaling=14", "protocol.confining_kPa=[200]",
+                                          "protocol.final_axial_strain_pct=1", "output.write_vtk=false"};
+    std::vector<io::MeasuredTest> measured;
+    fs::path cache;
+    ASSERT_NO_FATAL_FAILURE(synthesize(coarse, {}, 0.0, "triaxlab_shared_cache_test", measured, cache));
+    const SimulationConfig config = io::loadConfig(kPreset, coarse);
+    std::vector<io::Evaluation> results(2);
+    auto evaluate = [&](std::size_t k) {
+        io::ModelEvaluator model(config, measured, cache.string(), 1);
+        results[k] = model.evaluate({"material.friction=0.27"});
+    };
+    std::thread first(evaluate, 0), second(evaluate, 1);
+    first.join();
+    second.join();
+    for (const io::Evaluation& e : results) EXPECT_TRUE(e.ok) << e.failure;
+    EXPECT_EQ(results[0].error, results[1].error);
+    EXPECT_FALSE(fs::exists(cache / ".work") && !fs::is_empty(cache / ".work")) << "work folders left behind";
+    fs::remove_all(cache);
+}
+
 TEST(Calibration, ReportsEachSimulationWithTheBestSoFarAndStopsWhenAsked) {
     const std::vector<std::string> coarse{"grain_size.upscaling=14", "protocol.confining_kPa=[200]",
                                           "protocol.final_axial_strain_pct=2", "output.write_vtk=false"};

@@ -9,6 +9,8 @@
 #include <unsupported/Eigen/LevenbergMarquardt>
 #include <unsupported/Eigen/SpecialFunctions>
 #include <sstream>
+#include <thread>
+#include <unistd.h>
 
 #include "triaxlab/io/config_json.h"
 #include "triaxlab/io/series_runner.h"
@@ -228,9 +230,18 @@ Evaluation ModelEvaluator::evaluateOne(const std::vector<std::string>& requested
     json stored = storedSweepCase(m_cacheDir, c.hash);
     if (!storedByThisEngine(stored)) {   // none, damaged, or another engine's: simulate
         if (onSimulation) onSimulation(c.label(), m_simulations);
-        const json packed = runSweepCase(c, (fs::path(m_cacheDir) / ".work").string(), m_cores);
+        // A work folder of this process and thread: two diagnoses sharing a cache may run the
+        // same case at once, and runSweepCase clears its folder before and after.
+        const fs::path work = fs::path(m_cacheDir) / ".work" /
+                              (std::to_string(::getpid()) + "-" + std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id())));
+        const json packed = runSweepCase(c, work.string(), m_cores);
+        std::error_code ignored;
+        fs::remove(work, ignored);   // only if empty
         storeSweepCase(m_cacheDir, packed);
         stored = storedSweepCase(m_cacheDir, c.hash);
+        // Another diagnosis storing the same case may have its record half rewritten: this
+        // run's own outcome stands (its files are the same, each replaced atomically).
+        if (!stored.is_object()) stored = packed;
         ++m_simulations;
     } else {
         ++m_cacheHits;
