@@ -15,7 +15,7 @@ Usage:
   scripts/study-acceptance.sh [--out DIR] [--seeds 11,12,13] [--cases a,b] [--jobs 2]
   scripts/acceptance_study.py --table DIR     (the table of the cases run so far)
 
-Resumable: a step whose JSON is already in DIR is not run again. One case is 5-8 minutes on one
+Resumable: a step whose JSON is already in DIR is not run again. One case is 2-7 minutes on one
 core; --jobs cases run at once, one core each.
 """
 import argparse
@@ -200,6 +200,10 @@ def table(out):
         "false alarms, all cases (an effect the truth lacks is named)": rate(sum(r["false_alarm"] for r in rows), len(rows)),
         "false alarms, control / looser state / outside the catalogue": rate(sum(r["false_alarm"] for r in clean_rows), len(clean_rows)),
         "no effect claimed where none is missing": rate(sum(1 for r in clean_rows if not r["claimed"]), len(clean_rows)),
+        "control and looser state: 'no effect is needed' (within_scatter)": rate(
+            sum(1 for r in rows if r["kind"] == "none" and r["verdict"] == "within_scatter"), sum(1 for r in rows if r["kind"] == "none")),
+        "outside the catalogue: reported as a residual no effect explains (unexplained)": rate(
+            sum(1 for r in rows if r["kind"] == "outside" and r["verdict"] == "unexplained"), sum(1 for r in rows if r["kind"] == "outside")),
         "strength within a factor of 1.5 after calibrate --add": rate(sum(a["within_1_5"] for a in adds), len(adds)),
         "state offset within a factor of 1.5 (calibrated as a nuisance)": rate(sum(r["state"]["within_1_5"] for r in rows if r["state"]),
                                                                              sum(1 for r in rows if r["state"])),

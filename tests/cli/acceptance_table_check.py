@@ -61,6 +61,8 @@ expect = {
     "false alarms, all cases (an effect the truth lacks is named)": "3 of 7 (43 %)",   # contact_yield, membrane (pair), membrane
     "false alarms, control / looser state / outside the catalogue": "1 of 3 (33 %)",
     "no effect claimed where none is missing": "2 of 3 (67 %)",
+    "control and looser state: 'no effect is needed' (within_scatter)": "1 of 2 (50 %)",   # the looser state's unexplained is wrong
+    "outside the catalogue: reported as a residual no effect explains (unexplained)": "0 of 1 (0 %)",
     "strength within a factor of 1.5 after calibrate --add": "4 of 5 (80 %)",
     "error with the effect below the error calibrated without it": "3 of 5 (60 %)",
     "state offset within a factor of 1.5 (calibrated as a nuisance)": "0 of 1 (0 %)",

@@ -17,21 +17,22 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "diagnose failed (${rc}): ${out} ${err}")
 endif()
 # Progress with the time left, after every evaluation, to the last probe: the plan is the
-# calibration's budget (5, or what it used), 3 other packings, 2 sensitivities, 2 probes per candidate.
-string(REGEX MATCHALL "progress: [0-9]+ of at most [0-9]+ evaluations \\([a-z]+\\), [0-9.]+ min elapsed, about [0-9.]+ min left"
+# calibration's budget (5, or what it used), 3 other packings, 2 sensitivities, 2 probes per candidate
+# (and, where there is something to explain, the two leaders' re-tunes).
+string(REGEX MATCHALL "progress: [0-9]+ of at most [0-9]+ evaluations \\([a-z-]+\\), [0-9.]+ min elapsed, about [0-9.]+ min left"
        steps "${err}")
 list(LENGTH steps n)
 if(n LESS 8)
   message(FATAL_ERROR "diagnose shows ${n} progress lines, not one per evaluation: ${err}")
 endif()
 list(GET steps -1 last)
-string(REGEX REPLACE "progress: ([0-9]+) of at most ([0-9]+) evaluations \\(([a-z]+)\\).*min elapsed, about ([0-9.]+) min left" "\\1;\\2;\\3;\\4" last "${last}")
+string(REGEX REPLACE "progress: ([0-9]+) of at most ([0-9]+) evaluations \\(([a-z-]+)\\).*min elapsed, about ([0-9.]+) min left" "\\1;\\2;\\3;\\4" last "${last}")
 list(GET last 0 done)
 list(GET last 1 planned)
 list(GET last 2 stage)
 list(GET last 3 left)
-if(NOT done EQUAL planned OR NOT stage STREQUAL "fingerprints" OR NOT left STREQUAL "0.0")
-  message(FATAL_ERROR "the last progress line should be the last probe's, with nothing left: ${done} of ${planned} (${stage}), ${left} min left")
+if(NOT done EQUAL planned OR NOT stage MATCHES "^(fingerprints|re-tuning)$" OR NOT left STREQUAL "0.0")
+  message(FATAL_ERROR "the last progress line should be the last probe's or re-tune's, with nothing left: ${done} of ${planned} (${stage}), ${left} min left")
 endif()
 file(READ ${OUT}/diagnose.json d)
 foreach(key error_before error_calibrated seed_scatter ranking verdict conclusion calibrated_parameters

@@ -159,11 +159,12 @@ private slots:
         QCOMPARE(d->calibration.parameters.back().first, std::string("specimen.porosity_offset"));
         QCOMPARE(d->ranking.size(), std::size_t(1));
         // The progress bar went through every evaluation: at least one of the calibration, 3
-        // other packings, 3 sensitivities and the effect's 2 probes, ending at the last probe.
+        // other packings, 3 sensitivities and the effect's 2 probes, ending at the last probe
+        // (or at the last of its re-tune, where there is something to explain).
         const triaxlab::io::WorkProgress& progress = window.diagnosisProgress();
         QVERIFY2(window.diagnosisProgressUpdates() >= 9, qPrintable(QString::number(window.diagnosisProgressUpdates())));
         QCOMPARE(progress.done, progress.planned);
-        QCOMPARE(progress.stage, std::string("fingerprints"));
+        QVERIFY2(progress.stage == "fingerprints" || progress.stage == "re-tuning", progress.stage.c_str());
         QVERIFY(QString::fromStdString(progress.text()).contains("min left"));
         QCOMPARE(window.fingerprintCount(), 1);
         window.selectRanking(0);

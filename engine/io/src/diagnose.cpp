@@ -1136,11 +1136,13 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
     if (noise && options.retuneLeaders > 0 && somethingToExplain) {
         const std::size_t leaders = std::min<std::size_t>(static_cast<std::size_t>(options.retuneLeaders), ranked.size());
         planned = clock.planned() + static_cast<int>(leaders) * (options.retuneEvaluations + m);
-        int retuned = 0;
         for (std::size_t c = 0; c < leaders; ++c) {
             EffectScore& s = ranked[c].first;
             const EffectInfo* effect = s.probed ? findEffect(s.effect) : nullptr;
-            if (!effect) continue;
+            if (!effect) {
+                planned -= options.retuneEvaluations + m;   // this leader's share of the plan
+                continue;
+            }
             say("re-tuning " + s.effect + " with the free parameters, from " + number(s.interpolatedStrength) +
                 (effect->unit == "-" ? "" : " " + effect->unit));
             const AddedEffect added = addEffect(*effect, free, s.interpolatedStrength);
@@ -1148,6 +1150,8 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
             retune.maxEvaluations = options.retuneEvaluations;
             retune.start = d.calibration.parameters;
             const Calibration cal = calibrate(model, added.free, added.fixed, retune, [&](int, double, double) { progress("re-tuning"); });
+            // A re-tune that converged early (or found its points cached) leaves part of its budget.
+            planned -= std::max(0, options.retuneEvaluations - static_cast<int>(cal.history.size()));
             Eigen::VectorXd mean = Eigen::VectorXd::Zero(r.size());
             int ran = 0;
             for (std::int64_t seed : d.noise.seeds) {
@@ -1164,27 +1168,28 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
                 continue;
             }
             mean /= ran;
-            const Eigen::VectorXd moved = w.cwiseProduct(mean);
-            ranked[c].second = moved - rw;   // the direction is now the re-tuned change itself
+            // On the probes' footing: what is left beyond the span of the free parameters'
+            // sensitivities, so the re-tune earns nothing for what re-tuning G and mu alone does.
+            const Eigen::VectorXd moved = project(w.cwiseProduct(mean));
+            ranked[c].second = moved - pr;   // the direction is now the re-tuned change itself
             EffectScore::Retune& t = s.retune;
             t.done = true;
             t.parameters = cal.parameters;
             t.strength = cal.parameters.back().second;
             t.error = cal.errorAfter;
             t.errorOverPackings = residualError(std::vector<double>(mean.data(), mean.data() + mean.size()), testCount);
-            t.deltaChi2 = rw.squaredNorm() - moved.squaredNorm();
-            t.left = reference > 0 ? project(moved).squaredNorm() / reference : 0;
+            t.deltaChi2 = pr.squaredNorm() - moved.squaredNorm();
+            t.left = reference > 0 ? moved.squaredNorm() / reference : 0;
             t.varianceFactor = ranked[c].second.squaredNorm() > 0
                                    ? std::max({1.0, varianceAlong(ranked[c].second.normalized()), placebo})
                                    : 1.0;
             t.significance = std::max(0.0, t.deltaChi2) / t.varianceFactor;
-            ++retuned;
         }
-        // Bonferroni over every probe and every re-tune.
+        // Bonferroni over every probe and every re-tune tried.
         for (std::size_t c = 0; c < leaders; ++c) {
             EffectScore::Retune& t = ranked[c].first.retune;
             if (!t.done) continue;
-            t.pValue = std::min(1.0, oneSidedP(t.significance, m - 1) * std::max(1, probes + retuned));
+            t.pValue = std::min(1.0, oneSidedP(t.significance, m - 1) * std::max(1, probes + static_cast<int>(leaders)));
             char buf[240];
             std::snprintf(buf, sizeof buf, "; re-tuned with the free parameters it reaches %s%s (error %.3f) and lowers chi^2 over the "
                           "other packings by %.1f (significance %.1f, p %.2g)",
@@ -1368,10 +1373,11 @@ json Diagnosis::json() const {
                                            "effect's simulated change d (whitened), explained = 1 - |P(r + a d)|^2 / |P r|^2, 0 <= a <= 1, "
                                            "delta_chi2 = |P r|^2 - |P(r + a d)|^2, significance = delta_chi2 / max(1, the packings' variance "
                                            "along P d, the fall of a packing's own redraw), p one-sided Student t with m - 1 degrees of "
-                                           "freedom, Bonferroni over the probes and re-tunes; where the residual is beyond the scatter "
+                                           "freedom, Bonferroni over the probes; where the residual is beyond the scatter "
                                            "or the leader significant, the two leaders are each added and calibrated with the free "
-                                           "parameters and run on the other packings ('retuned': delta_chi2 = |W r|^2 - |W r_k|^2 of "
-                                           "those packings' mean residual, scored the same way), and the verdict uses that"
+                                           "parameters and run on the other packings ('retuned': delta_chi2 = |P W r|^2 - |P W r_k|^2 of "
+                                           "those packings' mean residual, scored the same way, Bonferroni over probes and re-tunes), "
+                                           "and the verdict uses that"
                                          : "r = normalised q and eps_v residuals of all tests; P removes the span of the free parameters' "
                                            "sensitivities; explained = 1 - |P(r + a d)|^2 / |P r|^2 for the effect's simulated change d, "
                                            "0 <= a <= 1"}};

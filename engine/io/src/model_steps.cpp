@@ -124,6 +124,7 @@ DiagnosisStart readDiagnosisStart(const std::string& path, const std::vector<Fre
         if (p == free.end()) fail("calibrated_parameters." + name, "not a free parameter of this calibration (--params)");
         start.parameters.emplace_back(name, numberWithin(value, p->min, p->max, "calibrated_parameters." + name, "a number"));
     }
+    start.calibrated = start.parameters;
     if (effect.empty()) return start;
     const json* score = nullptr;
     if (d.contains("ranking") && d["ranking"].is_array())
@@ -206,7 +207,7 @@ json calibrateToMeasurements(const ModelRequest& r) {
         // The error to compare with: the diagnosis's calibrated point without the effect.
         result["started_from"] = {{"diagnosis", r.fromDiagnosis}, {"parameters", p},
                                   {"strength", added ? json(start.strength) : json(nullptr)},
-                                  {"error_without_effect", model.evaluate(parameterOverrides(start.parameters, free)).error}};
+                                  {"error_without_effect", model.evaluate(parameterOverrides(start.calibrated, free)).error}};
     }
     if (!held.empty()) {
         ModelEvaluator holdout(r.config, held, r.cache, r.cores);

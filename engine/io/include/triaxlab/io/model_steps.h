@@ -61,7 +61,8 @@ void checkStateIsFree(SimulationConfig config, const std::vector<FreeParameter>&
 /// of `free`, within its bounds) and, for `effect`, the interpolated strength of its ranking
 /// entry (-1 without an effect). ConfigError naming the file and the field otherwise.
 struct DiagnosisStart {
-    std::vector<std::pair<std::string, double>> parameters;
+    std::vector<std::pair<std::string, double>> parameters;   ///< where to start (a re-tuned leader's point, if any)
+    std::vector<std::pair<std::string, double>> calibrated;   ///< the diagnosis's calibrated point, without the effect
     double strength = -1;
 };
 DiagnosisStart readDiagnosisStart(const std::string& path, const std::vector<FreeParameter>& free, const std::string& effect);
