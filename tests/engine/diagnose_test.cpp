@@ -22,6 +22,12 @@ namespace fs = std::filesystem;
 
 const std::string kPreset = std::string(TRIAXLAB_SOURCE_DIR) + "/resources/presets/hai-duong-paper.json";
 
+// The coarse specimen of these tests (432 spheres), one test at 200 kPa sheared to `strainPct`.
+std::vector<std::string> coarseSpecimen(int strainPct) {
+    return {"grain_size.upscaling=14", "protocol.confining_kPa=[200]", "protocol.final_axial_strain_pct=" + std::to_string(strainPct),
+            "output.write_vtk=false"};
+}
+
 // A measurement set from the preset with `model` and then `truth` applied, and an empty cache
 // folder `name` in the temp directory for the calibration against it.
 void synthesize(const std::vector<std::string>& model, const std::vector<std::string>& truth, double noisePct,
@@ -66,8 +72,7 @@ TEST(EffectCatalogue, EveryEffectSwitchesOnThroughRealConfigFields) {
 // noise. A truth on a packing of its own leaves the packing's scatter (an error of 0.02-0.08
 // here, rounding by rounding) on top: that belongs to the acceptance study, not this test.
 TEST(Calibration, FindsAHiddenContactModulusInANoisyMeasurement) {
-    const std::vector<std::string> coarse{"grain_size.upscaling=14", "protocol.confining_kPa=[200]",
-                                          "protocol.final_axial_strain_pct=3", "output.write_vtk=false"};
+    const std::vector<std::string> coarse = coarseSpecimen(3);
     std::vector<io::MeasuredTest> measured;
     fs::path cache;
     ASSERT_NO_FATAL_FAILURE(synthesize(coarse, {"material.shear_modulus_Pa=4e8", "protocol.preparation_shear_modulus_Pa=1e9"}, 2.0,
@@ -191,8 +196,7 @@ TEST(WorkClock, EstimatesTheTimeLeftFromTheMeanEvaluationAndRevisesThePlan) {
 }
 
 TEST(Calibration, StartsAtTheGivenValues) {
-    const std::vector<std::string> coarse{"grain_size.upscaling=14", "protocol.confining_kPa=[200]",
-                                          "protocol.final_axial_strain_pct=1", "output.write_vtk=false"};
+    const std::vector<std::string> coarse = coarseSpecimen(1);
     std::vector<io::MeasuredTest> measured;
     fs::path cache;
     ASSERT_NO_FATAL_FAILURE(synthesize(coarse, {}, 0.0, "triaxlab_calibration_start_test", measured, cache));
@@ -217,8 +221,7 @@ TEST(Calibration, StartsAtTheGivenValues) {
 // get the result. With one shared work folder, each cleared the other's files mid-run
 // ("cannot write: No such file or directory").
 TEST(ModelEvaluator, TwoEvaluatorsSharingACacheRunTheSameCaseAtOnce) {
-    const std::vector<std::string> coarse{"grain_size.upscaling=14", "protocol.confining_kPa=[200]",
-                                          "protocol.final_axial_strain_pct=1", "output.write_vtk=false"};
+    const std::vector<std::string> coarse = coarseSpecimen(1);
     std::vector<io::MeasuredTest> measured;
     fs::path cache;
     ASSERT_NO_FATAL_FAILURE(synthesize(coarse, {}, 0.0, "triaxlab_shared_cache_test", measured, cache));
@@ -238,8 +241,7 @@ TEST(ModelEvaluator, TwoEvaluatorsSharingACacheRunTheSameCaseAtOnce) {
 }
 
 TEST(Calibration, ReportsEachSimulationWithTheBestSoFarAndStopsWhenAsked) {
-    const std::vector<std::string> coarse{"grain_size.upscaling=14", "protocol.confining_kPa=[200]",
-                                          "protocol.final_axial_strain_pct=2", "output.write_vtk=false"};
+    const std::vector<std::string> coarse = coarseSpecimen(2);
     std::vector<io::MeasuredTest> measured;
     fs::path cache;
     ASSERT_NO_FATAL_FAILURE(

@@ -65,6 +65,9 @@ std::string number(double v) {
     return buf;
 }
 
+// " Pa" after a strength, nothing for a dimensionless one ("-").
+std::string unitSuffix(const std::string& unit) { return unit == "-" ? std::string() : " " + unit; }
+
 }  // namespace
 
 const std::vector<EffectInfo>& effectCatalogue() {
@@ -681,7 +684,7 @@ Probe probeEffect(const EvaluateFn& evaluate, const EffectInfo& effect, double s
     };
     auto usable = [&](const Evaluation& e) { return e.ok && e.residual.size() == reference.residual.size(); };
     auto reason = [](const Evaluation& e) { return e.failure.empty() ? std::string("its curves do not cover the measurement") : e.failure; };
-    auto unit = [&] { return effect.unit == "-" ? std::string() : " " + effect.unit; };
+    auto unit = [&] { return unitSuffix(effect.unit); };
     Probe p;
     p.strength = strength;
     p.reference = reference;
@@ -921,6 +924,16 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         }
         return v;
     };
+    // A fit's variance factor along its direction: the largest of 1 (independent points), the
+    // scatter's variance along it and a placebo's fall (a packing's redraw against the residual).
+    auto factorAlong = [&](const Eigen::VectorXd& direction, double placeboFall) {
+        return direction.squaredNorm() > 0 ? std::max({1.0, varianceAlong(direction.normalized()), placeboFall}) : 1.0;
+    };
+    // One-sided p of a significance, Student's t with m - 1 degrees of freedom, Bonferroni over
+    // a family of `tests`.
+    auto familyP = [&](double significance, int tests) {
+        return std::min(1.0, oneSidedP(significance, m - 1) * std::max(1, tests));
+    };
     double reference = 0;   // E |P W n|^2 of the scatter itself
     double placebo = 0;     // the mean fall of chi^2 of the placebo fingerprints
     // The packings' deviations, whitened and projected: the scatter's own directions.
@@ -1009,7 +1022,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         std::vector<Eigen::VectorXd> probed;
         Eigen::VectorXd bestDirection = Eigen::VectorXd::Zero(r.size());
         for (double s : effect->probes) {
-            say("fingerprint of " + effect->name + " at " + number(s) + (effect->unit == "-" ? "" : " " + effect->unit));
+            say("fingerprint of " + effect->name + " at " + number(s) + unitSuffix(effect->unit));
             const Probe run = probeEffect([&](const std::vector<std::string>& o) { return model.evaluate(o); }, *effect, s,
                                           effect->probes, d.calibration.bestOverrides, star, model.base().grainSize.upscaling);
             progress("fingerprints");
@@ -1042,7 +1055,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
             const double fall = remaining - (pr + alpha * pd).squaredNorm();
             const double explained = remaining > 0 ? fall / remaining : 0.0;
             const double explainedFull = remaining > 0 ? 1.0 - (pr + pd).squaredNorm() / remaining : 0.0;
-            const double factor = pd.squaredNorm() > 0 ? std::max({1.0, varianceAlong(pd.normalized()), placebo}) : 1.0;
+            const double factor = factorAlong(pd, placebo);
             const double significance = std::max(0.0, fall) / factor;
             // Against the calibrated model on the same specimen (the finer one after a retry).
             const std::vector<Change> moved = changes(featuresOf(run.reference.tests, false), featuresOf(e.tests, false));
@@ -1072,7 +1085,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
         } else {
             char head[200];
             std::snprintf(head, sizeof head, "at %s%s it moves %s", number(score.strength).c_str(),
-                          effect->unit == "-" ? "" : (" " + effect->unit).c_str(),
+                          unitSuffix(effect->unit).c_str(),
                           joinTop(bestChanges, 2).c_str());
             std::string why = head;
             why += "; the calibrated model needs " + joinTop(needs, 2);
@@ -1090,7 +1103,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
     int probes = 0;
     for (const auto& p : directions) probes += static_cast<int>(p.size());
     for (EffectScore& s : d.ranking)
-        if (s.probed && noise) s.pValue = std::min(1.0, oneSidedP(s.significance, m - 1) * std::max(1, probes));
+        if (s.probed && noise) s.pValue = familyP(s.significance, probes);
     // Ranking confidence: the same fingerprints scored on each other packing's own residual;
     // the share of them on which the effect leads.
     if (noise) {
@@ -1106,7 +1119,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
                     if (!(pd.squaredNorm() > 0)) continue;
                     const double alpha = std::clamp(-pd.dot(res) / pd.squaredNorm(), 0.0, 1.0);
                     const double fall = res.squaredNorm() - (res + alpha * pd).squaredNorm();
-                    const double sig = fall / std::max({1.0, varianceAlong(pd.normalized()), own});
+                    const double sig = fall / factorAlong(pd, own);
                     if (sig > top) top = sig, leader = static_cast<int>(c);
                 }
             if (leader >= 0) ++leads[static_cast<std::size_t>(leader)];
@@ -1143,8 +1156,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
                 planned -= options.retuneEvaluations + m;   // this leader's share of the plan
                 continue;
             }
-            say("re-tuning " + s.effect + " with the free parameters, from " + number(s.interpolatedStrength) +
-                (effect->unit == "-" ? "" : " " + effect->unit));
+            say("re-tuning " + s.effect + " with the free parameters, from " + number(s.interpolatedStrength) + unitSuffix(effect->unit));
             const AddedEffect added = addEffect(*effect, free, s.interpolatedStrength);
             CalibrationOptions retune = options.calibration;
             retune.maxEvaluations = options.retuneEvaluations;
@@ -1180,20 +1192,18 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
             t.errorOverPackings = residualError(std::vector<double>(mean.data(), mean.data() + mean.size()), testCount);
             t.deltaChi2 = pr.squaredNorm() - moved.squaredNorm();
             t.left = reference > 0 ? moved.squaredNorm() / reference : 0;
-            t.varianceFactor = ranked[c].second.squaredNorm() > 0
-                                   ? std::max({1.0, varianceAlong(ranked[c].second.normalized()), placebo})
-                                   : 1.0;
+            t.varianceFactor = factorAlong(ranked[c].second, placebo);
             t.significance = std::max(0.0, t.deltaChi2) / t.varianceFactor;
         }
         // Bonferroni over every probe and every re-tune tried.
         for (std::size_t c = 0; c < leaders; ++c) {
             EffectScore::Retune& t = ranked[c].first.retune;
             if (!t.done) continue;
-            t.pValue = std::min(1.0, oneSidedP(t.significance, m - 1) * std::max(1, probes + static_cast<int>(leaders)));
+            t.pValue = familyP(t.significance, probes + static_cast<int>(leaders));
             char buf[240];
             std::snprintf(buf, sizeof buf, "; re-tuned with the free parameters it reaches %s%s (error %.3f) and lowers chi^2 over the "
                           "other packings by %.1f (significance %.1f, p %.2g)",
-                          number(t.strength).c_str(), ranked[c].first.unit == "-" ? "" : (" " + ranked[c].first.unit).c_str(),
+                          number(t.strength).c_str(), unitSuffix(ranked[c].first.unit).c_str(),
                           t.error, t.deltaChi2, t.significance, t.pValue);
             ranked[c].first.why += buf;
         }
@@ -1285,7 +1295,7 @@ Diagnosis diagnose(ModelEvaluator& model, const std::vector<FreeParameter>& free
                               "%s is needed: added and calibrated with the free parameters (%s%s, error %.3f), it lowers chi^2 over "
                               "the other packings by %.1f (%s against %s); add it and calibrate (triaxlab-cli calibrate ... --add %s "
                               "--from-diagnosis)",
-                              best.effect.c_str(), number(best.retune.strength).c_str(), best.unit == "-" ? "" : (" " + best.unit).c_str(),
+                              best.effect.c_str(), number(best.retune.strength).c_str(), unitSuffix(best.unit).c_str(),
                               best.retune.error, best.retune.deltaChi2, pText(best.verdictP()).c_str(), scatterText, best.effect.c_str());
             else
                 std::snprintf(buf, sizeof buf,
