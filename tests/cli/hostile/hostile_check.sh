@@ -33,7 +33,13 @@ mkdir -p "$D" "$W" "$L"
 export LC_ALL=C
 # Every call runs under a memory cap: a reader that believes a declared size must not take
 # the machine down with it (it gets bad_alloc instead, which the corpus reports).
+# A CLI built with AddressSanitizer cannot start under it (its shadow memory is reserved up
+# front): scripts/sanitize.sh sets HOSTILE_MEM_KB=unlimited and caps the memory through
+# ASAN_OPTIONS instead. HOSTILE_TIME_SCALE (an integer, default 1) stretches every timeout for
+# a sanitized CLI, which runs several times slower.
 MEM_KB=${HOSTILE_MEM_KB:-6000000}
+TIME_SCALE=${HOSTILE_TIME_SCALE:-1}
+[[ "$TIME_SCALE" =~ ^[1-9][0-9]*$ ]] || { echo "HOSTILE_TIME_SCALE must be a positive integer, not '$TIME_SCALE'" >&2; exit 2; }
 START=$(date +%s)
 CLI_SUM=$(md5sum <"$CLI")
 
@@ -103,6 +109,8 @@ judge_call() {
   elif [ "$rc" = 134 ] || [ "$rc" = 136 ] || [ "$rc" = 139 ] || [ "$rc" = 135 ] ||
     grep -Eq 'terminate called|Segmentation|Aborted|core dumped|Floating point exception' "$err"; then
     problem crash "crashed (exit code $rc)"
+  elif grep -Eq '^==[0-9]+==ERROR: (Address|Leak|Thread)Sanitizer|: runtime error: ' "$err"; then
+    problem crash "a sanitizer reported an error (exit code $rc)"
   elif grep -Eq 'std::|json\.exception\.(type_error|out_of_range|invalid_iterator|other_error)|basic_string|what\(\): |\<sto(i|l|ll|ul|ull|f|d|ld)\>' "$err"; then
     problem internal "a library exception leaked to the user (exit code $rc)"
   else
@@ -117,7 +125,7 @@ cli() {
   CALL=$((${CALL:-0} + 1))
   echo "$(quote "$CLI" "$@")" >"$C/cmd.$CALL"
   OUTF=$C/out.$CALL ERR=$C/err.$CALL
-  (ulimit -v "$MEM_KB"; exec timeout -k 5 "$t" "$CLI" "$@") </dev/null >"$OUTF" 2>"$ERR"
+  (ulimit -v "$MEM_KB"; exec timeout -k 5 "$((t * TIME_SCALE))" "$CLI" "$@") </dev/null >"$OUTF" 2>"$ERR"
   RC=$?
   echo "$RC" >"$C/rc.$CALL"
   judge_call "$RC" "$ERR"
@@ -135,7 +143,7 @@ cli_bg() {
 # bg_wait SECONDS: waits for $PID at most that long (then kills it: a hang).
 bg_wait() {
   local limit=$1 waited=0
-  while kill -0 "$PID" 2>/dev/null && [ "$waited" -lt $((limit * 10)) ]; do
+  while kill -0 "$PID" 2>/dev/null && [ "$waited" -lt $((limit * TIME_SCALE * 10)) ]; do
     sleep 0.1
     waited=$((waited + 1))
   done
