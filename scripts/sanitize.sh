@@ -62,8 +62,9 @@ if [[ $what == tsan || $what == all ]]; then
   fi
   # One engine thread and no OpenMP team: libgomp is not instrumented, so its barriers would
   # be reported as races; the hand-off between the engine thread and the window is what is tested.
+  # No deadlock detector: Mesa's llvmpipe holds more locks at once than it can track (64).
   start=$(date +%s) tstatus=0
-  ( cd "$b" && TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp" \
+  ( cd "$b" && TSAN_OPTIONS="halt_on_error=1:detect_deadlocks=0:suppressions=$supp/tsan.supp" \
       TRIAXLAB_ENGINE_THREADS=1 OMP_NUM_THREADS=1 QT_QPA_PLATFORM=xcb \
       ctest -j 1 -R 'gui_runs_a_small_specimen|gui_opens_shears_and_saves_a_specimen|gui_compare_measuredOverlayOnLivePlots' \
       --output-on-failure ) || tstatus=1

@@ -393,7 +393,18 @@ bool detectPackedRows() {
 bool detectPackedRows() { return false; }
 #endif
 
-#ifdef TRIAXLAB_HAVE_AVX2_KERNEL
+// target_clones makes an ifunc resolver that the loader runs while it relocates the program,
+// before a ThreadSanitizer runtime exists; instrumented, it crashes the program at start-up.
+// A ThreadSanitizer build keeps the default clone (scripts/sanitize.sh tsan).
+#if defined(__SANITIZE_THREAD__)
+#define TRIAXLAB_THREAD_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define TRIAXLAB_THREAD_SANITIZER 1
+#endif
+#endif
+
+#if defined(TRIAXLAB_HAVE_AVX2_KERNEL) && !defined(TRIAXLAB_THREAD_SANITIZER)
 #define TRIAXLAB_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define TRIAXLAB_BATCH_CLONES

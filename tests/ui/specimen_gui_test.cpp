@@ -3,7 +3,6 @@
 // consolidated state of the test on screen; a set-up change that acts before shearing drops
 // the specimen (a new one is prepared), one that acts in shearing only keeps it.
 #include <QApplication>
-#include <QSignalSpy>
 #include <QSurfaceFormat>
 #include <QTest>
 #include <QVTKOpenGLNativeWidget.h>
@@ -58,7 +57,11 @@ private slots:
         }
 
         // Save specimen writes the state the test started shearing from.
-        QSignalSpy saved(window.engine(), &gui::EngineController::saved);
+        // The engine emits on its own thread, and a QSignalSpy would record there, under this
+        // thread's reads (ThreadSanitizer reports it): the messages are collected on this thread.
+        QStringList saved;
+        QObject::connect(window.engine(), &gui::EngineController::saved, &window,
+                         [&saved](const QString& message) { saved.append(message); }, Qt::QueuedConnection);
         const std::string again = tempPath("again.specimen");
         QMetaObject::invokeMethod(window.engine(), "saveSpecimen", Qt::QueuedConnection, Q_ARG(QString, QString::fromStdString(again)));
         QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 1, 10000);
@@ -77,7 +80,7 @@ private slots:
         rougher.material.friction = 0.6;
         window.applyConfig(rougher);
         QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 2, 10000);
-        QVERIFY(saved.at(1).at(0).toString().contains("material.friction"));
+        QVERIFY(saved.at(1).contains("material.friction"));
         QTRY_COMPARE_WITH_TIMEOUT(window.lastPublication()->stage, Stage::Generation, 10000);
 
         // A damaged file is refused with its name.

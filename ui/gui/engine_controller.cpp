@@ -17,7 +17,12 @@ EngineController::EngineController(QObject* parent) : QObject(parent) {
     m_latest = std::make_shared<Publication>();
 }
 
-EngineController::~EngineController() = default;
+EngineController::~EngineController() {
+    // Drops the tasks that never ran. Taking the lock also orders every post(), the window's
+    // last use of this object, before its destruction on the engine thread.
+    std::lock_guard lock(m_postedMutex);
+    m_posted.clear();
+}
 
 std::shared_ptr<const Publication> EngineController::latest() const {
     std::lock_guard lock(m_publishMutex);
@@ -25,6 +30,24 @@ std::shared_ptr<const Publication> EngineController::latest() const {
 }
 
 void EngineController::interrupt() { m_interrupt.store(true); }
+
+void EngineController::post(std::function<void(EngineController&)> task) {
+    std::lock_guard lock(m_postedMutex);   // held over the call, which reads this object too
+    m_posted.push_back(std::move(task));
+    QMetaObject::invokeMethod(this, "runPosted", Qt::QueuedConnection);
+}
+
+// One task per queued call, so a task keeps its place among the slots invoked around it.
+void EngineController::runPosted() {
+    std::function<void(EngineController&)> task;
+    {
+        std::lock_guard lock(m_postedMutex);
+        if (m_posted.empty()) return;
+        task = std::move(m_posted.front());
+        m_posted.pop_front();
+    }
+    task(*this);
+}
 
 namespace {
 int engineThreads() {

@@ -6,6 +6,8 @@
 #include <QTimer>
 
 #include <atomic>
+#include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -51,6 +53,10 @@ public:
     /// io::configForSpecimens), one per specimen, instead of a new preparation. A later
     /// setConfig keeps them when it changes only what acts from the start of shearing.
     void openSpecimens(const SimulationConfig& config, std::vector<Specimen> specimens, std::vector<std::string> paths);
+    /// Any thread: runs `task` on the engine thread, after the tasks posted before it. What it
+    /// carries (a config, specimens) changes hands under this controller's own mutex, not only
+    /// inside Qt's event queue, so ThreadSanitizer sees the hand-off (scripts/sanitize.sh tsan).
+    void post(std::function<void(EngineController&)> task);
 
 public slots:
     void setConfig(const triaxlab::SimulationConfig& config);
@@ -77,6 +83,7 @@ private:
     void start(Goal goal);
     void publish();
     bool ensureTests();
+    Q_INVOKABLE void runPosted();
 
     SimulationConfig m_config;
     bool m_haveConfig = false;
@@ -91,6 +98,8 @@ private:
     QTimer* m_timer = nullptr;
     std::atomic<bool> m_interrupt{false};
     mutable std::mutex m_publishMutex;
+    std::mutex m_postedMutex;
+    std::deque<std::function<void(EngineController&)>> m_posted;
     std::shared_ptr<const Publication> m_latest;
     std::uint64_t m_serial = 0;
     double m_rate = 0;

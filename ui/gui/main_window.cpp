@@ -28,6 +28,7 @@
 #include <vtkRenderer.h>
 
 #include <chrono>
+#include <future>
 #include <thread>
 #include <algorithm>
 #include <cmath>
@@ -96,24 +97,28 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     resize(1500, 900);
 }
 
-MainWindow::~MainWindow() {
-    m_poll.stop();
-    if (m_thread.isRunning()) {
-        m_engine->interrupt();
-        QMetaObject::invokeMethod(m_engine, "shutdown", Qt::BlockingQueuedConnection);
-        m_thread.quit();
-        m_thread.wait();
-    }
-}
+MainWindow::~MainWindow() { stopEngine(); }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
-    // Stop the engine cleanly: interrupt the running chunk, release the tests on their thread.
+    stopEngine();
+    event->accept();
+}
+
+// Stops the engine cleanly: interrupts the running chunk, releases the tests on their thread
+// and waits for it (a promise, which ThreadSanitizer sees, rather than Qt's blocking call).
+void MainWindow::stopEngine() {
     m_poll.stop();
+    if (!m_thread.isRunning()) return;
     m_engine->interrupt();
-    QMetaObject::invokeMethod(m_engine, "shutdown", Qt::BlockingQueuedConnection);
+    std::promise<void> released;
+    std::future<void> done = released.get_future();
+    m_engine->post([&released](EngineController& engine) {
+        engine.shutdown();
+        released.set_value();
+    });
+    done.wait();
     m_thread.quit();
     m_thread.wait();
-    event->accept();
 }
 
 QWidget* MainWindow::buildViewPanel() {
@@ -255,7 +260,7 @@ void MainWindow::buildMenus() {
                             ? static_cast<int>(std::lround(p->confining_kPa[p->currentTest])) : 0;
         const QString path = QFileDialog::getSaveFileName(this, "Save the consolidated specimen of the current test",
                                                           QString("test_%1kPa.specimen").arg(kPa), "Specimens (*.specimen)");
-        if (!path.isEmpty()) QMetaObject::invokeMethod(m_engine, "saveSpecimen", Qt::QueuedConnection, Q_ARG(QString, path));
+        if (!path.isEmpty()) m_engine->post([path](EngineController& engine) { engine.saveSpecimen(path); });
     });
     file->addAction("Open s&weep results...", this, [this] {
         const QString dir = QFileDialog::getExistingDirectory(this, "Sweep folder (triaxlab-cli sweep --out)");
@@ -331,10 +336,9 @@ void MainWindow::openSpecimens(const QStringList& paths) {
         state += QString("%1%2 kPa (porosity %3)").arg(state.isEmpty() ? "" : ", ").arg(s.confining / 1e3, 0, 'f', 0)
                      .arg(io::specimenPorosity(s), 0, 'f', 4);
     const auto spheres = static_cast<qlonglong>(specimens.front().world.particles.size());
-    EngineController* engine = m_engine;
-    QMetaObject::invokeMethod(engine, [engine, config, specimens = std::move(specimens), names = std::move(names)]() mutable {
-        engine->openSpecimens(config, std::move(specimens), std::move(names));
-    }, Qt::QueuedConnection);
+    m_engine->post([config, specimens = std::move(specimens), names = std::move(names)](EngineController& engine) mutable {
+        engine.openSpecimens(config, std::move(specimens), std::move(names));
+    });
     setWindowTitle("triaxlab - " + QFileInfo(paths.front()).fileName() + (paths.size() > 1 ? QString(" and %1 more").arg(paths.size() - 1) : ""));
     statusBar()->showMessage(QString("consolidated specimens at %1, %2 spheres: Shear or Run series shears them")
                                  .arg(state).arg(spheres), 30000);
@@ -349,7 +353,7 @@ void MainWindow::applyConfig(const SimulationConfig& config) {
     m_plots->clear();
     m_shown.reset();
     clearStrainReference();   // another specimen
-    QMetaObject::invokeMethod(m_engine, "setConfig", Qt::QueuedConnection, Q_ARG(triaxlab::SimulationConfig, config));
+    m_engine->post([config](EngineController& engine) { engine.setConfig(config); });
 }
 
 std::vector<std::shared_ptr<const Snapshot>> MainWindow::allFrames() const {

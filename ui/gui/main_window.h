@@ -76,6 +76,7 @@ protected:
     void closeEvent(QCloseEvent* event) override;
 
 private:
+    void stopEngine();
     void buildMenus();
     QWidget* buildViewPanel();
     QLayout* buildBandBar();
