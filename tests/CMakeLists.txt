@@ -1,4 +1,11 @@
 find_package(GTest REQUIRED)
+# A sanitized build runs several times slower: every test's time limit is stretched that much
+# (the GoogleTest limits here, the others at the end of this file).
+set(TRIAXLAB_TEST_TIMEOUT_SCALE 1)
+if(TRIAXLAB_SANITIZE)
+  set(TRIAXLAB_TEST_TIMEOUT_SCALE 4)
+endif()
+math(EXPR gtest_timeout "900 * ${TRIAXLAB_TEST_TIMEOUT_SCALE}")
 add_executable(triaxlab_tests
   engine/analysis_test.cpp
   engine/batch_kernel_test.cpp
@@ -29,7 +36,7 @@ target_link_libraries(triaxlab_tests PRIVATE triaxlab_io GTest::gtest GTest::gte
 target_compile_definitions(triaxlab_tests PRIVATE TRIAXLAB_DATA="${PROJECT_SOURCE_DIR}/resources/data"
   TRIAXLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)
-gtest_discover_tests(triaxlab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+gtest_discover_tests(triaxlab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${gtest_timeout})
 # The batch kernel's portable version too (the AVX2 one runs above where the CPU has it).
 add_test(NAME batch_kernel_portable COMMAND triaxlab_tests --gtest_filter=BatchKernel.*:Determinism.TheSimd*)
 set_tests_properties(batch_kernel_portable PROPERTIES ENVIRONMENT "TRIAXLAB_SIMD=off" TIMEOUT 600)
@@ -213,3 +220,14 @@ add_test(NAME cli_compare_finds_the_error_it_should
 
 # The readers' fuzz targets: their corpora replayed (ordinary build) or fuzzed (TRIAXLAB_FUZZ).
 add_subdirectory(fuzz)
+
+if(NOT TRIAXLAB_TEST_TIMEOUT_SCALE EQUAL 1)
+  get_property(listed DIRECTORY PROPERTY TESTS)
+  foreach(t IN LISTS listed)
+    get_test_property(${t} TIMEOUT limit)
+    if(limit)
+      math(EXPR limit "${limit} * ${TRIAXLAB_TEST_TIMEOUT_SCALE}")
+      set_tests_properties(${t} PROPERTIES TIMEOUT ${limit})
+    endif()
+  endforeach()
+endif()

@@ -327,6 +327,9 @@ SYNTH_CSV=$(ls "$W"/synth0/*.csv | head -1)
 echo "setup: a tiny sweep (sweep0) ..."
 "$CLI" sweep "$D/sweep_a.json" --out "$W/sweep0" --quiet --no-plots >"$OUT/setup-sweep0.log" 2>&1 ||
   { echo "setup failed: the tiny sweep does not run (see $OUT/setup-sweep0.log)" >&2; exit 1; }
+# A CLI built without the GUI (scripts/sanitize.sh asan) has no `plot`: its cases are skipped.
+HAVE_PLOTS=1
+"$CLI" plot "$W/run0" --out "$OUT/plot-probe" --size garbage 2>&1 | grep -q 'built without the Qt plots' && HAVE_PLOTS=0
 echo "setup done in $(($(date +%s) - START)) s"
 
 T=$D/tiny.json
@@ -892,11 +895,15 @@ opt plot_missing_folder 'no-run' plot "$W/no-run"
 opt plot_folder_without_tests 'adir' plot "$D/adir"
 opt plot_run_dir_is_file 'good\.csv' plot "$MEAS"
 opt plot_size_zero '--size' plot "$W/run0" --out "$W/p1" --size 0x0
-opt plot_size_garbage '--size' plot "$W/run0" --out "$W/p1" --size garbage
-mkdir -p "$D/plot_seed" && cp "$W/run0/test_100kPa.csv" "$D/plot_seed/test_100kPa_seed99999999999999999999.csv"
-opt plot_huge_seed_in_name 'seed99999999999999999999' plot "$D/plot_seed" --out "$W/p2"
-mkdir -p "$D/plot_bad" && { head -3 "$W/run0/test_100kPa.csv"; echo "abc,def"; } >"$D/plot_bad/test_100kPa.csv"
-opt plot_damaged_csv 'plot_bad/test_100kPa\.csv' plot "$D/plot_bad" --out "$W/p3"
+if [ "$HAVE_PLOTS" = 1 ]; then
+  opt plot_size_garbage '--size' plot "$W/run0" --out "$W/p1" --size garbage
+  mkdir -p "$D/plot_seed" && cp "$W/run0/test_100kPa.csv" "$D/plot_seed/test_100kPa_seed99999999999999999999.csv"
+  opt plot_huge_seed_in_name 'seed99999999999999999999' plot "$D/plot_seed" --out "$W/p2"
+  mkdir -p "$D/plot_bad" && { head -3 "$W/run0/test_100kPa.csv"; echo "abc,def"; } >"$D/plot_bad/test_100kPa.csv"
+  opt plot_damaged_csv 'plot_bad/test_100kPa\.csv' plot "$D/plot_bad" --out "$W/p3"
+else
+  skip_case options "this CLI has no plot command (built without the GUI): the plot option cases are skipped"
+fi
 opt sweep_report_not_sweep 'adir.*sweep' sweep-report "$D/adir"
 opt sweep_report_file 'good\.csv' sweep-report "$MEAS"
 
@@ -1470,7 +1477,8 @@ tc output snapshot_out_directory fast 2 'adir' snapshot "$STATE" --out "$D/adir"
 tc output snapshot_out_empty fast 2 '--out' snapshot "$STATE" --out ''
 tc output bench_json_missing_folder fast 2 'nodir' bench --sizes 100 --threads 1 --steps 10 --kernel shearing --rolling blocked --json "$W/nodir/b.json"
 tc output bench_json_directory fast 2 'adir' bench --sizes 100 --threads 1 --steps 10 --kernel shearing --rolling blocked --json "$D/adir"
-tc output plot_out_is_file fast 2 'a_file' plot "$W/run0" --out "$D/a_file"
+if [ "$HAVE_PLOTS" = 1 ]; then tc output plot_out_is_file fast 2 'a_file' plot "$W/run0" --out "$D/a_file"
+else skip_case output "this CLI has no plot command: plot_out_is_file is skipped"; fi
 if [ "$HAVE_DEV" = 1 ]; then
   # Private device nodes stand for /dev/full and /dev/null: a writer that replaces its target
   # by a rename would otherwise replace the machine's /dev/full.
@@ -1852,7 +1860,8 @@ sc_dmg_run_plot() {
   want_rc 2
   want_err 'test_100kPa\.csv:[0-9]+'
 }
-sc damaged run_csv_torn_plot fast sc_dmg_run_plot
+if [ "$HAVE_PLOTS" = 1 ]; then sc damaged run_csv_torn_plot fast sc_dmg_run_plot
+else skip_case damaged "this CLI has no plot command: run_csv_torn_plot is skipped"; fi
 sc_dmg_run_band() {
   local dir=$W/dmg_run_band
   rm -rf "$dir" && cp -a "$W/run0" "$dir"
