@@ -8,7 +8,8 @@
 # usage (from anywhere): bash scripts/sanitize.sh [asan|tsan|all] [--fast]
 # JOBS=N sets the build and test parallelism (default: the number of cores).
 #   --fast   leave out the tests that take minutes even without a sanitizer (the calibrations,
-#            the sweep with MPI); the whole asan run takes about 30 minutes on 2 cores, --fast 12.
+#            the band-formation tests, the sweep with MPI); the whole asan run takes about 40
+#            minutes on 2 cores (2,122 s for its tests, 2026-12-18), tsan about 3 after its build.
 # The long acceptance tests of the diagnosis (triaxlab_hidden_effect_tests) are never run here.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

@@ -6,6 +6,21 @@ if(TRIAXLAB_SANITIZE)
   set(TRIAXLAB_TEST_TIMEOUT_SCALE 4)
 endif()
 math(EXPR gtest_timeout "900 * ${TRIAXLAB_TEST_TIMEOUT_SCALE}")
+math(EXPR render_gtest_timeout "600 * ${TRIAXLAB_TEST_TIMEOUT_SCALE}")
+# Multiplies the time limit of every test add_test made in the calling directory.
+function(triaxlab_scale_test_timeouts)
+  if(TRIAXLAB_TEST_TIMEOUT_SCALE EQUAL 1)
+    return()
+  endif()
+  get_property(listed DIRECTORY PROPERTY TESTS)
+  foreach(t IN LISTS listed)
+    get_test_property(${t} TIMEOUT limit)
+    if(limit)
+      math(EXPR limit "${limit} * ${TRIAXLAB_TEST_TIMEOUT_SCALE}")
+      set_tests_properties(${t} PROPERTIES TIMEOUT ${limit})
+    endif()
+  endforeach()
+endfunction()
 add_executable(triaxlab_tests
   engine/analysis_test.cpp
   engine/batch_kernel_test.cpp
@@ -101,6 +116,11 @@ add_test(NAME cli_hostile_inputs_fast
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile/hostile_check.sh $<TARGET_FILE:triaxlab-cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/hostile fast)
 set_tests_properties(cli_hostile_inputs_fast PROPERTIES TIMEOUT 600)
+if(TRIAXLAB_SANITIZE)
+  # An ASan binary cannot start under the corpus's ulimit -v (scripts/sanitize.sh caps the
+  # memory through ASAN_OPTIONS instead), and it runs several times slower.
+  set_tests_properties(cli_hostile_inputs_fast PROPERTIES ENVIRONMENT "HOSTILE_MEM_KB=unlimited;HOSTILE_TIME_SCALE=4")
+endif()
 add_test(NAME cli_presets_load
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESETS=${PROJECT_SOURCE_DIR}/resources/presets
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/presets_check.cmake)
@@ -108,7 +128,7 @@ add_test(NAME cli_presets_load
 if(TRIAXLAB_BUILD_RENDER)
   add_executable(triaxlab_render_tests ui/render_adapter_test.cpp)
   target_link_libraries(triaxlab_render_tests PRIVATE triaxlab_render triaxlab_io GTest::gtest GTest::gtest_main triaxlab_warnings)
-  gtest_discover_tests(triaxlab_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(triaxlab_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${render_gtest_timeout})
   add_executable(image_compare ui/image_compare.cpp)
   target_link_libraries(image_compare PRIVATE VTK::IOImage VTK::CommonCore)
   add_test(NAME headless_snapshot_matches_reference
@@ -221,13 +241,4 @@ add_test(NAME cli_compare_finds_the_error_it_should
 # The readers' fuzz targets: their corpora replayed (ordinary build) or fuzzed (TRIAXLAB_FUZZ).
 add_subdirectory(fuzz)
 
-if(NOT TRIAXLAB_TEST_TIMEOUT_SCALE EQUAL 1)
-  get_property(listed DIRECTORY PROPERTY TESTS)
-  foreach(t IN LISTS listed)
-    get_test_property(${t} TIMEOUT limit)
-    if(limit)
-      math(EXPR limit "${limit} * ${TRIAXLAB_TEST_TIMEOUT_SCALE}")
-      set_tests_properties(${t} PROPERTIES TIMEOUT ${limit})
-    endif()
-  endforeach()
-endif()
+triaxlab_scale_test_timeouts()

@@ -63,7 +63,8 @@ private slots:
         QObject::connect(window.engine(), &gui::EngineController::saved, &window,
                          [&saved](const QString& message) { saved.append(message); }, Qt::QueuedConnection);
         const std::string again = tempPath("again.specimen");
-        QMetaObject::invokeMethod(window.engine(), "saveSpecimen", Qt::QueuedConnection, Q_ARG(QString, QString::fromStdString(again)));
+        const QString againPath = QString::fromStdString(again);   // as File > Save specimen hands it over
+        window.engine()->post([againPath](gui::EngineController& engine) { engine.saveSpecimen(againPath); });
         QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 1, 10000);
         const Specimen back = io::readSpecimen(again);
         QCOMPARE(back.confining, made.specimen()->confining);

@@ -31,10 +31,15 @@ std::shared_ptr<const Publication> EngineController::latest() const {
 
 void EngineController::interrupt() { m_interrupt.store(true); }
 
-void EngineController::post(std::function<void(EngineController&)> task) {
+bool EngineController::post(std::function<void(EngineController&)> task) {
     std::lock_guard lock(m_postedMutex);   // held over the call, which reads this object too
     m_posted.push_back(std::move(task));
-    QMetaObject::invokeMethod(this, "runPosted", Qt::QueuedConnection);
+    // By name, not a functor: a functor's slot object would be allocated here and read on the
+    // engine thread, ordered only by Qt's queue, which ThreadSanitizer cannot see.
+    if (QMetaObject::invokeMethod(this, "runPosted", Qt::QueuedConnection)) return true;
+    qCritical("EngineController::post: runPosted could not be queued; the task is dropped");
+    m_posted.pop_back();
+    return false;
 }
 
 // One task per queued call, so a task keeps its place among the slots invoked around it.

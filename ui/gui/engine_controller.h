@@ -56,7 +56,8 @@ public:
     /// Any thread: runs `task` on the engine thread, after the tasks posted before it. What it
     /// carries (a config, specimens) changes hands under this controller's own mutex, not only
     /// inside Qt's event queue, so ThreadSanitizer sees the hand-off (scripts/sanitize.sh tsan).
-    void post(std::function<void(EngineController&)> task);
+    /// False (and the task dropped) if it could not be queued.
+    bool post(std::function<void(EngineController&)> task);
 
 public slots:
     void setConfig(const triaxlab::SimulationConfig& config);

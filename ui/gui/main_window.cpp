@@ -59,7 +59,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     setWindowTitle("triaxlab");
     m_engine = new EngineController;
     m_engine->moveToThread(&m_thread);
-    connect(&m_thread, &QThread::finished, m_engine, &QObject::deleteLater);
+    // The controller outlives its thread: the window deletes it once the thread has stopped,
+    // so m_engine stays valid (and idle) after a close.
     connect(m_engine, &EngineController::failed, this, [this](const QString& message) {
         statusBar()->showMessage("stopped: " + message, 20000);
     });
@@ -97,7 +98,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     resize(1500, 900);
 }
 
-MainWindow::~MainWindow() { stopEngine(); }
+MainWindow::~MainWindow() {
+    stopEngine();
+    delete m_engine;   // its thread has stopped: nothing else touches it
+}
 
 void MainWindow::closeEvent(QCloseEvent* event) {
     stopEngine();
@@ -112,11 +116,11 @@ void MainWindow::stopEngine() {
     m_engine->interrupt();
     std::promise<void> released;
     std::future<void> done = released.get_future();
-    m_engine->post([&released](EngineController& engine) {
-        engine.shutdown();
-        released.set_value();
-    });
-    done.wait();
+    if (m_engine->post([&released](EngineController& engine) {
+            engine.shutdown();
+            released.set_value();
+        }))
+        done.wait();
     m_thread.quit();
     m_thread.wait();
 }

@@ -35,8 +35,9 @@ export LC_ALL=C
 # the machine down with it (it gets bad_alloc instead, which the corpus reports).
 # A CLI built with AddressSanitizer cannot start under it (its shadow memory is reserved up
 # front): scripts/sanitize.sh sets HOSTILE_MEM_KB=unlimited and caps the memory through
-# ASAN_OPTIONS instead. HOSTILE_TIME_SCALE (an integer, default 1) stretches every timeout for
-# a sanitized CLI, which runs several times slower.
+# ASAN_OPTIONS instead. HOSTILE_TIME_SCALE (an integer, default 1) stretches the time limit of
+# each call of the CLI (not the waits of the interruption scenarios) for a sanitized CLI, which
+# runs several times slower.
 MEM_KB=${HOSTILE_MEM_KB:-6000000}
 TIME_SCALE=${HOSTILE_TIME_SCALE:-1}
 [[ "$TIME_SCALE" =~ ^[1-9][0-9]*$ ]] || { echo "HOSTILE_TIME_SCALE must be a positive integer, not '$TIME_SCALE'" >&2; exit 2; }
@@ -891,11 +892,11 @@ opt compare_cores_negative '--cores' compare "$T" --measured "$MEAS" --json "$W/
 opt compare_no_json '--json' compare "$T" --measured "$MEAS"
 opt sweep_cores_negative '--cores' sweep "$D/sweep_a.json" --out "$W/sw" --cores -1
 opt measured_no_files 'files' measured
-opt plot_missing_folder 'no-run' plot "$W/no-run"
-opt plot_folder_without_tests 'adir' plot "$D/adir"
-opt plot_run_dir_is_file 'good\.csv' plot "$MEAS"
-opt plot_size_zero '--size' plot "$W/run0" --out "$W/p1" --size 0x0
 if [ "$HAVE_PLOTS" = 1 ]; then
+  opt plot_missing_folder 'no-run' plot "$W/no-run"
+  opt plot_folder_without_tests 'adir' plot "$D/adir"
+  opt plot_run_dir_is_file 'good\.csv' plot "$MEAS"
+  opt plot_size_zero '--size' plot "$W/run0" --out "$W/p1" --size 0x0
   opt plot_size_garbage '--size' plot "$W/run0" --out "$W/p1" --size garbage
   mkdir -p "$D/plot_seed" && cp "$W/run0/test_100kPa.csv" "$D/plot_seed/test_100kPa_seed99999999999999999999.csv"
   opt plot_huge_seed_in_name 'seed99999999999999999999' plot "$D/plot_seed" --out "$W/p2"
