@@ -202,6 +202,11 @@ add_test(NAME cli_sweep_serial_resume_and_mpi_agree
           ${CMAKE_CURRENT_SOURCE_DIR}/cli/data/sweep_small.json ${CMAKE_CURRENT_BINARY_DIR}/sweep
           ${TRIAXLAB_MPI_FOUND} ${TRIAXLAB_SWEEP_PLOTS})
 set_tests_properties(cli_sweep_serial_resume_and_mpi_agree PROPERTIES TIMEOUT 900 FIXTURES_SETUP sweep_results)
+if(TRIAXLAB_SANITIZE)
+  # The MPI ranks' transport modules leak and are unloaded before LeakSanitizer reports, so
+  # it can neither name nor suppress them: no leak check here (AddressSanitizer still checks).
+  set_tests_properties(cli_sweep_serial_resume_and_mpi_agree PROPERTIES ENVIRONMENT "LSAN_OPTIONS=detect_leaks=0")
+endif()
 if(TRIAXLAB_BUILD_GUI)
   add_test(NAME gui_opens_sweep_results
     COMMAND ${CMAKE_COMMAND} -DGUI=$<TARGET_FILE:triaxlab> -DSWEEP=${CMAKE_CURRENT_BINARY_DIR}/sweep/serial
