@@ -36,11 +36,10 @@ if [[ $what == asan || $what == all ]]; then
   ((fast)) && exclude="$exclude|Calibration\\.|BandFormation\\.|cli_diagnose_and_calibrate|cli_sweep_serial_resume_and_mpi|cli_run_seeds"
   echo "asan: ctest -E '$exclude'"
   start=$(date +%s)
-  # The hostile corpus caps each call's address space, which an ASan binary cannot start under:
-  # there the cap is ASan's own (one allocation, and the resident set, at most 6 GB), and the
-  # corpus's timeouts are stretched for the sanitized CLI.
-  ( cd "$b" && export HOSTILE_MEM_KB=unlimited HOSTILE_TIME_SCALE=4 &&
-    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:check_initialization_order=1:strict_init_order=1:max_allocation_size_mb=6000:hard_rss_limit_mb=6000 \
+  # The memory cap is ASan's own (one allocation, and the resident set, at most 6 GB): the
+  # hostile corpus's ulimit -v, under which an ASan binary cannot start, is lifted for a
+  # sanitized build by tests/CMakeLists.txt.
+  ( cd "$b" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:check_initialization_order=1:strict_init_order=1:max_allocation_size_mb=6000:hard_rss_limit_mb=6000 \
       LSAN_OPTIONS=suppressions=$supp/lsan.supp:print_suppressions=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest -j "${JOBS:-$(nproc)}" -E "$exclude" --output-on-failure ) || status=1
   echo "asan: $(( $(date +%s) - start )) s, $( ((status)) && echo 'FAILED' || echo 'clean')"

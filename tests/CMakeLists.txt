@@ -1,6 +1,6 @@
 find_package(GTest REQUIRED)
 # A sanitized build runs several times slower: every test's time limit is stretched that much
-# (the GoogleTest limits here, the others at the end of this file).
+# (the GoogleTest limits here, the others by triaxlab_scale_test_timeouts() in each directory).
 set(TRIAXLAB_TEST_TIMEOUT_SCALE 1)
 if(TRIAXLAB_SANITIZE)
   set(TRIAXLAB_TEST_TIMEOUT_SCALE 4)
@@ -119,7 +119,8 @@ set_tests_properties(cli_hostile_inputs_fast PROPERTIES TIMEOUT 600)
 if(TRIAXLAB_SANITIZE)
   # An ASan binary cannot start under the corpus's ulimit -v (scripts/sanitize.sh caps the
   # memory through ASAN_OPTIONS instead), and it runs several times slower.
-  set_tests_properties(cli_hostile_inputs_fast PROPERTIES ENVIRONMENT "HOSTILE_MEM_KB=unlimited;HOSTILE_TIME_SCALE=4")
+  set_tests_properties(cli_hostile_inputs_fast PROPERTIES
+    ENVIRONMENT "HOSTILE_MEM_KB=unlimited;HOSTILE_TIME_SCALE=${TRIAXLAB_TEST_TIMEOUT_SCALE}")
 endif()
 add_test(NAME cli_presets_load
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESETS=${PROJECT_SOURCE_DIR}/resources/presets

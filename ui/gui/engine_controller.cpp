@@ -18,8 +18,8 @@ EngineController::EngineController(QObject* parent) : QObject(parent) {
 }
 
 EngineController::~EngineController() {
-    // Drops the tasks that never ran. Taking the lock also orders every post(), the window's
-    // last use of this object, before its destruction on the engine thread.
+    // Drops the tasks that never ran. Taking the lock also orders the engine thread's last
+    // runPosted() before this destruction, which the window does once that thread has stopped.
     std::lock_guard lock(m_postedMutex);
     m_posted.clear();
 }

@@ -34,8 +34,8 @@ export LC_ALL=C
 # Every call runs under a memory cap: a reader that believes a declared size must not take
 # the machine down with it (it gets bad_alloc instead, which the corpus reports).
 # A CLI built with AddressSanitizer cannot start under it (its shadow memory is reserved up
-# front): scripts/sanitize.sh sets HOSTILE_MEM_KB=unlimited and caps the memory through
-# ASAN_OPTIONS instead. HOSTILE_TIME_SCALE (an integer, default 1) stretches the time limit of
+# front): a sanitized build's CTest sets HOSTILE_MEM_KB=unlimited (tests/CMakeLists.txt), and
+# scripts/sanitize.sh caps the memory through ASAN_OPTIONS instead. HOSTILE_TIME_SCALE (an integer, default 1) stretches the time limit of
 # each call of the CLI (not the waits of the interruption scenarios) for a sanitized CLI, which
 # runs several times slower.
 MEM_KB=${HOSTILE_MEM_KB:-6000000}
