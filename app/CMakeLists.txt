@@ -1,4 +1,4 @@
-add_executable(triaxlab-cli cli/main.cpp cli/run_command.cpp cli/bench_command.cpp cli/progress.cpp cli/sweep_command.cpp cli/model_commands.cpp
+add_executable(triaxlab-cli cli/main.cpp cli/run_command.cpp cli/bench_command.cpp cli/soak_command.cpp cli/progress.cpp cli/sweep_command.cpp cli/model_commands.cpp
   cli/animate_command.cpp)
 target_link_libraries(triaxlab-cli PRIVATE triaxlab_io CLI11::CLI11 triaxlab_warnings)
 

@@ -11,6 +11,7 @@ add_library(triaxlab_engine
   src/neighbour_list.cpp
   src/walls.cpp
   src/world.cpp
+  src/energy.cpp
   src/hertz_batch.cpp
   src/packed_integrate.cpp
   src/specimen_state.cpp

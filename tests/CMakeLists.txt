@@ -46,6 +46,7 @@ add_executable(triaxlab_tests
   engine/rough_contact_test.cpp
   engine/files_test.cpp
   engine/specimen_test.cpp
+  engine/energy_test.cpp
 )
 target_link_libraries(triaxlab_tests PRIVATE triaxlab_io GTest::gtest GTest::gtest_main triaxlab_warnings)
 target_compile_definitions(triaxlab_tests PRIVATE TRIAXLAB_DATA="${PROJECT_SOURCE_DIR}/resources/data"
@@ -77,6 +78,11 @@ add_test(NAME cli_run_seeds_reports_their_scatter
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
           -DPLOTS=${TRIAXLAB_SEED_PLOTS} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_seeds -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/seeds_check.cmake)
 set_tests_properties(cli_run_seeds_reports_their_scatter PROPERTIES TIMEOUT 600)
+# `soak`, short: the energy balance of a drained shear closes (the long one: scripts/soak.sh).
+add_test(NAME cli_soak_balances_the_energy
+  COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_soak -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/soak_check.cmake)
+set_tests_properties(cli_soak_balances_the_energy PROPERTIES TIMEOUT 300 PROCESSORS 2)
 add_test(NAME cli_bad_config_exits_2
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:triaxlab-cli> -DPRESET=${PROJECT_SOURCE_DIR}/resources/presets/hai-duong-paper.json
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_config_check.cmake)

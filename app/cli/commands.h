@@ -39,6 +39,22 @@ struct BenchOptions {
 };
 int benchCommand(const BenchOptions& options);
 
+struct SoakOptions {
+    std::string config = "hai-duong-paper";
+    std::vector<std::string> overrides;
+    long spheres = 20000;              ///< scale the grains to about this many (0 = the config's)
+    double steps = 1e7;                ///< shearing steps (the strain rate is set for them)
+    std::int64_t reportEvery = 0;      ///< steps between report rows (0 = 200 rows)
+    int cores = 0;
+    std::string outDir = "soak";
+    bool force = false;
+    double maxResidual = 0.01;         ///< bound on |residual| / boundary work [-]
+    bool quiet = false;
+};
+/// One long shear with the energy ledger and the force balance (soak.csv, soak.json in outDir);
+/// exit 1 when the test fails or the residual exceeds its bound.
+int soakCommand(const SoakOptions& options);
+
 struct SynthOptions {
     std::string config;
     std::string outDir = "synthetic";

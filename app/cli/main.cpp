@@ -88,6 +88,22 @@ int main(int argc, char** argv) {
         ->delimiter(',')->check(CLI::IsMember({"blocked", "rrlinear", "free"}))->capture_default_str();
     benchCmd->add_option("--json", bench.json, "Write the figures as JSON");
 
+    SoakOptions soak;
+    auto* soakCmd = app.add_subcommand("soak", "One long shear with the energy balance and the force balance reported and its drift");
+    soakCmd->add_option("config", soak.config, "JSON configuration, or a preset's name")->capture_default_str()->transform(configFile);
+    soakCmd->add_option("--set", soak.overrides, "Override a field: path.to.field=value (repeatable)");
+    soakCmd->add_option("--spheres", soak.spheres, "Scale the grains (grain_size.upscaling) to about this many spheres (0 = the config's)")
+        ->capture_default_str()->check(CLI::Range(0L, 20000000L));
+    soakCmd->add_option("--steps", soak.steps, "Shearing steps; the strain rate is set so they reach the config's final strain")
+        ->capture_default_str()->check(finite)->check(CLI::Range(10.0, 1e10));
+    soakCmd->add_option("--report-every", soak.reportEvery, "Steps between report rows (0 = 200 rows)")->check(CLI::NonNegativeNumber);
+    soakCmd->add_option("--cores", soak.cores, "Threads (0 = all cores)")->capture_default_str()->check(CLI::Range(0, 1024));
+    soakCmd->add_option("--out", soak.outDir, "Output folder: soak.csv, soak.json")->capture_default_str();
+    soakCmd->add_flag("--force", soak.force, "Replace an earlier soak's files in --out");
+    soakCmd->add_option("--max-residual", soak.maxResidual, "Bound on |energy residual| / boundary work; above it the soak fails (exit 1)")
+        ->capture_default_str()->check(finite)->check(CLI::Range(0.0, 1.0));
+    soakCmd->add_flag("--quiet", soak.quiet, "No progress line");
+
     std::string checkConfig;
     std::vector<std::string> checkOverrides;
     auto* checkCmd = app.add_subcommand("check", "Validate a config and print the specimen it gives");
@@ -239,6 +255,7 @@ int main(int argc, char** argv) {
     try {
         if (*runCmd) return runCommand(run);
         if (*benchCmd) return benchCommand(bench);
+        if (*soakCmd) return soakCommand(soak);
         if (*snapCmd) {
 #ifdef TRIAXLAB_HAVE_RENDER
             return snapshotCommand(snap);

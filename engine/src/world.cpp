@@ -238,7 +238,19 @@ void World::step() {
     integrate();
     auto t4 = Clock::now();
     reduceWallForces();
-    controlWalls();
+    if (m_ledger) {
+        // The walls' work on the grains over this step: this step's forces times the walls'
+        // travel (the grains moved under the same forces). Platens push along z, the
+        // segments radially; the platens' friction is horizontal and does no work on them.
+        const double bottom = m_walls.bottom, top = m_walls.top;
+        const std::vector<double> radius = m_walls.radius;
+        controlWalls();
+        double work = m_walls.bottomForce * (m_walls.bottom - bottom) - m_walls.topForce * (m_walls.top - top);
+        for (int s = 0; s < m_walls.segments(); ++s) work -= m_walls.segmentForce[s] * (m_walls.radius[s] - radius[s]);
+        m_tallies.boundaryWork += work;
+    } else {
+        controlWalls();
+    }
     auto t5 = Clock::now();
     m_profile.neighbours += seconds(t0, t1);
     m_profile.contacts += seconds(t1, t2);
@@ -337,6 +349,10 @@ void World::computeForces() {
     const std::size_t pairs = m_neighbours.pairCount();
     if (record && m_pairForce.size() != pairs) m_pairForce.assign(pairs, Vec3::Zero());
     m_slabContacts.assign(static_cast<std::size_t>(m_neighbours.slabCount()), 0);
+    if (m_ledger) {
+        m_slabLoss.assign(static_cast<std::size_t>(m_neighbours.slabCount()), {0.0, 0.0, 0.0});
+        if (m_platenSlipLoss.size() != m_particles.size()) m_platenSlipLoss.assign(m_particles.size(), 0.0);
+    }
     // Runtime switches become template flags: a path pays only for the effects it uses.
     auto flag = [](bool on, auto&& next) {
         if (on) next(std::true_type{});
@@ -352,7 +368,7 @@ void World::computeForces() {
     const bool simd = detail::batchUsesPackedRows();
     const bool rollingSpring = m_settings.rolling == RollingMode::Spring;
     const bool batchRotation = !torque || (simd && (m_settings.rolling == RollingMode::Free || (rollingSpring && m_settings.friction > 0)));
-    const HertzNormal* const batchLaw = m_settings.capillary || !batchRotation ? nullptr : std::get_if<HertzNormal>(&m_normalLaw);
+    const HertzNormal* const batchLaw = m_ledger || m_settings.capillary || !batchRotation ? nullptr : std::get_if<HertzNormal>(&m_normalLaw);
     if (batchLaw) ++m_profile.batchSteps;
     // The AVX2 batch kernel reads the spheres' packed rows, filled by the wall loop; the step's
     // integration then reads them too, unless the membrane adds its forces in between.
@@ -383,6 +399,12 @@ void World::computeForces() {
     std::int64_t contacts = 0;
     for (std::int64_t c : m_slabContacts) contacts += c;
     m_particleContacts = contacts;
+    if (m_ledger)
+        for (const auto& loss : m_slabLoss) {   // in slab order
+            m_tallies.frictionSlip += loss[0];
+            m_tallies.viscousDamping += loss[1];
+            m_tallies.rollingSlip += loss[2];
+        }
     if (record) m_pairForceStep = m_stepCount + 1;   // the state after this step
 }
 
@@ -450,6 +472,7 @@ void World::pairForces(const Normal& law, bool record) {
     const CapillaryBridge capillary = m_capillary;
     const double newBridge = m_bridgeVolume;
     const int slabs = m_neighbours.slabCount();
+    const bool ledger = m_ledger;
     // Static blocks of slabs: each thread keeps the same stretch of the specimen in both
     // colours and from step to step (its spheres stay in its core's cache); the particle
     // loops' static blocks cover about the same spheres (they are stored in z order).
@@ -457,6 +480,7 @@ void World::pairForces(const Normal& law, bool record) {
 #pragma omp for schedule(static)
         for (int s = colour; s < slabs; s += 2) {
             std::int64_t contacts = 0;
+            double slipLoss = 0, viscousLoss = 0, rollingLoss = 0;   // the energy ledger's, this step [J]
             for (std::int64_t r = runStart[s]; r < runStart[s + 1]; ++r) {
                 const std::int32_t i = runs[r].i;
                 const Vec3 xi = p.position[i];
@@ -512,6 +536,7 @@ void World::pairForces(const Normal& law, bool record) {
                         damp = viscous * std::sqrt(resp.stiffness * mStar);
                         dampT = viscous * std::sqrt(resp.tangentialStiffness * mStar);
                         fn = std::max(0.0, fn - damp * vn);
+                        if (ledger) viscousLoss += (resp.force - fn) * vn * dt;   // the dashpot's force times the closing
                     }
                     Vec3 f = -fn * nrm;   // on i
                     if constexpr (Capillary) {
@@ -530,8 +555,14 @@ void World::pairForces(const Normal& law, bool record) {
                         shear += resp.tangentialStiffness * dt * vt;
                         const double cap = mu * resp.force;
                         const double s2 = shear.squaredNorm();
-                        if (s2 > cap * cap) shear *= cap / std::sqrt(s2);   // Coulomb slip
-                        else if (viscous > 0) f += dampT * vt;
+                        if (s2 > cap * cap) {   // Coulomb slip
+                            // The ledger's loss: the force cap times the slip, the length cut off the spring.
+                            if (ledger && resp.tangentialStiffness > 0) slipLoss += cap * (std::sqrt(s2) - cap) / resp.tangentialStiffness;
+                            shear *= cap / std::sqrt(s2);
+                        } else if (viscous > 0) {
+                            f += dampT * vt;
+                            if (ledger) viscousLoss += dampT * vt.squaredNorm() * dt;
+                        }
                         f += shear;
                     }
                     fi += f;
@@ -548,7 +579,10 @@ void World::pairForces(const Normal& law, bool record) {
                             moment -= resp.tangentialStiffness * rStar * rStar * dTheta;
                             const double capR = muR * rStar * resp.force;
                             const double m2 = moment.squaredNorm();
-                            if (m2 > capR * capR) moment *= capR / std::sqrt(m2);
+                            if (m2 > capR * capR) {
+                                if (ledger && resp.tangentialStiffness > 0) rollingLoss += capR * (std::sqrt(m2) - capR) / (resp.tangentialStiffness * rStar * rStar);
+                                moment *= capR / std::sqrt(m2);
+                            }
                             torqueI -= moment;
                             torqueJ += moment;
                         }
@@ -562,6 +596,7 @@ void World::pairForces(const Normal& law, bool record) {
                 if constexpr (Torque) torque[i] += ti;
             }
             m_slabContacts[s] = contacts;
+            if (ledger) m_slabLoss[static_cast<std::size_t>(s)] = {slipLoss, viscousLoss, rollingLoss};
         }
     }
 }
@@ -689,7 +724,10 @@ void World::wallContacts(const WallLaw& law, std::int64_t i, Vec3& force, Vec3& 
             projectKeepLength(shear, nrm);
             shear -= resp.tangentialStiffness * m_dt * vt;
             const double cap = m_settings.platenFriction * resp.force;
-            if (shear.squaredNorm() > cap * cap) shear *= cap / shear.norm();
+            if (shear.squaredNorm() > cap * cap) {
+                if (m_ledger) m_platenSlipLoss[i] += cap * (shear.norm() - cap) / resp.tangentialStiffness;
+                shear *= cap / shear.norm();
+            }
             f += shear;
             torque += (-r * nrm).cross(shear);
         }
@@ -706,31 +744,13 @@ void World::wallContacts(const WallLaw& law, std::int64_t i, Vec3& force, Vec3& 
     // rims keep the force continuous when a sphere crosses from a wider band into a narrower.
     const double rho2 = x.x() * x.x() + x.y() * x.y();
     const double rho = std::sqrt(rho2);
-    const int nSeg = m_walls.segments();
     const double h = m_walls.segmentHeight();
     const bool membrane = m_walls.membrane.active();   // the membrane's contacts come later, serially
     const int first = m_walls.segmentAt(x.z() - r), last = membrane ? first - 1 : m_walls.segmentAt(x.z() + r);
     int slot = 0;
     for (int seg = first; seg <= last && slot < kSegmentSlots; ++seg) {
-        const double R = m_walls.radius[seg];
-        if (rho + r <= R) continue;   // cheap reject: not even radially in reach
-        const double z0 = nSeg == 1 ? -1e300 : m_walls.bottom + seg * h;
-        const double z1 = nSeg == 1 ? 1e300 : z0 + h;
-        const double zc = std::clamp(x.z(), z0, z1);
-        const double dr = R - rho, dz = x.z() - zc;   // from the closest band point to the centre (rho, z)
         double overlap, nr, nz;
-        if (dz == 0) {
-            overlap = r - dr;                          // rho + r - R
-            nr = -1.0;
-            nz = 0.0;
-        } else {
-            if (dr <= 0) continue;                     // outside a narrower band's rim: another band holds it
-            const double d = std::hypot(dr, dz);
-            overlap = r - d;
-            nr = -dr / d;
-            nz = dz / d;
-        }
-        if (overlap <= 0 || rho <= 0) continue;
+        if (!m_walls.bandContact(rho, x.z(), r, seg, h, overlap, nr, nz)) continue;
         const NormalResponse resp = normalOf(overlap, r);
         const Vec3 er(x.x() / rho, x.y() / rho, 0);
         const Vec3 nrm = nr * er + Vec3(0, 0, nz);     // from the wall into the sphere
@@ -818,48 +838,68 @@ void World::integrate() {
             maxDisp2 = std::max(maxDisp2, check.maxDisplacement2);
             unstable += check.unstable;
         }
-    } else
+    } else {
+        // With the energy ledger, each sphere also adds up the work its local damping took.
+        double* const dampingLoss = m_ledger ? m_dampingLoss.data() : nullptr;
+        auto translate = [&](auto ledger) {
 #pragma omp parallel for schedule(static) num_threads(m_threads) reduction(max : maxDisp2) reduction(+ : unstable)
-    for (std::int64_t i = 0; i < n; ++i) {
-        const double scale = dt / mass[i];
-        double speed2 = 0, disp2 = 0;
-        for (int c = 0; c < 3; ++c) {
-            const std::int64_t k = 3 * i + c;
-            // Cundall local damping per degree of freedom: F - alpha |F| sign(v).
-            const double f = force[k] - alpha * std::abs(force[k]) * sign(velocity[k]);
-            const double v = velocity[k] + f * scale;
-            velocity[k] = v;
-            position[k] += v * dt;
-            speed2 += v * v;
-            const double d = position[k] - atBuild[k];
-            disp2 += d * d;
-        }
-        maxDisp2 = std::max(maxDisp2, disp2);
-        // An explicit step that moves a sphere by a tenth of its radius has lost accuracy;
-        // NaN fails the comparison too.
-        const double step2 = speed2 * dt * dt;
-        unstable += !(step2 < 0.01 * radius[i] * radius[i]);
+            for (std::int64_t i = 0; i < n; ++i) {
+                const double scale = dt / mass[i];
+                double speed2 = 0, disp2 = 0, loss = 0;
+                for (int c = 0; c < 3; ++c) {
+                    const std::int64_t k = 3 * i + c;
+                    // Cundall local damping per degree of freedom: F - alpha |F| sign(v).
+                    const double damping = alpha * std::abs(force[k]) * sign(velocity[k]);
+                    const double f = force[k] - damping;
+                    const double v = velocity[k] + f * scale;
+                    // The damping force's work over the step, at the step's mean velocity
+                    // (which makes 1/2 m v^2 change by exactly the work of the net force).
+                    if constexpr (decltype(ledger)::value) loss += damping * 0.5 * (velocity[k] + v) * dt;
+                    velocity[k] = v;
+                    position[k] += v * dt;
+                    speed2 += v * v;
+                    const double d = position[k] - atBuild[k];
+                    disp2 += d * d;
+                }
+                if constexpr (decltype(ledger)::value) dampingLoss[i] += loss;
+                maxDisp2 = std::max(maxDisp2, disp2);
+                // An explicit step that moves a sphere by a tenth of its radius has lost accuracy;
+                // NaN fails the comparison too.
+                const double step2 = speed2 * dt * dt;
+                unstable += !(step2 < 0.01 * radius[i] * radius[i]);
+            }
+        };
+        if (dampingLoss) translate(std::true_type{});
+        else translate(std::false_type{});
     }
     if (rotate && !packedRotation) {   // (after a batch step, done above from the packed rows)
         const double* const torque = p.torque.data()->data();
         double* const spin = p.angularVelocity.data()->data();
         double* const turned = p.rotation.data()->data();
         const double* const inertia = p.inertia.data();
+        double* const dampingLoss = m_ledger ? m_dampingLoss.data() : nullptr;
 #pragma omp parallel for schedule(static) num_threads(m_threads)
         for (std::int64_t i = 0; i < n; ++i) {
             const double scale = dt / inertia[i];
+            double loss = 0;
             for (int c = 0; c < 3; ++c) {
                 const std::int64_t k = 3 * i + c;
-                const double t = torque[k] - alpha * std::abs(torque[k]) * sign(spin[k]);
-                spin[k] += t * scale;
-                turned[k] += spin[k] * dt;
+                const double damping = alpha * std::abs(torque[k]) * sign(spin[k]);
+                const double t = torque[k] - damping;
+                const double w = spin[k] + t * scale;
+                loss += damping * 0.5 * (spin[k] + w) * dt;
+                spin[k] = w;
+                turned[k] += w * dt;
             }
+            if (dampingLoss) dampingLoss[i] += loss;
         }
     }
     if (rotate) {
         m_spinsZero = false;
     } else if (!m_spinsZero) {
         // Rotation blocked: no sphere spins (once set, they stay zero while it is blocked).
+        if (m_ledger)
+            for (std::int64_t i = 0; i < n; ++i) m_tallies.blockedSpin += 0.5 * p.inertia[i] * p.angularVelocity[i].squaredNorm();
         for (Vec3& w : p.angularVelocity) w.setZero();
         m_spinsZero = true;
     }

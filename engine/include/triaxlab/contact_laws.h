@@ -41,6 +41,8 @@ struct HertzNormal {
         const double a = std::sqrt(effectiveRadius * overlap);  // contact radius
         return {4.0 / 3.0 * effectiveModulus * a * overlap, 2.0 * effectiveModulus * a, 8.0 * effectiveShear * a};
     }
+    /// Elastic energy at `overlap` [J]: the force's integral, 2/5 F overlap.
+    double energy(double overlap, double effectiveRadius) const { return 0.4 * compute(overlap, effectiveRadius).force * overlap; }
 };
 
 /// Linear spring, as the paper's walls (1e5 N/m); tangential stiffness = normal stiffness
@@ -50,6 +52,7 @@ struct LinearNormal {
     NormalResponse compute(double overlap, double /*effectiveRadius*/) const {
         return {stiffness * overlap, stiffness, stiffness};
     }
+    double energy(double overlap, double /*effectiveRadius*/) const { return 0.5 * stiffness * overlap * overlap; }
 };
 
 /// Thornton (1997) elastic-perfectly plastic spheres (docs/physics.md, "Contact law"): Hertz until the
@@ -91,6 +94,17 @@ struct ThorntonNormal {
         if (elasticPart <= 0) return {};
         return elastic.compute(elasticPart, rP);   // a = sqrt(R_p (delta - delta_p)) sets kn and kt
     }
+    /// Recoverable elastic energy at `overlap` [J], given the largest overlap so far: what
+    /// unloading would give back (the plastic work is lost, and the ledger does not tally it).
+    double energy(double overlap, double effectiveRadius, double maxOverlap) const {
+        const double yield = yieldOverlap(effectiveRadius);
+        if (maxOverlap <= yield) return elastic.energy(overlap, effectiveRadius);
+        const double aMax = std::sqrt(effectiveRadius * maxOverlap);
+        const double fMax = plasticForce(maxOverlap, effectiveRadius, yield);
+        const double rP = 4.0 * elastic.effectiveModulus * aMax * aMax * aMax / (3.0 * fMax);
+        const double elasticPart = overlap - (maxOverlap - aMax * aMax / rP);
+        return elasticPart > 0 ? elastic.energy(elasticPart, rP) : 0.0;
+    }
     /// Loading-curve force beyond yield [N]: F_y + pi p_y R* (overlap - overlap_y).
     double plasticForce(double overlap, double effectiveRadius, double yield) const {
         const double fy = elastic.compute(yield, effectiveRadius).force;
@@ -122,6 +136,13 @@ struct RoughHertzNormal {
         const double s = overlap / dc;
         const double kn = 2.0 * fc * s / dc;
         return {fc * s * s, kn, 4.0 * smooth.effectiveShear / smooth.effectiveModulus * kn};
+    }
+    /// Elastic energy at `overlap` [J]: F_c d^3 / (3 d_c^2) on the cone, then Hertz's beyond d_c.
+    double energy(double overlap, double effectiveRadius) const {
+        const double dc = roughness * effectiveRadius;
+        const double fc = smooth.compute(0.75 * dc, effectiveRadius).force;
+        if (overlap <= dc) return fc * overlap * overlap * overlap / (3.0 * dc * dc);
+        return fc * dc / 3.0 + smooth.energy(overlap - 0.25 * dc, effectiveRadius) - smooth.energy(0.75 * dc, effectiveRadius);
     }
 };
 

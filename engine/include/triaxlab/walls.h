@@ -1,6 +1,8 @@
 #pragma once
 // The boundary of a triaxial specimen: two platens normal to z and a lateral cylinder made of
 // N stacked segments (N = 1: the paper's single rigid wall), each with its own servo.
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "triaxlab/membrane.h"
@@ -54,6 +56,33 @@ struct WallSystem {
     double lateralStress() const;          ///< area-weighted mean over segments [Pa]
     double platenStress() const;           ///< mean of both platens [Pa]
     void setup(double radius0, double bottom0, double top0, int segmentCount);
+    /// Where a sphere of radius r at height z, rho from the axis, touches lateral segment `seg`
+    /// (of height h, segmentHeight()): at the closest point of the segment's band, radially
+    /// inside [z0, z1], on the band's rim outside it (the rims keep the force continuous when
+    /// a sphere crosses from a wider band into a narrower). False when they do not touch, or
+    /// when another band holds it. The normal (nr radial, nz axial) points from the wall into
+    /// the sphere.
+    bool bandContact(double rho, double z, double r, int seg, double h, double& overlap, double& nr, double& nz) const {
+        const double R = radius[seg];
+        if (rho + r <= R) return false;   // cheap reject: not even radially in reach
+        const int n = segments();
+        const double z0 = n == 1 ? -1e300 : bottom + seg * h;
+        const double z1 = n == 1 ? 1e300 : z0 + h;
+        const double zc = std::clamp(z, z0, z1);
+        const double dr = R - rho, dz = z - zc;   // from the closest band point to the centre (rho, z)
+        if (dz == 0) {
+            overlap = r - dr;                       // rho + r - R
+            nr = -1.0;
+            nz = 0.0;
+        } else {
+            if (dr <= 0) return false;              // outside a narrower band's rim: another band holds it
+            const double d = std::hypot(dr, dz);
+            overlap = r - d;
+            nr = -dr / d;
+            nz = dz / d;
+        }
+        return !(overlap <= 0 || rho <= 0);   // (NaN goes on, for the health check to find)
+    }
     /// Cuts a single cylinder into segmentCount stacked segments at its radius, each servo at rest.
     void divide(int segmentCount);
     /// Moves the walls by one step dt [s] according to their modes.

@@ -4,12 +4,14 @@
 // the pairs summed straight into the spheres' forces, slab by slab: neighbour_list.h),
 // integrate, controlWalls; each stage is timed into a StepProfile.
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "triaxlab/config.h"
 #include "triaxlab/contact_laws.h"
+#include "triaxlab/energy.h"
 #include "triaxlab/neighbour_list.h"
 #include "triaxlab/particles.h"
 #include "triaxlab/walls.h"
@@ -73,6 +75,10 @@ struct WorldState {
     /// Lateral contact slots per sphere.
     static constexpr int kWallSlots = 3;
 };
+
+/// What the energy ledger (World::startEnergyLedger) leaves to its residual in a test of this
+/// config, as World::energyLedgerGaps says it of a world (empty when nothing).
+std::string energyLedgerGaps(const SimulationConfig& config);
 
 /// The batch kernel that does the pairs of dry Hertz-Mindlin contacts with rotation blocked
 /// on this machine: "avx2" (four pairs per instruction) or "portable" (no AVX2, or
@@ -174,6 +180,20 @@ public:
     /// reality; the dynamics only has to follow the grains).
     void attachMembrane(double pressure, double modulus, double spacing, double contactStiffness);
     const std::vector<MembraneContact>& membraneContacts() const { return m_membraneCoupling.contacts(); }
+    /// Starts the energy ledger (energy.h) from zero at the state now. While it runs, every
+    /// step tallies the walls' work and the losses, and the pairs go through the pair-by-pair
+    /// loop, which tallies them (the batch kernel does not): the trajectory is that loop's,
+    /// equal to the batch kernel's up to rounding.
+    void startEnergyLedger();
+    void stopEnergyLedger() { m_ledger = false; }
+    bool energyLedgerRunning() const { return m_ledger; }
+    /// The balance since startEnergyLedger(), with the stored energy evaluated now.
+    EnergyBalance energyBalance() const;
+    /// Kinetic energy and the elastic energy in the contacts now [J].
+    StoredEnergy storedEnergy() const;
+    /// What the ledger leaves to its residual in this world's model (empty when nothing):
+    /// plastic work of Thornton contacts, the liquid bridges' work, the membrane's.
+    std::string energyLedgerGaps() const;
     /// Bytes held by the world's arrays (spheres, pairs and their history, walls) [B].
     std::size_t memoryBytes() const;
     /// Verlet skin [m].
@@ -209,6 +229,9 @@ private:
     template <class WallLaw>
     void wallContacts(const WallLaw& law, std::int64_t i, Vec3& force, Vec3& torque);
     void evaluatePairForces() const;
+    /// Elastic energy of the grain-wall contacts now [J].
+    template <class WallLaw>
+    double wallEnergy(const WallLaw& law) const;
 
     ParticleStore m_particles;
     WallSystem m_walls;
@@ -269,6 +292,14 @@ private:
     std::vector<Vec3> m_lateralNormal;
     std::vector<std::int32_t> m_segmentOf;
     std::int64_t m_particleContacts = 0;
+    // The energy ledger (startEnergyLedger): tallies of the steps, losses per slab of this step
+    // (friction slip, dashpots, rolling slip), per sphere since the start (local damping,
+    // platen slip), so sums do not depend on the thread count's order of arrival.
+    bool m_ledger = false;
+    EnergyTallies m_tallies;
+    StoredEnergy m_ledgerStart;
+    std::vector<std::array<double, 3>> m_slabLoss;
+    std::vector<double> m_dampingLoss, m_platenSlipLoss;
 };
 
 }  // namespace triaxlab
