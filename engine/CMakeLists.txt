@@ -32,8 +32,9 @@ target_compile_options(triaxlab_engine PRIVATE $<$<CONFIG:Release>:-O3>)
 # results, which errno and trapping floating-point exceptions (neither used here) would forbid.
 set_source_files_properties(src/hertz_batch.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 # The batch kernel's integration (packed_integrate.cpp) repeats World::integrate's arithmetic
-# bit for bit: neither may fuse a multiply and an add on its own, even with -march=native.
-set_source_files_properties(src/packed_integrate.cpp src/world.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# bit for bit: neither may fuse a multiply and an add on its own, even with -march=native (nor
+# energy.cpp, which compiles the walls' inline band geometry of walls.h as world.cpp does).
+set_source_files_properties(src/packed_integrate.cpp src/world.cpp src/energy.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
 # Input/output around the engine: JSON configs, CSV/VTK/summary writers, the series runner.
 add_library(triaxlab_io

@@ -96,7 +96,8 @@ int main(int argc, char** argv) {
         ->capture_default_str()->check(CLI::Range(0L, 20000000L));
     soakCmd->add_option("--steps", soak.steps, "Shearing steps; the strain rate is set so they reach the config's final strain")
         ->capture_default_str()->check(finite)->check(CLI::Range(10.0, 1e10));
-    soakCmd->add_option("--report-every", soak.reportEvery, "Steps between report rows (0 = 200 rows)")->check(CLI::NonNegativeNumber);
+    soakCmd->add_option("--report-every", soak.reportEvery, "Steps between report rows (0 = 200 rows)")
+        ->check(CLI::Range(std::int64_t{0}, std::int64_t{10000000000}));
     soakCmd->add_option("--cores", soak.cores, "Threads (0 = all cores)")->capture_default_str()->check(CLI::Range(0, 1024));
     soakCmd->add_option("--out", soak.outDir, "Output folder: soak.csv, soak.json")->capture_default_str();
     soakCmd->add_flag("--force", soak.force, "Replace an earlier soak's files in --out");

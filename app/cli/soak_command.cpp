@@ -8,7 +8,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -52,21 +55,21 @@ struct Row {
     double unbalanced = 0;        ///< mean |net force| / mean |contact force| [-]
 };
 
-std::string csvOf(const std::vector<Row>& rows) {
+const char* const kCsvHeader =
+    "step,axial_strain,boundary_work_J,kinetic_J,normal_strain_J,tangential_strain_J,rolling_strain_J,wall_strain_J,"
+    "local_damping_J,viscous_damping_J,friction_slip_J,platen_slip_J,rolling_slip_J,blocked_spin_J,residual_J,"
+    "residual_over_work,platen_imbalance,axial_stress_gap,lateral_stress_gap,unbalanced_ratio\n";
+
+std::string csvRow(const Row& r) {
     std::ostringstream out;
     out.precision(10);
-    out << "step,axial_strain,boundary_work_J,kinetic_J,normal_strain_J,tangential_strain_J,rolling_strain_J,wall_strain_J,"
-           "local_damping_J,viscous_damping_J,friction_slip_J,platen_slip_J,rolling_slip_J,blocked_spin_J,residual_J,"
-           "residual_over_work,platen_imbalance,axial_stress_gap,lateral_stress_gap,unbalanced_ratio\n";
-    for (const Row& r : rows) {
-        const EnergyTallies& t = r.energy.tallies;
-        const StoredEnergy& e = r.energy.now;
-        out << r.step << ',' << r.axialStrain << ',' << t.boundaryWork << ',' << e.kinetic << ',' << e.normal << ',' << e.tangential << ','
-            << e.rolling << ',' << e.walls << ',' << t.localDamping << ',' << t.viscousDamping << ',' << t.frictionSlip << ','
-            << t.platenSlip << ',' << t.rollingSlip << ',' << t.blockedSpin << ',' << r.energy.residual() << ','
-            << r.energy.relativeResidual() << ',' << r.platenImbalance << ',' << r.axialStressGap << ',' << r.lateralStressGap << ','
-            << r.unbalanced << '\n';
-    }
+    const EnergyTallies& t = r.energy.tallies;
+    const StoredEnergy& e = r.energy.now;
+    out << r.step << ',' << r.axialStrain << ',' << t.boundaryWork << ',' << e.kinetic << ',' << e.normal << ',' << e.tangential << ','
+        << e.rolling << ',' << e.walls << ',' << t.localDamping << ',' << t.viscousDamping << ',' << t.frictionSlip << ','
+        << t.platenSlip << ',' << t.rollingSlip << ',' << t.blockedSpin << ',' << r.energy.residual() << ','
+        << r.energy.relativeResidual() << ',' << r.platenImbalance << ',' << r.axialStressGap << ',' << r.lateralStressGap << ','
+        << r.unbalanced << '\n';
     return out.str();
 }
 
@@ -101,10 +104,20 @@ int soakCommand(const SoakOptions& o) {
     // (The default, a preset's name, has not been through the option's check.)
     const std::string path = io::resolveConfigArgument(o.config);
     SimulationConfig config = io::loadConfig(path.empty() ? o.config : path, o.overrides);
+    // Refused before any work: what the ledger cannot account for, too many rows, an output
+    // folder that cannot take the results.
+    if (const std::string gaps = energyLedgerGaps(config); !gaps.empty())
+        throw ConfigError("", "soak: the energy ledger does not cover " + gaps + "; leave it out of the config");
+    const double steps = std::floor(o.steps);
+    const std::int64_t every = o.reportEvery > 0 ? o.reportEvery : std::max<std::int64_t>(1, static_cast<std::int64_t>(steps / 200));
+    constexpr double kMaxRows = 1e6;
+    if (steps / static_cast<double>(every) > kMaxRows)
+        throw ConfigError("", "--report-every " + std::to_string(every) + " gives " + std::to_string(static_cast<long long>(steps / every)) +
+                                  " rows of " + std::to_string(static_cast<long long>(steps)) + " steps: at most 1000000");
     if (o.spheres > 0) config = scaledTo(config, o.spheres);
     config.protocol.confining_kPa.resize(1);
+    io::prepareOutputFolder(o.outDir, o.force);
     // The strain rate that takes the shear to its final strain in --steps steps.
-    const double steps = std::floor(o.steps);
     {
         const TriaxialTest probe(config);
         World w = probe.world();
@@ -112,9 +125,6 @@ int soakCommand(const SoakOptions& o) {
         const double dt = w.stableTimeStep(config.protocol.timestepSafety);
         config.protocol.strainRate = config.protocol.finalAxialStrain_pct / 100.0 / (steps * dt);
     }
-    if (const std::string gaps = energyLedgerGaps(config); !gaps.empty())
-        throw ConfigError("", "soak: the energy ledger does not cover " + gaps + "; leave it out of the config");
-    io::prepareOutputFolder(o.outDir, o.force);
     const int cores = o.cores > 0 ? o.cores : std::max(1u, std::thread::hardware_concurrency());
 
     TriaxialTest test(config);
@@ -138,30 +148,40 @@ int soakCommand(const SoakOptions& o) {
     World& world = test.world();
     world.startEnergyLedger();
     const std::int64_t step0 = world.stepCount();
-    const std::int64_t every = o.reportEvery > 0 ? o.reportEvery : std::max<std::int64_t>(1, static_cast<std::int64_t>(steps / 200));
-    std::vector<Row> rows{rowOf(test, step0)};
+    Row first = rowOf(test, step0), last = first;
+    // The rows are appended as they come, one write each: an interrupted soak keeps them.
     const std::string csvPath = o.outDir + "/soak.csv";
     io::markIncomplete(o.outDir, "soak");
-    io::writeFileAtomically(csvPath, csvOf(rows));
+    std::ofstream csv(csvPath, std::ios::trunc);
+    auto append = [&](const std::string& text) {
+        csv << text << std::flush;
+        if (!csv) throw std::runtime_error(csvPath + ": cannot write: " + std::strerror(errno));
+    };
+    append(std::string(kCsvHeader) + csvRow(first));
     const auto shearStart = Clock::now();
+    // The residual is judged against the work done so far from 5 % of the steps on (before,
+    // it is a ratio of two small numbers) and at the last row; NaN fails it.
     double worstResidual = 0, worstAfterHalf = 0;
     double worstImbalance = 0, worstAxialGap = 0, worstLateralGap = 0;
-    while (test.stage() == Stage::Shearing) {
-        test.advance(every);
-        rows.push_back(rowOf(test, step0));
-        const Row& r = rows.back();
-        // The residual is measured against the work done so far once that is more than a
-        // percent of the work of the first report: before that it is a ratio of two tiny numbers.
-        const double work = r.energy.tallies.boundaryWork;
-        const bool counts = work > 0 && rows.size() > 2;
-        if (counts) worstResidual = std::max(worstResidual, r.energy.relativeResidual());
-        if (counts && r.step >= steps / 2) {
-            worstAfterHalf = std::max(worstAfterHalf, r.energy.relativeResidual());
+    bool finite = true;
+    auto judge = [&](const Row& r, bool lastRow) {
+        const double relative = r.energy.relativeResidual();
+        if (!std::isfinite(relative) || !std::isfinite(r.energy.tallies.boundaryWork)) finite = false;
+        if (r.step >= 0.05 * steps || lastRow) worstResidual = std::max(worstResidual, relative);
+        if (r.step >= steps / 2) {
+            worstAfterHalf = std::max(worstAfterHalf, relative);
             worstImbalance = std::max(worstImbalance, r.platenImbalance);
             worstAxialGap = std::max(worstAxialGap, std::abs(r.axialStressGap));
             worstLateralGap = std::max(worstLateralGap, std::abs(r.lateralStressGap));
         }
-        io::writeFileAtomically(csvPath, csvOf(rows));   // an interrupted soak keeps its rows
+    };
+    while (test.stage() == Stage::Shearing) {
+        test.advance(every);
+        last = rowOf(test, step0);
+        const Row& r = last;
+        judge(r, test.stage() != Stage::Shearing);
+        const double work = r.energy.tallies.boundaryWork;
+        append(csvRow(r));
         if (!o.quiet) {
             const double elapsed = std::chrono::duration<double>(Clock::now() - shearStart).count();
             const double done = std::min(1.0, static_cast<double>(r.step) / steps);
@@ -172,9 +192,10 @@ int soakCommand(const SoakOptions& o) {
     }
     if (!o.quiet) std::fprintf(stderr, "\n");
     const double shearing = std::chrono::duration<double>(Clock::now() - shearStart).count();
-    const Row& last = rows.back();
+    csv.close();
+    if (!csv) throw std::runtime_error(csvPath + ": cannot write: " + std::strerror(errno));
     const bool failed = test.stage() == Stage::Failed;
-    const bool withinBound = worstResidual <= o.maxResidual;
+    const bool withinBound = finite && worstResidual <= o.maxResidual;
 
     nlohmann::ordered_json j;
     j["spheres"] = spheres;
@@ -192,6 +213,7 @@ int soakCommand(const SoakOptions& o) {
     j["losses_J"] = {{"local_damping", last.energy.tallies.localDamping},   {"viscous_damping", last.energy.tallies.viscousDamping},
                      {"friction_slip", last.energy.tallies.frictionSlip},   {"platen_slip", last.energy.tallies.platenSlip},
                      {"rolling_slip", last.energy.tallies.rollingSlip},     {"blocked_spin", last.energy.tallies.blockedSpin}};
+    j["friction_slip_share"] = last.energy.tallies.boundaryWork > 0 ? last.energy.tallies.frictionSlip / last.energy.tallies.boundaryWork : 0.0;
     j["residual_J"] = last.energy.residual();
     j["residual_over_work_final"] = last.energy.relativeResidual();
     j["residual_over_work_max"] = worstResidual;
@@ -221,7 +243,9 @@ int soakCommand(const SoakOptions& o) {
         return 1;
     }
     if (!withinBound) {
-        std::fprintf(stderr, "soak: the energy residual reached %.2e of the walls' work, above the bound %.2e\n", worstResidual, o.maxResidual);
+        char reached[32] = "a non-finite value";
+        if (finite) std::snprintf(reached, sizeof reached, "%.2e", worstResidual);
+        std::fprintf(stderr, "soak: the energy residual reached %s of the walls' work, above the bound %.2e\n", reached, o.maxResidual);
         return 1;
     }
     return 0;

@@ -224,6 +224,7 @@ void World::restart(const WorldState& s) {
     m_pairForceStep = -1;
     m_slabContacts.clear();
     m_instability = Instability{};
+    m_ledger = false;   // another state: a ledger started before it does not balance
 }
 
 void World::step() {
@@ -242,11 +243,16 @@ void World::step() {
         // The walls' work on the grains over this step: this step's forces times the walls'
         // travel (the grains moved under the same forces). Platens push along z, the
         // segments radially; the platens' friction is horizontal and does no work on them.
-        const double bottom = m_walls.bottom, top = m_walls.top;
+        // The segments' edges ride with the platens: a rim contact's axial force works on
+        // them too (reduceWallForces sums it per edge).
+        const double bottom = m_walls.bottom, top = m_walls.top, h = m_walls.segmentHeight();
         const std::vector<double> radius = m_walls.radius;
         controlWalls();
         double work = m_walls.bottomForce * (m_walls.bottom - bottom) - m_walls.topForce * (m_walls.top - top);
         for (int s = 0; s < m_walls.segments(); ++s) work -= m_walls.segmentForce[s] * (m_walls.radius[s] - radius[s]);
+        const double dh = m_walls.segmentHeight() - h;
+        for (std::size_t e = 0; e < m_edgeAxialForce.size(); ++e)
+            work += m_edgeAxialForce[e] * ((m_walls.bottom - bottom) + static_cast<double>(e) * dh);
         m_tallies.boundaryWork += work;
     } else {
         controlWalls();
@@ -351,7 +357,8 @@ void World::computeForces() {
     m_slabContacts.assign(static_cast<std::size_t>(m_neighbours.slabCount()), 0);
     if (m_ledger) {
         m_slabLoss.assign(static_cast<std::size_t>(m_neighbours.slabCount()), {0.0, 0.0, 0.0});
-        if (m_platenSlipLoss.size() != m_particles.size()) m_platenSlipLoss.assign(m_particles.size(), 0.0);
+        m_platenSlipLoss.resize(m_particles.size(), 0.0);   // (spheres are not added while it runs; if they were, no overrun)
+        m_dampingLoss.resize(m_particles.size(), 0.0);
     }
     // Runtime switches become template flags: a path pays only for the effects it uses.
     auto flag = [](bool on, auto&& next) {
@@ -536,7 +543,7 @@ void World::pairForces(const Normal& law, bool record) {
                         damp = viscous * std::sqrt(resp.stiffness * mStar);
                         dampT = viscous * std::sqrt(resp.tangentialStiffness * mStar);
                         fn = std::max(0.0, fn - damp * vn);
-                        if (ledger) viscousLoss += (resp.force - fn) * vn * dt;   // the dashpot's force times the closing
+                        if (ledger) viscousLoss += (resp.force - fn) * vn * dt;   // the dashpot's force times the opening speed
                     }
                     Vec3 f = -fn * nrm;   // on i
                     if constexpr (Capillary) {
@@ -775,6 +782,7 @@ void World::reduceWallForces() {
     std::fill(w.segmentForce.begin(), w.segmentForce.end(), 0.0);
     std::fill(w.segmentStiffness.begin(), w.segmentStiffness.end(), 0.0);
     std::fill(w.segmentContacts.begin(), w.segmentContacts.end(), 0);
+    if (m_ledger) m_edgeAxialForce.assign(static_cast<std::size_t>(w.segments()) + 1, 0.0);
     for (const std::int32_t i : m_wallCandidates) {
         if (m_bottomF[i] > 0) { w.bottomForce += m_bottomF[i]; w.bottomStiffness += m_bottomK[i]; ++w.bottomContacts; }
         if (m_topF[i] > 0) { w.topForce += m_topF[i]; w.topStiffness += m_topK[i]; ++w.topContacts; }
@@ -787,6 +795,10 @@ void World::reduceWallForces() {
             w.segmentForce[s] -= radial;
             w.segmentStiffness[s] += m_lateralK[k];
             ++w.segmentContacts[s];
+            // (the energy ledger's: a contact on a band's rim pushes the grain along z, from the
+            // band's upper edge when the grain is above it, from its lower edge when below)
+            const double nz = m_lateralNormal[k].z();
+            if (m_ledger && nz != 0) m_edgeAxialForce[static_cast<std::size_t>(nz > 0 ? s + 1 : s)] += m_lateralF[k] * nz;
         }
     }
     if (w.membrane.active()) {
@@ -878,21 +890,25 @@ void World::integrate() {
         double* const turned = p.rotation.data()->data();
         const double* const inertia = p.inertia.data();
         double* const dampingLoss = m_ledger ? m_dampingLoss.data() : nullptr;
+        auto turn = [&](auto ledger) {
 #pragma omp parallel for schedule(static) num_threads(m_threads)
-        for (std::int64_t i = 0; i < n; ++i) {
-            const double scale = dt / inertia[i];
-            double loss = 0;
-            for (int c = 0; c < 3; ++c) {
-                const std::int64_t k = 3 * i + c;
-                const double damping = alpha * std::abs(torque[k]) * sign(spin[k]);
-                const double t = torque[k] - damping;
-                const double w = spin[k] + t * scale;
-                loss += damping * 0.5 * (spin[k] + w) * dt;
-                spin[k] = w;
-                turned[k] += w * dt;
+            for (std::int64_t i = 0; i < n; ++i) {
+                const double scale = dt / inertia[i];
+                double loss = 0;
+                for (int c = 0; c < 3; ++c) {
+                    const std::int64_t k = 3 * i + c;
+                    const double damping = alpha * std::abs(torque[k]) * sign(spin[k]);
+                    const double t = torque[k] - damping;
+                    const double w = spin[k] + t * scale;
+                    if constexpr (decltype(ledger)::value) loss += damping * 0.5 * (spin[k] + w) * dt;
+                    spin[k] = w;
+                    turned[k] += w * dt;
+                }
+                if constexpr (decltype(ledger)::value) dampingLoss[i] += loss;
             }
-            if (dampingLoss) dampingLoss[i] += loss;
-        }
+        };
+        if (dampingLoss) turn(std::true_type{});
+        else turn(std::false_type{});
     }
     if (rotate) {
         m_spinsZero = false;

@@ -17,8 +17,9 @@ if(NOT passed OR NOT work GREATER 0 OR NOT residual LESS 0.01 OR steps LESS 1999
   message(FATAL_ERROR "soak.json: passed ${passed}, work ${work} J, residual ${residual} of it, ${steps} steps")
 endif()
 # Friction takes most of a dense sand's work in shear.
-if(slip LESS 0 OR NOT slip GREATER 0)
-  message(FATAL_ERROR "soak.json: friction slip ${slip} J")
+string(JSON share GET "${s}" friction_slip_share)
+if(NOT share GREATER 0.5 OR NOT share LESS 1)
+  message(FATAL_ERROR "soak.json: friction slip ${slip} J, ${share} of the work")
 endif()
 file(STRINGS ${OUT}/soak.csv rows)
 list(LENGTH rows n)

@@ -1,6 +1,7 @@
 // Bad configurations give errors that name the file, the line and the field.
 #include <gtest/gtest.h>
 
+#include <map>
 #include <string>
 
 #include "test_support.h"
@@ -16,6 +17,32 @@ std::string errorOf(const std::string& text, const std::vector<std::string>& ove
 const char* kValidCurve = R"("grain_size": {"sieve_mm": [0.2, 0.4, 0.8], "passing_pct": [0, 50, 100]})";
 
 std::string doc(const std::string& extra) { return std::string("{\n") + kValidCurve + (extra.empty() ? "" : ",\n" + extra) + "\n}"; }
+
+// How a field is shown (FieldSpec::shown) agrees with its unit: a shown unit is the field's
+// own with an SI prefix, and the exponent is the prefix's ("GPa" for "Pa" is 9, "mm/s" for
+// "m/s" is -3), so the form shows the value the config holds.
+TEST(Config, ShownUnitsAreTheFieldsUnitsWithTheirPrefix) {
+    const std::map<char, int> prefix{{'G', 9}, {'M', 6}, {'k', 3}, {'m', -3}, {'u', -6}};
+    SimulationConfig c;
+    int shown = 0;
+    visitFields(c, [&](const FieldSpec& spec, auto&) {
+        if (!spec.shown.unit || !*spec.shown.unit) {
+            EXPECT_EQ(spec.shown.exponent, 0) << spec.path;
+            return;
+        }
+        ++shown;
+        const std::string own = spec.unit, unit = spec.shown.unit;
+        if (unit == own || (own == "kg/m^3" && unit == "kg/m³")) {
+            EXPECT_EQ(spec.shown.exponent, 0) << spec.path;
+            return;
+        }
+        ASSERT_EQ(unit.substr(1), own) << spec.path << ": shown in " << unit;
+        ASSERT_TRUE(prefix.count(unit[0])) << spec.path << ": prefix of " << unit;
+        EXPECT_EQ(spec.shown.exponent, prefix.at(unit[0])) << spec.path;
+        EXPECT_TRUE(spec.shown.name && *spec.shown.name) << spec.path;
+    });
+    EXPECT_GT(shown, 20);
+}
 
 TEST(Config, ValidDocumentLoadsAndOverridesApply) {
     const SimulationConfig c = io::parseConfig(doc(R"("material": {"friction": 0.4})"), "ok.json",

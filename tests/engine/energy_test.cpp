@@ -130,6 +130,41 @@ TEST(EnergyLedger, CoulombSlipTakesTheCapTimesTheSlidingDistance) {
     EXPECT_NEAR(b.now.normal, law.energy(overlap, 0.5e-3), 1e-2 * law.energy(overlap, 0.5e-3));
 }
 
+// A grain on the rim of a narrower band below it, with no damping: the band's upper edge rides
+// up with the bottom platen (the bands share the height between the platens) and kicks the
+// grain off. The only work on the grain is the rim's axial push times the edge's travel, and
+// the ledger finds it all in the grain's kinetic energy.
+TEST(EnergyLedger, ABandsRimWorksOnTheGrainsItPushesAlongZ) {
+    SimulationConfig c = test::contactConfig();
+    World w(c);
+    const double r = 1e-3, rho = 0.0085, R0 = 0.009;
+    // On the rim of band 0 (radius R0, up to z = 0.01), just out of touch.
+    const double dz = std::sqrt(r * r - (R0 - rho) * (R0 - rho)) + 1e-7;
+    w.particles().add(Vec3(rho, 0, 0.01 + dz), r);
+    w.walls().setup(0.01, 0.0, 0.02, 2);
+    w.walls().radius[0] = R0;
+    w.walls().platenMode = WallMode::Velocity;
+    w.walls().bottomVelocity = 0.02;   // the edge at z = (bottom + top) / 2 rises at 0.01 m/s
+    w.walls().topVelocity = 0;
+    w.settings().localDamping = 0;
+    w.settings().viscousFactor = 0;
+    w.settings().rolling = RollingMode::Blocked;
+    w.setTimeStep(1e-8);
+    w.startEnergyLedger();
+    bool touched = false;
+    for (int s = 0; s < 400000; ++s) {
+        w.step();
+        const bool touching = w.walls().segmentContacts[0] > 0;
+        touched = touched || touching;
+        if (touched && !touching) break;
+    }
+    ASSERT_TRUE(touched);
+    const EnergyBalance b = w.energyBalance();
+    EXPECT_GT(b.now.kinetic, 0.0);
+    EXPECT_NEAR(b.tallies.boundaryWork, b.now.kinetic, 1e-2 * b.now.kinetic);
+    EXPECT_NEAR(b.residual(), 0.0, 1e-2 * b.now.kinetic);
+}
+
 // The stored normal energies are the integrals of the laws' forces (trapezoids over 20,000
 // steps of overlap), for Hertz, linear springs and rough contacts on both sides of d_c.
 TEST(EnergyLedger, NormalEnergiesAreTheForcesIntegrals) {
@@ -179,23 +214,42 @@ TEST(EnergyLedger, TheLedgerDoesNotChangeTheTrajectory) {
 }
 
 // A drained shear of a small specimen: the walls' work is accounted for to within a percent,
-// most of it taken by friction, and each loss is positive.
-TEST(EnergyLedger, AShearBalancesTheWallsWork) {
-    SimulationConfig c = test::smallSpecimen();
-    c.protocol.finalAxialStrain_pct = 3;
+// most of it taken by friction, each loss positive. With rough platens their slip takes its
+// share; with segmented walls the bands' rims push the grains along z as the bands' edges
+// ride with the platens, work the ledger counts (docs/physics.md, "Energy balance").
+EnergyBalance shearBalance(const SimulationConfig& c) {
     TriaxialTest test(c);
     while (test.stage() != Stage::Shearing && test.stage() != Stage::Failed) test.advance(20000, true);
-    ASSERT_EQ(test.stage(), Stage::Shearing) << test.failure();
+    EXPECT_EQ(test.stage(), Stage::Shearing) << test.failure();
     test.advance(1);
     test.world().startEnergyLedger();
     while (test.stage() == Stage::Shearing) test.advance(10000);
-    ASSERT_EQ(test.stage(), Stage::Finished) << test.failure();
-    const EnergyBalance b = test.world().energyBalance();
+    EXPECT_EQ(test.stage(), Stage::Finished) << test.failure();
+    return test.world().energyBalance();
+}
+
+TEST(EnergyLedger, AShearBalancesTheWallsWork) {
+    SimulationConfig c = test::smallSpecimen();
+    c.protocol.finalAxialStrain_pct = 3;
+    const EnergyBalance b = shearBalance(c);
     EXPECT_GT(b.tallies.boundaryWork, 0.0);
     EXPECT_LT(b.relativeResidual(), 1e-2);
     EXPECT_GT(b.tallies.frictionSlip, 0.5 * b.tallies.boundaryWork);
     EXPECT_GT(b.tallies.localDamping, 0.0);
-    EXPECT_GE(b.tallies.viscousDamping, 0.0);
+    EXPECT_EQ(b.tallies.platenSlip, 0.0);
+}
+
+TEST(EnergyLedger, RoughPlatensAndSegmentedWallsBalanceToo) {
+    SimulationConfig c = test::smallSpecimen();
+    c.protocol.finalAxialStrain_pct = 3;
+    c.boundary.platenFriction = 0.5;
+    c.boundary.lateral = "segmented";
+    c.boundary.segments = 6;
+    const EnergyBalance b = shearBalance(c);
+    EXPECT_GT(b.tallies.boundaryWork, 0.0);
+    EXPECT_LT(b.relativeResidual(), 1e-2);
+    EXPECT_GT(b.tallies.platenSlip, 0.0);
+    EXPECT_GT(b.tallies.frictionSlip, 0.5 * b.tallies.boundaryWork);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "field_labels.h"
 
+#include "triaxlab/config.h"
+
 #include <cctype>
 #include <charconv>
 #include <map>
@@ -8,79 +10,28 @@
 namespace triaxlab::plots {
 namespace {
 
-// Fields whose key does not read well by itself: the symbol a geotechnical engineer knows, and
-// a shown unit that keeps the numbers short.
+// Names whose key does not read well by itself: the symbol a geotechnical engineer knows, and
+// a shown unit that keeps the numbers short. The config fields declare theirs (FieldSpec::shown).
 const std::map<std::string_view, FieldLabel>& knownFields() {
-    static const std::map<std::string_view, FieldLabel> known{
-        {"material.density_kg_m3", {"Grain density", "kg/m³", 0}},
-        {"material.shear_modulus_Pa", {"Shear modulus G", "GPa", 9}},
-        {"material.poisson_ratio", {"Poisson ratio nu", "", 0}},
-        {"material.friction", {"Friction mu", "", 0}},
-        {"grain_size.tail_cut_pct", {"Tail cut", "%", 0}},
-        {"grain_size.upscaling", {"Upscaling factor", "", 0}},
-        {"grain_size.note", {"Source of the curve", "", 0}},
-        {"specimen.diameter_mm", {"Diameter", "mm", 0}},
-        {"specimen.height_mm", {"Height", "mm", 0}},
-        {"specimen.porosity", {"Porosity n", "", 0}},
-        {"specimen.void_ratio", {"Void ratio e", "", 0}},
-        {"specimen.seed", {"Random seed", "", 0}},
-        {"boundary.lateral", {"Lateral boundary", "", 0}},
-        {"boundary.segments", {"Wall segments", "", 0}},
-        {"boundary.wall_contact", {"Wall contact law", "", 0}},
-        {"boundary.wall_stiffness_N_m", {"Wall stiffness", "kN/m", 3}},
-        {"boundary.platen_friction", {"Platen friction", "", 0}},
-        {"boundary.servo_gain", {"Servo gain alpha", "", 0}},
-        {"boundary.max_wall_speed_m_s", {"Max. wall speed", "mm/s", -3}},
-        {"boundary.membrane_modulus_N_m", {"Membrane stiffness E t", "N/m", 0}},
-        {"boundary.membrane_spacing_mm", {"Membrane node spacing", "mm", 0}},
-        {"contact.normal", {"Normal law", "", 0}},
-        {"contact.tangential", {"Tangential law", "", 0}},
-        {"contact.rolling", {"Rolling resistance", "", 0}},
-        {"contact.rolling_factor", {"Rolling factor RF", "steps", 0}},
-        {"contact.rolling_friction", {"Rolling friction mu_r", "", 0}},
-        {"contact.local_damping", {"Local damping alpha", "", 0}},
-        {"contact.restitution", {"Restitution e", "", 0}},
-        {"contact.yield_pressure_Pa", {"Yield pressure p_y", "MPa", 6}},
-        {"contact.water_content", {"Water content w", "", 0}},
-        {"contact.surface_tension_N_m", {"Surface tension gamma", "N/m", 0}},
-        {"contact.contact_angle_deg", {"Contact angle theta", "deg", 0}},
-        {"contact.scale_surface_tension", {"Scale gamma with upscaling", "", 0}},
-        {"protocol.confining_kPa", {"Confining stresses sigma3", "kPa", 0}},
-        {"protocol.strain_rate_per_s", {"Axial strain rate", "1/s", 0}},
-        {"protocol.final_axial_strain_pct", {"Final axial strain", "%", 0}},
-        {"protocol.timestep_safety", {"Time step safety", "", 0}},
-        {"protocol.initial_scale", {"Initial radius scale", "", 0}},
-        {"protocol.growth_stages", {"Growth stages", "", 0}},
-        {"protocol.relax_steps", {"Relaxation steps", "", 0}},
-        {"protocol.preparation", {"Preparation", "", 0}},
-        {"protocol.preparation_friction", {"Preparation friction", "", 0}},
-        {"protocol.preparation_rolling", {"Preparation rolling", "", 0}},
-        {"protocol.porosity_tolerance", {"Porosity tolerance", "", 0}},
-        {"protocol.preparation_shear_modulus_Pa", {"Preparation modulus G", "GPa", 9}},
-        {"protocol.stress_tolerance", {"Stress tolerance", "", 0}},
-        {"protocol.unbalanced_tolerance", {"Unbalanced force tolerance", "", 0}},
-        {"protocol.consolidation_max_steps", {"Consolidation max. steps", "", 0}},
-        {"protocol.max_inertial_number", {"Max. inertial number I", "", 0}},
-        {"output.interval_pct", {"Output interval", "%", 0}},
-        {"output.write_vtk", {"Write final state (.vtp)", "", 0}},
-        {"output.band_interval_pct", {"Band evaluation interval", "%", 0}},
-        {"output.band_window_pct", {"Band detection window", "%", 0}},
-        {"output.threads", {"Threads per test", "", 0}},
-        {"calibration.upscaling", {"Calibration upscaling", "", 0}},
-        {"calibration.final_axial_strain_pct", {"Calibration final strain", "%", 0}},
-        {"calibration.seeds", {"Packings per evaluation", "", 0}},
-        {"calibration.common_packing", {"Common packing", "", 0}},
-        // Result columns of the sweeps and summaries.
-        {"E50_MPa", {"E50", "MPa", 0}},
-        {"q_peak_kPa", {"q peak", "kPa", 0}},
-        {"phi_peak_deg", {"phi peak", "deg", 0}},
-        {"psi_max_deg", {"psi max", "deg", 0}},
-        {"nu", {"Poisson ratio nu", "", 0}},
-        {"eps_a_pct", {"Axial strain eps_a", "%", 0}},
-        {"eps_v_pct", {"Volumetric strain eps_v", "%", 0}},
-        {"q_kPa", {"Deviatoric stress q", "kPa", 0}},
-        {"p_kPa", {"Mean stress p", "kPa", 0}},
-    };
+    static const std::map<std::string_view, FieldLabel> known = [] {
+        std::map<std::string_view, FieldLabel> out{
+            // Result columns of the sweeps and summaries.
+            {"E50_MPa", {"E50", "MPa", 0}},
+            {"q_peak_kPa", {"q peak", "kPa", 0}},
+            {"phi_peak_deg", {"phi peak", "deg", 0}},
+            {"psi_max_deg", {"psi max", "deg", 0}},
+            {"nu", {"Poisson ratio nu", "", 0}},
+            {"eps_a_pct", {"Axial strain eps_a", "%", 0}},
+            {"eps_v_pct", {"Volumetric strain eps_v", "%", 0}},
+            {"q_kPa", {"Deviatoric stress q", "kPa", 0}},
+            {"p_kPa", {"Mean stress p", "kPa", 0}},
+        };
+        SimulationConfig c;
+        visitFields(c, [&](const FieldSpec& spec, auto&) {
+            if (spec.shown.name) out[spec.path] = FieldLabel{spec.shown.name, spec.shown.unit ? spec.shown.unit : "", spec.shown.exponent};
+        });
+        return out;
+    }();
     return known;
 }
 

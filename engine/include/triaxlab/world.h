@@ -184,7 +184,7 @@ public:
     /// step tallies the walls' work and the losses, and the pairs go through the pair-by-pair
     /// loop, which tallies them (the batch kernel does not): the trajectory is that loop's,
     /// equal to the batch kernel's up to rounding.
-    void startEnergyLedger();
+    void startEnergyLedger();   // (restart() stops it)
     void stopEnergyLedger() { m_ledger = false; }
     bool energyLedgerRunning() const { return m_ledger; }
     /// The balance since startEnergyLedger(), with the stored energy evaluated now.
@@ -300,6 +300,7 @@ private:
     StoredEnergy m_ledgerStart;
     std::vector<std::array<double, 3>> m_slabLoss;
     std::vector<double> m_dampingLoss, m_platenSlipLoss;
+    std::vector<double> m_edgeAxialForce;   ///< axial force of the rim contacts on each segment edge, bottom first [N]
 };
 
 }  // namespace triaxlab

@@ -85,6 +85,9 @@ void prepareOutputFolder(const std::string& dir, bool replace, const char* optio
     const std::string where = std::string(option) + " " + dir;
     if (found.kind == FolderKind::Sweep)
         throw ConfigError("", where + ": the folder holds " + found.description + "; write the run into another folder");
+    std::error_code exists;
+    if (fs::exists(dir, exists) && !fs::is_directory(dir, exists))
+        throw ConfigError("", where + ": is a file, not a folder; choose a folder (it is created when missing)");
     if (found.kind != FolderKind::Missing && found.kind != FolderKind::Empty) {
         if (!replace)
             throw ConfigError("", where + ": the folder already holds " + found.description + "; choose another folder, or add --force to " +

@@ -595,10 +595,15 @@ Specimen readSpecimen(const std::string& path) {
 }
 
 const std::vector<std::string>& shearingOnlyFields() {
-    static const std::vector<std::string> fields{
-        "name", "description", "boundary.platen_friction", "contact.water_content", "contact.surface_tension_N_m",
-        "contact.contact_angle_deg", "contact.scale_surface_tension", "protocol.confining_kPa", "protocol.strain_rate_per_s",
-        "protocol.final_axial_strain_pct", "protocol.max_inertial_number", "specimen.seed"};
+    // The fields declared to act from the start of shearing (config.h, FieldSpec::actsFrom).
+    static const std::vector<std::string> fields = [] {
+        std::vector<std::string> out;
+        SimulationConfig c;
+        visitFields(c, [&](const FieldSpec& spec, auto&) {
+            if (spec.actsFrom == ActsFrom::Shearing) out.emplace_back(spec.path);
+        });
+        return out;
+    }();
     return fields;
 }
 

@@ -881,6 +881,17 @@ opt bench_threads_huge '--threads' bench --sizes 100 --threads 2000
 opt bench_steps_negative '--steps' bench --sizes 100 --steps -1
 opt bench_kernel_unknown '--kernel' bench --sizes 100 --kernel bogus
 opt bench_rolling_unknown '--rolling' bench --sizes 100 --rolling bogus
+# soak: options checked, and the effects the energy ledger does not cover refused, before any work.
+opt soak_steps_nan '--steps' soak "$T" --out "$W/sk" --steps nan
+opt soak_steps_zero '--steps' soak "$T" --out "$W/sk" --steps 0
+opt soak_spheres_negative '--spheres' soak "$T" --out "$W/sk" --spheres -5
+opt soak_max_residual_negative '--max-residual' soak "$T" --out "$W/sk" --max-residual -0.1
+opt soak_report_every_negative '--report-every' soak "$T" --out "$W/sk" --report-every -1
+opt soak_wet 'liquid bridges' soak "$T" --out "$W/sk" --set contact.water_content=0.05
+opt soak_yield 'plastic work' soak "$T" --out "$W/sk" --set contact.yield_pressure_Pa=1e8
+opt soak_membrane 'membrane' soak "$T" --out "$W/sk" --set boundary.lateral=membrane
+: >"$D/soak_out_is_a_file"
+opt soak_out_is_a_file 'soak_out_is_a_file: is a file' soak "$T" --out "$D/soak_out_is_a_file"
 opt synth_noise_negative '--noise' synth "$T" --out "$W/sy" --noise -1
 opt synth_noise_101 '--noise' synth "$T" --out "$W/sy" --noise 101
 opt synth_noise_nan '--noise' synth "$T" --out "$W/sy" --noise nan
