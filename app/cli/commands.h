@@ -43,7 +43,7 @@ struct SoakOptions {
     std::string config = "hai-duong-paper";
     std::vector<std::string> overrides;
     long spheres = 20000;              ///< scale the grains to about this many (0 = the config's)
-    double steps = 1e7;                ///< shearing steps (the strain rate is set for them)
+    double steps = 1e6;                ///< shearing steps (the strain rate is set for them); scripts/soak.sh: 1e7
     std::int64_t reportEvery = 0;      ///< steps between report rows (0 = 200 rows)
     int cores = 0;
     std::string outDir = "soak";

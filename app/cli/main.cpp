@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
     benchCmd->add_option("--json", bench.json, "Write the figures as JSON");
 
     SoakOptions soak;
-    auto* soakCmd = app.add_subcommand("soak", "One long shear with the energy balance and the force balance reported and its drift");
+    auto* soakCmd = app.add_subcommand("soak", "One long drained shear: its energy balance and force balance, row by row (does the engine drift?)");
     soakCmd->add_option("config", soak.config, "JSON configuration, or a preset's name")->capture_default_str()->transform(configFile);
     soakCmd->add_option("--set", soak.overrides, "Override a field: path.to.field=value (repeatable)");
     soakCmd->add_option("--spheres", soak.spheres, "Scale the grains (grain_size.upscaling) to about this many spheres (0 = the config's)")

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
+#include <unistd.h>
 
 #include "commands.h"
 #include "triaxlab/io/config_json.h"
@@ -53,12 +54,13 @@ struct Row {
     double axialStressGap = 0;    ///< (sigma_zz of the grains - sigma_1) / sigma_1 [-]
     double lateralStressGap = 0;  ///< ((sigma_xx + sigma_yy) / 2 of the grains - sigma_3) / sigma_3 [-]
     double unbalanced = 0;        ///< mean |net force| / mean |contact force| [-]
+    double inertialNumber = 0;    ///< eps_rate d50 sqrt(rho / p) [-]
 };
 
 const char* const kCsvHeader =
     "step,axial_strain,boundary_work_J,kinetic_J,normal_strain_J,tangential_strain_J,rolling_strain_J,wall_strain_J,"
     "local_damping_J,viscous_damping_J,friction_slip_J,platen_slip_J,rolling_slip_J,blocked_spin_J,residual_J,"
-    "residual_over_work,platen_imbalance,axial_stress_gap,lateral_stress_gap,unbalanced_ratio\n";
+    "residual_over_work,platen_imbalance,axial_stress_gap,lateral_stress_gap,unbalanced_ratio,inertial_number\n";
 
 std::string csvRow(const Row& r) {
     std::ostringstream out;
@@ -68,8 +70,8 @@ std::string csvRow(const Row& r) {
     out << r.step << ',' << r.axialStrain << ',' << t.boundaryWork << ',' << e.kinetic << ',' << e.normal << ',' << e.tangential << ','
         << e.rolling << ',' << e.walls << ',' << t.localDamping << ',' << t.viscousDamping << ',' << t.frictionSlip << ','
         << t.platenSlip << ',' << t.rollingSlip << ',' << t.blockedSpin << ',' << r.energy.residual() << ','
-        << r.energy.relativeResidual() << ',' << r.platenImbalance << ',' << r.axialStressGap << ',' << r.lateralStressGap << ','
-        << r.unbalanced << '\n';
+        << (t.boundaryWork != 0 ? r.energy.residual() / t.boundaryWork : 0.0) << ',' << r.platenImbalance << ',' << r.axialStressGap << ','
+        << r.lateralStressGap << ',' << r.unbalanced << ',' << r.inertialNumber << '\n';
     return out.str();
 }
 
@@ -86,6 +88,7 @@ Row rowOf(const TriaxialTest& test, std::int64_t step0) {
     r.axialStressGap = m.sigma1 > 0 ? (m.particleStress[2] - m.sigma1) / m.sigma1 : 0.0;
     r.lateralStressGap = m.sigma3 > 0 ? (0.5 * (m.particleStress[0] + m.particleStress[1]) - m.sigma3) / m.sigma3 : 0.0;
     r.unbalanced = m.unbalanced;
+    r.inertialNumber = m.inertialNumber;
     return r;
 }
 
@@ -123,7 +126,8 @@ int soakCommand(const SoakOptions& o) {
         World w = probe.world();
         w.particles().setRadiusScale(1.0);
         const double dt = w.stableTimeStep(config.protocol.timestepSafety);
-        config.protocol.strainRate = config.protocol.finalAxialStrain_pct / 100.0 / (steps * dt);
+        // (a hair faster, so that rounding does not leave the last step one short)
+        config.protocol.strainRate = config.protocol.finalAxialStrain_pct / 100.0 / (steps * dt) * (1 + 1e-9);
     }
     const int cores = o.cores > 0 ? o.cores : std::max(1u, std::thread::hardware_concurrency());
 
@@ -133,12 +137,14 @@ int soakCommand(const SoakOptions& o) {
     std::fprintf(stderr, "soak: %zu spheres, %.3g kPa, %.0f shearing steps to %.3g %% axial strain, %d thread(s)\n", spheres,
                  config.protocol.confining_kPa[0], steps, config.protocol.finalAxialStrain_pct, cores);
     const auto start = Clock::now();
+    // Progress redrawn in place on a terminal, a line every 10 % in a log.
+    const bool tty = isatty(fileno(stderr)) != 0;
     while (test.stage() != Stage::Shearing && test.stage() != Stage::Failed && test.stage() != Stage::Finished) {
         test.advance(20000, true);
-        if (!o.quiet)
+        if (!o.quiet && tty)
             std::fprintf(stderr, "\r  preparing: %-13s %3.0f %%   ", stageName(test.stage()), 100 * test.stageProgress());
     }
-    if (!o.quiet) std::fprintf(stderr, "\n");
+    if (!o.quiet && tty) std::fprintf(stderr, "\n");
     if (test.stage() != Stage::Shearing) {
         std::fprintf(stderr, "soak: the specimen was not prepared: %s\n", test.failure().c_str());
         return 1;
@@ -164,6 +170,8 @@ int soakCommand(const SoakOptions& o) {
     double worstResidual = 0, worstAfterHalf = 0;
     double worstImbalance = 0, worstAxialGap = 0, worstLateralGap = 0;
     bool finite = true;
+    double inertialMax = 0;
+    int lastDecile = -1;
     auto judge = [&](const Row& r, bool lastRow) {
         const double relative = r.energy.relativeResidual();
         if (!std::isfinite(relative) || !std::isfinite(r.energy.tallies.boundaryWork)) finite = false;
@@ -182,15 +190,18 @@ int soakCommand(const SoakOptions& o) {
         judge(r, test.stage() != Stage::Shearing);
         const double work = r.energy.tallies.boundaryWork;
         append(csvRow(r));
-        if (!o.quiet) {
+        inertialMax = std::max(inertialMax, r.inertialNumber);
+        const double done = std::min(1.0, static_cast<double>(r.step) / steps);
+        const int decile = static_cast<int>(10 * done);
+        if (!o.quiet && (tty || decile != lastDecile)) {
+            lastDecile = decile;
             const double elapsed = std::chrono::duration<double>(Clock::now() - shearStart).count();
-            const double done = std::min(1.0, static_cast<double>(r.step) / steps);
-            std::fprintf(stderr, "\r  shearing %5.1f %%  eps_a %.2f %%  work %.4g J  residual %+.2e of it  %s left   ", 100 * done,
-                         100 * r.axialStrain, work, work != 0 ? r.energy.residual() / work : 0.0,
-                         done > 0 ? duration(elapsed * (1 - done) / done).c_str() : "?");
+            std::fprintf(stderr, "%s  shearing %5.1f %%  eps_a %.2f %%  work %.4g J  residual %+.2e of it  %s left   %s", tty ? "\r" : "",
+                         100 * done, 100 * r.axialStrain, work, work != 0 ? r.energy.residual() / work : 0.0,
+                         done > 0 ? duration(elapsed * (1 - done) / done).c_str() : "?", tty ? "" : "\n");
         }
     }
-    if (!o.quiet) std::fprintf(stderr, "\n");
+    if (!o.quiet && tty) std::fprintf(stderr, "\n");
     const double shearing = std::chrono::duration<double>(Clock::now() - shearStart).count();
     csv.close();
     if (!csv) throw std::runtime_error(csvPath + ": cannot write: " + std::strerror(errno));
@@ -223,6 +234,8 @@ int soakCommand(const SoakOptions& o) {
     j["axial_stress_gap_max_second_half"] = worstAxialGap;
     j["lateral_stress_gap_max_second_half"] = worstLateralGap;
     j["unbalanced_ratio_final"] = last.unbalanced;
+    j["inertial_number_max"] = inertialMax;
+    j["quasi_static"] = inertialMax <= config.protocol.maxInertialNumber;
     j["failure"] = failed ? test.failure() : "";
     j["passed"] = !failed && withinBound;
     io::writeFileAtomically(o.outDir + "/soak.json", j.dump(2) + "\n");
@@ -237,6 +250,8 @@ int soakCommand(const SoakOptions& o) {
                 last.energy.relativeResidual(), worstResidual, o.maxResidual);
     std::printf("  second half: platens differ by at most %.2e, the grains' stress differs from the walls' by at most %.2e "
                 "(axial), %.2e (lateral)\n", worstImbalance, worstAxialGap, worstLateralGap);
+    std::printf("  inertial number at most %.2e (%s)\n", inertialMax,
+                inertialMax <= config.protocol.maxInertialNumber ? "quasi-static" : "NOT quasi-static: fewer steps shear too fast");
     std::printf("  rows in %s/soak.csv, summary in %s/soak.json\n", o.outDir.c_str(), o.outDir.c_str());
     if (failed) {
         std::fprintf(stderr, "soak: the test failed: %s\n", test.failure().c_str());

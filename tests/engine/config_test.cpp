@@ -6,6 +6,7 @@
 
 #include "test_support.h"
 #include "triaxlab/io/config_json.h"
+#include "triaxlab/io/specimen_file.h"
 
 namespace triaxlab {
 namespace {
@@ -42,6 +43,17 @@ TEST(Config, ShownUnitsAreTheFieldsUnitsWithTheirPrefix) {
         EXPECT_TRUE(spec.shown.name && *spec.shown.name) << spec.path;
     });
     EXPECT_GT(shown, 20);
+}
+
+// The fields declared to act from the start of shearing (FieldSpec::actsFrom) are the ones a
+// saved specimen may be sheared under with other values: the loading, the platens' friction,
+// the water, the names. A field dropped from or added to them changes what a specimen is.
+TEST(Config, TheFieldsThatActFromShearingAreTheLoadingThePlatensAndTheWater) {
+    const std::vector<std::string> expected{"name", "description", "specimen.seed", "boundary.platen_friction", "contact.water_content",
+                                            "contact.surface_tension_N_m", "contact.contact_angle_deg", "contact.scale_surface_tension",
+                                            "protocol.confining_kPa", "protocol.strain_rate_per_s", "protocol.final_axial_strain_pct",
+                                            "protocol.max_inertial_number"};
+    EXPECT_EQ(io::shearingOnlyFields(), expected);
 }
 
 TEST(Config, ValidDocumentLoadsAndOverridesApply) {
