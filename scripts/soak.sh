@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The soak of docs/robustness.md ("Soak"): one drained shear of a 20,000-sphere specimen of the
 # paper's sand at 100 kPa, sheared to 10 % axial strain in 10^7 steps, with its energy balance
-# and force balance reported every 50,000 steps. It takes about 5 hours on 2 cores (the
-# ledger's pair-by-pair loop runs at about 1.1e7 particle-steps per second): run it on an idle
-# machine. The rows go to OUT/soak.csv as they come (an interrupted soak keeps them), the
+# and force balance reported every 50,000 steps. It takes about 4 hours on 2 cores (the
+# ledger's pair-by-pair loop runs at about 1.36e7 particle-steps per second there): run it on
+# an idle machine. The rows go to OUT/soak.csv as they come (an interrupted soak keeps them), the
 # summary to OUT/soak.json; the exit code is 1 when the residual passes its bound.
 # usage: bash scripts/soak.sh [OUT] [STEPS] [SPHERES]   (defaults: soak-20k, 1e7, 20000)
 set -euo pipefail

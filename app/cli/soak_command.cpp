@@ -88,7 +88,8 @@ Row rowOf(const TriaxialTest& test, std::int64_t step0) {
     r.axialStressGap = m.sigma1 > 0 ? (m.particleStress[2] - m.sigma1) / m.sigma1 : 0.0;
     r.lateralStressGap = m.sigma3 > 0 ? (0.5 * (m.particleStress[0] + m.particleStress[1]) - m.sigma3) / m.sigma3 : 0.0;
     r.unbalanced = m.unbalanced;
-    r.inertialNumber = m.inertialNumber;
+    // (measure() gives it while shearing; the row after the last step takes the last output's)
+    r.inertialNumber = test.stage() == Stage::Shearing || test.measurements().empty() ? m.inertialNumber : test.measurements().back().inertialNumber;
     return r;
 }
 
@@ -126,8 +127,8 @@ int soakCommand(const SoakOptions& o) {
         World w = probe.world();
         w.particles().setRadiusScale(1.0);
         const double dt = w.stableTimeStep(config.protocol.timestepSafety);
-        // (a hair faster, so that rounding does not leave the last step one short)
-        config.protocol.strainRate = config.protocol.finalAxialStrain_pct / 100.0 / (steps * dt) * (1 + 1e-9);
+        // (half a step's strain faster, so that rounding does not leave the last step one short)
+        config.protocol.strainRate = config.protocol.finalAxialStrain_pct / 100.0 / (steps * dt) * (1 + 0.5 / steps);
     }
     const int cores = o.cores > 0 ? o.cores : std::max(1u, std::thread::hardware_concurrency());
 
@@ -139,10 +140,12 @@ int soakCommand(const SoakOptions& o) {
     const auto start = Clock::now();
     // Progress redrawn in place on a terminal, a line every 10 % in a log.
     const bool tty = isatty(fileno(stderr)) != 0;
+    Stage shown = test.stage();
     while (test.stage() != Stage::Shearing && test.stage() != Stage::Failed && test.stage() != Stage::Finished) {
         test.advance(20000, true);
-        if (!o.quiet && tty)
-            std::fprintf(stderr, "\r  preparing: %-13s %3.0f %%   ", stageName(test.stage()), 100 * test.stageProgress());
+        if (!o.quiet && tty) std::fprintf(stderr, "\r  preparing: %-13s %3.0f %%   ", stageName(test.stage()), 100 * test.stageProgress());
+        if (!o.quiet && !tty && test.stage() != shown) std::fprintf(stderr, "  preparing: %s done\n", stageName(shown));
+        shown = test.stage();
     }
     if (!o.quiet && tty) std::fprintf(stderr, "\n");
     if (test.stage() != Stage::Shearing) {
@@ -170,7 +173,6 @@ int soakCommand(const SoakOptions& o) {
     double worstResidual = 0, worstAfterHalf = 0;
     double worstImbalance = 0, worstAxialGap = 0, worstLateralGap = 0;
     bool finite = true;
-    double inertialMax = 0;
     int lastDecile = -1;
     auto judge = [&](const Row& r, bool lastRow) {
         const double relative = r.energy.relativeResidual();
@@ -190,15 +192,14 @@ int soakCommand(const SoakOptions& o) {
         judge(r, test.stage() != Stage::Shearing);
         const double work = r.energy.tallies.boundaryWork;
         append(csvRow(r));
-        inertialMax = std::max(inertialMax, r.inertialNumber);
         const double done = std::min(1.0, static_cast<double>(r.step) / steps);
         const int decile = static_cast<int>(10 * done);
         if (!o.quiet && (tty || decile != lastDecile)) {
             lastDecile = decile;
             const double elapsed = std::chrono::duration<double>(Clock::now() - shearStart).count();
-            std::fprintf(stderr, "%s  shearing %5.1f %%  eps_a %.2f %%  work %.4g J  residual %+.2e of it  %s left   %s", tty ? "\r" : "",
+            std::fprintf(stderr, "%s  shearing %5.1f %%  eps_a %.2f %%  work %.4g J  residual %+.2e of it  %s left%s", tty ? "\r" : "",
                          100 * done, 100 * r.axialStrain, work, work != 0 ? r.energy.residual() / work : 0.0,
-                         done > 0 ? duration(elapsed * (1 - done) / done).c_str() : "?", tty ? "" : "\n");
+                         done > 0 ? duration(elapsed * (1 - done) / done).c_str() : "?", tty ? "   " : "\n");
         }
     }
     if (!o.quiet && tty) std::fprintf(stderr, "\n");
@@ -234,8 +235,9 @@ int soakCommand(const SoakOptions& o) {
     j["axial_stress_gap_max_second_half"] = worstAxialGap;
     j["lateral_stress_gap_max_second_half"] = worstLateralGap;
     j["unbalanced_ratio_final"] = last.unbalanced;
+    const double inertialMax = test.maxInertialNumber();   // over every output of the shear
     j["inertial_number_max"] = inertialMax;
-    j["quasi_static"] = inertialMax <= config.protocol.maxInertialNumber;
+    j["quasi_static"] = test.quasiStatic();
     j["failure"] = failed ? test.failure() : "";
     j["passed"] = !failed && withinBound;
     io::writeFileAtomically(o.outDir + "/soak.json", j.dump(2) + "\n");
