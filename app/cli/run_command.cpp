@@ -236,10 +236,8 @@ int checkCommand(const std::string& path, const std::vector<std::string>& overri
     // The count from the grain size curve, before any sphere is placed; a specimen this large
     // is not placed just to be checked (placing takes about 20 s per million spheres).
     constexpr std::int64_t kPlacedByCheck = 300000;
-    const double r = 0.5e-3 * config.specimen.diameter_mm, h = 1e-3 * config.specimen.height_mm;
-    const GrainSizeDistribution estimate = buildDistribution(config.grainSize, (1.0 - config.specimen.porosity) * 3.141592653589793 * r * r * h);
-    std::int64_t expected = 0;
-    for (const SizeClass& k : estimate.classes) expected += k.count;
+    const GrainSizeDistribution estimate = nominalDistribution(config);
+    const std::int64_t expected = estimate.particleCount();
     if (expected > kPlacedByCheck) {
         std::printf("%s: valid\n  about %lld particles (from the grain size curve; not placed by check above %lld), diameters %.3f-%.3f mm, "
                     "d50 %.3f mm\n", path.c_str(), static_cast<long long>(expected), static_cast<long long>(kPlacedByCheck),

@@ -28,18 +28,10 @@
 namespace triaxlab::cli {
 namespace {
 
-std::int64_t expectedSpheres(const SimulationConfig& c) {
-    const double r = 0.5e-3 * c.specimen.diameter_mm, h = 1e-3 * c.specimen.height_mm;
-    const GrainSizeDistribution d = buildDistribution(c.grainSize, (1.0 - c.specimen.porosity) * 3.141592653589793 * r * r * h);
-    std::int64_t n = 0;
-    for (const SizeClass& k : d.classes) n += k.count;
-    return n;
-}
-
 // The config with its grains scaled (grain_size.upscaling) to about `spheres` spheres.
 SimulationConfig scaledTo(SimulationConfig c, std::int64_t spheres) {
     for (int pass = 0; pass < 3; ++pass) {
-        const std::int64_t n = expectedSpheres(c);
+        const std::int64_t n = nominalDistribution(c).particleCount();
         if (n <= 0) throw ConfigError("grain_size", "soak: the grain size curve gives no spheres");
         c.grainSize.upscaling *= std::cbrt(static_cast<double>(n) / static_cast<double>(spheres));
     }

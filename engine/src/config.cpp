@@ -35,9 +35,8 @@ void validate(const SimulationConfig& c) {
     {
         // The curve must give spheres that fit: the same classes the generator will use.
         const double r = 0.5e-3 * c.specimen.diameter_mm, h = 1e-3 * c.specimen.height_mm;
-        const GrainSizeDistribution d = buildDistribution(c.grainSize, (1.0 - c.specimen.porosity) * 3.141592653589793 * r * r * h);
-        std::int64_t count = 0;
-        for (const SizeClass& k : d.classes) count += k.count;
+        const GrainSizeDistribution d = nominalDistribution(c);
+        const std::int64_t count = d.particleCount();
         if (count == 0) throw ConfigError("grain_size.upscaling", "gives no sphere in this specimen: the grains are too large");
         if (d.diameter.back() >= std::min(2 * r, h))
             throw ConfigError("grain_size.upscaling", "makes the largest grain (" + shortNumber(1e3 * d.diameter.back()) +

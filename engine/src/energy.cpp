@@ -112,15 +112,6 @@ double World::wallEnergy(const WallLaw& law) const {
     return energy;
 }
 
-std::string World::energyLedgerGaps() const {
-    std::ostringstream gaps;
-    auto add = [&](const char* what) { gaps << (gaps.tellp() > 0 ? "; " : "") << what; };
-    if (std::holds_alternative<ThorntonNormal>(m_normalLaw)) add("the plastic work of yielding contacts (contact.yield_pressure_Pa)");
-    if (m_settings.capillary || m_bridgeVolume > 0) add("the liquid bridges' work (contact.water_content)");
-    if (m_walls.membrane.active()) add("the membrane's work and energy (boundary.lateral = membrane)");
-    return gaps.str();
-}
-
 std::string energyLedgerGaps(const SimulationConfig& config) {
     std::ostringstream gaps;
     auto add = [&](const char* what) { gaps << (gaps.tellp() > 0 ? "; " : "") << what; };

@@ -86,4 +86,9 @@ GrainSizeDistribution buildDistribution(const GrainSizeConfig& config, double so
     return out;
 }
 
+GrainSizeDistribution nominalDistribution(const SimulationConfig& config) {
+    const double r = 0.5e-3 * config.specimen.diameter_mm, h = 1e-3 * config.specimen.height_mm;
+    return buildDistribution(config.grainSize, (1.0 - config.specimen.porosity) * 3.141592653589793 * r * r * h);
+}
+
 }  // namespace triaxlab

@@ -16,15 +16,24 @@ namespace {
 // Two equal spheres meet head-on at 0.2 m/s: with no damping, the kinetic energy turns into
 // the Hertz spring's and back, and the ledger's residual stays within the explicit step's
 // error all along.
-TEST(EnergyLedger, AnElasticCollisionKeepsItsEnergy) {
-    SimulationConfig c = test::contactConfig();
+// Two spheres of 1 mm, 1 um apart, meeting head-on at 0.1 m/s each under the damping of `c`
+// (local damping off), rotation blocked, the ledger started.
+World headOnPair(const SimulationConfig& c) {
     World w = test::twoSpheres(c, 1e-3, 1e-3, 2e-3 + 1e-6);
-    w.settings().viscousFactor = 0;
+    w.setContactModel(c);
+    w.settings().localDamping = 0;
     w.settings().rolling = RollingMode::Blocked;
     w.setTimeStep(1e-8);
     w.particles().velocity[0] = Vec3(0.1, 0, 0);
     w.particles().velocity[1] = Vec3(-0.1, 0, 0);
     w.startEnergyLedger();
+    return w;
+}
+
+TEST(EnergyLedger, AnElasticCollisionKeepsItsEnergy) {
+    SimulationConfig c = test::contactConfig();   // restitution 1: no dashpot
+    World w = headOnPair(c);
+    ASSERT_EQ(w.settings().viscousFactor, 0.0);
     const double e0 = w.energyBalance().start.total();
     ASSERT_GT(e0, 0.0);
     double largestSpring = 0, worst = 0;
@@ -79,14 +88,7 @@ TEST(EnergyLedger, LocalDampingTakesWhatABounceLoses) {
 TEST(EnergyLedger, TheDashpotsTakeWhatACollisionLoses) {
     SimulationConfig c = test::contactConfig();
     c.contact.restitution = 0.5;
-    World w = test::twoSpheres(c, 1e-3, 1e-3, 2e-3 + 1e-6);
-    w.setContactModel(c);
-    w.settings().localDamping = 0;
-    w.settings().rolling = RollingMode::Blocked;
-    w.setTimeStep(1e-8);
-    w.particles().velocity[0] = Vec3(0.1, 0, 0);
-    w.particles().velocity[1] = Vec3(-0.1, 0, 0);
-    w.startEnergyLedger();
+    World w = headOnPair(c);
     const double e0 = w.energyBalance().start.kinetic;
     bool touched = false;
     for (int s = 0; s < 200000; ++s) {

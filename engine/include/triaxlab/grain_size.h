@@ -21,6 +21,12 @@ struct GrainSizeDistribution {
     std::vector<double> passing;    ///< passing fraction [0, 1] at each diameter
     std::vector<SizeClass> classes;
     double d50;                     ///< median of the cut, upscaled curve [m]
+    /// Spheres over all classes.
+    std::int64_t particleCount() const {
+        std::int64_t n = 0;
+        for (const SizeClass& k : classes) n += k.count;
+        return n;
+    }
 };
 
 /// Diameter at which the curve (diameters `d`, passing fractions `p`) reaches `fraction`,
@@ -30,6 +36,10 @@ double diameterAtPassing(const std::vector<double>& d, const std::vector<double>
 /// Cut, upscale and class the configured curve for a solid volume [m^3].
 /// Throws ConfigError (field grain_size.*) for a malformed curve.
 GrainSizeDistribution buildDistribution(const GrainSizeConfig& config, double solidVolume);
+
+/// The configured curve classed for the specimen's cylinder at specimen.porosity, from the
+/// curve alone (no sphere placed): what validate() checks and `check` and `soak` count on.
+GrainSizeDistribution nominalDistribution(const SimulationConfig& config);
 
 /// Mean of d^3 for d uniform in [a, b] [m^3].
 double meanCubedDiameter(double a, double b);

@@ -77,7 +77,8 @@ struct WorldState {
 };
 
 /// What the energy ledger (World::startEnergyLedger) leaves to its residual in a test of this
-/// config, as World::energyLedgerGaps says it of a world (empty when nothing).
+/// config (empty when nothing): the plastic work of Thornton contacts, the liquid bridges'
+/// work, the membrane's.
 std::string energyLedgerGaps(const SimulationConfig& config);
 
 /// The batch kernel that does the pairs of dry Hertz-Mindlin contacts with rotation blocked
@@ -191,9 +192,6 @@ public:
     EnergyBalance energyBalance() const;
     /// Kinetic energy and the elastic energy in the contacts now [J].
     StoredEnergy storedEnergy() const;
-    /// What the ledger leaves to its residual in this world's model (empty when nothing):
-    /// plastic work of Thornton contacts, the liquid bridges' work, the membrane's.
-    std::string energyLedgerGaps() const;
     /// Bytes held by the world's arrays (spheres, pairs and their history, walls) [B].
     std::size_t memoryBytes() const;
     /// Verlet skin [m].
